@@ -1,0 +1,1 @@
+//! Pre-shape sources behind one trait: blind, visual learner, oracle.

@@ -1,0 +1,1 @@
+//! Experiments: episodes, conditions, metrics and reports (the only module that touches files).

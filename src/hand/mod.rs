@@ -1,0 +1,6 @@
+//! The Stanford/JPL hand: URDF loading, finger kinematics, motors, fingertip sensors.
+pub mod contact;
+pub mod params;
+
+pub use contact::{FingerId, SensedContact, THUMB};
+pub use params::HandParams;

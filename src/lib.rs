@@ -1,0 +1,15 @@
+//! preshape: a closed-loop grasping simulator with an online visual learner
+//! that pre-shapes each grasp (Piater 2001, ch. 3 and 6; Piater & Grupen).
+//!
+//! Data flows one way: `scene → world/render → vision → cue → haptics → experiment`.
+pub mod cue;
+pub mod experiment;
+pub mod hand;
+pub mod haptics;
+pub mod learn;
+pub mod params;
+pub mod render;
+pub mod rng;
+pub mod scene;
+pub mod vision;
+pub mod world;

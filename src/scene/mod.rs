@@ -1,0 +1,1 @@
+//! Scene files: the typed, validated schema, the embedded default, and --set overrides.

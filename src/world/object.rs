@@ -1,0 +1,359 @@
+//! Procedural prisms: sampling an object, its parry shape, and its ground truth.
+//!
+//! An [`ObjectSpec`] is plain data: everything needed to build the physical
+//! body (world), render it (render) or judge a grasp of it (evaluation and the
+//! oracle). The haptic controller and the visual learner never see it.
+
+use std::f64::consts::{PI, TAU};
+
+use rand::RngExt;
+use rapier3d::math::{Pose, Rotation, Vector};
+use rapier3d::parry::shape::SharedShape;
+use serde::{Deserialize, Serialize};
+
+use super::object_params::{ObjectParams, TRUNCATE_SIGMAS};
+use crate::rng::truncated_normal;
+
+/// The three object categories of the experiments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
+#[serde(rename_all = "lowercase")]
+pub enum Category {
+    /// Roughly square prism.
+    Cube,
+    /// Roughly equilateral triangular prism.
+    Triangle,
+    /// Cylinder.
+    Cylinder,
+}
+
+impl Category {
+    /// All categories, in a fixed order.
+    pub const ALL: [Category; 3] = [Category::Cube, Category::Triangle, Category::Cylinder];
+
+    /// The lowercase name used in scene files, JSON and the CLI.
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::Cube => "cube",
+            Category::Triangle => "triangle",
+            Category::Cylinder => "cylinder",
+        }
+    }
+
+    /// Parses a category name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+impl std::fmt::Display for Category {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The cross-section of a prism in its own frame, centred on its centroid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum CrossSection {
+    /// A convex polygon, vertices counter-clockwise (m).
+    Polygon(Vec<[f64; 2]>),
+    /// A circle of the given radius (m).
+    Circle(f64),
+}
+
+/// One sampled object: category, geometry, pose on the table, appearance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObjectSpec {
+    /// What the object is (ground truth).
+    pub category: Category,
+    /// Cross-section in the object frame.
+    pub section: CrossSection,
+    /// Prism height (m).
+    pub height: f64,
+    /// Centre of the footprint on the table (m, world x/y).
+    pub center: [f64; 2],
+    /// Rotation about the world z axis (rad).
+    pub azimuth: f64,
+    /// Diffuse reflectance in [0, 1] for the renderer.
+    pub albedo: f64,
+    /// Density (kg/m³).
+    pub density: f64,
+}
+
+/// Ground truth for evaluation and the oracle only.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GroundTruth {
+    /// The object's category.
+    pub category: Category,
+    /// Order of rotational symmetry about z (4 cube, 3 triangle); `None` for ∞ (cylinder).
+    pub symmetry: Option<u32>,
+    /// Outward unit normals of the side faces in the world x/y plane (empty for a cylinder).
+    pub face_normals: Vec<[f64; 2]>,
+    /// Midpoints of the side faces in world x/y (empty for a cylinder).
+    pub face_midpoints: Vec<[f64; 2]>,
+    /// Footprint vertices in world x/y, counter-clockwise (empty for a cylinder).
+    pub vertices: Vec<[f64; 2]>,
+}
+
+impl ObjectSpec {
+    /// Draws a category by `params.mix` and then an object of it.
+    pub fn sample(params: &ObjectParams, rng: &mut impl RngExt) -> Self {
+        let m = &params.mix;
+        let total = m.cube + m.triangle + m.cylinder;
+        let u = rng.random::<f64>() * total;
+        let category = if u < m.cube {
+            Category::Cube
+        } else if u < m.cube + m.triangle || m.cylinder <= 0.0 {
+            Category::Triangle
+        } else {
+            Category::Cylinder
+        };
+        Self::sample_category(params, category, rng)
+    }
+
+    /// Draws an object of the given category (ALGORITHMS.md §1).
+    pub fn sample_category(params: &ObjectParams, category: Category, rng: &mut impl RngExt) -> Self {
+        let t = TRUNCATE_SIGMAS;
+        let section = match category {
+            Category::Cube => {
+                let c = &params.cube;
+                let a = truncated_normal(rng, c.side_mean, c.side_std, c.side_mean - t * c.side_std, c.side_mean + t * c.side_std);
+                let rel = truncated_normal(rng, 0.0, c.aspect_std, -t * c.aspect_std, t * c.aspect_std);
+                let b = a * (1.0 + rel);
+                let dev = truncated_normal(rng, 0.0, c.angle_std_deg, -t * c.angle_std_deg, t * c.angle_std_deg);
+                CrossSection::Polygon(parallelogram(a, b, (90.0 + dev).to_radians()))
+            }
+            Category::Triangle => {
+                let p = &params.triangle;
+                let (lo, hi) = (p.side_mean - t * p.side_std, p.side_mean + t * p.side_std);
+                let mut sides = [p.side_mean; 3];
+                for _ in 0..1000 {
+                    let s = [0, 1, 2].map(|_| truncated_normal(rng, p.side_mean, p.side_std, lo, hi));
+                    if triangle_angles(s).is_some_and(|ang| {
+                        ang.iter().all(|a| (p.min_angle_deg..=p.max_angle_deg).contains(&a.to_degrees()))
+                    }) {
+                        sides = s;
+                        break;
+                    }
+                }
+                CrossSection::Polygon(triangle_from_sides(sides))
+            }
+            Category::Cylinder => {
+                let c = &params.cylinder;
+                CrossSection::Circle(truncated_normal(
+                    rng,
+                    c.radius_mean,
+                    c.radius_std,
+                    c.radius_mean - t * c.radius_std,
+                    c.radius_mean + t * c.radius_std,
+                ))
+            }
+        };
+        let height = truncated_normal(
+            rng,
+            params.height_mean,
+            params.height_std,
+            params.height_mean - t * params.height_std,
+            params.height_mean + t * params.height_std,
+        );
+        let azimuth = rng.random::<f64>() * TAU;
+        let o = params.offset_std;
+        let center = [
+            truncated_normal(rng, 0.0, o, -t * o, t * o),
+            truncated_normal(rng, 0.0, o, -t * o, t * o),
+        ];
+        let [a0, a1] = params.albedo_range;
+        let albedo = a0 + (a1 - a0) * rng.random::<f64>();
+        Self { category, section, height, center, azimuth, albedo, density: params.density }
+    }
+
+    /// World pose of the body frame: footprint centre at mid-height, rotated by the azimuth.
+    pub fn body_pose(&self) -> Pose {
+        Pose::from_parts(
+            Vector::new(self.center[0] as f32, self.center[1] as f32, (self.height / 2.0) as f32),
+            Rotation::from_rotation_z(self.azimuth as f32),
+        )
+    }
+
+    /// The parry shape and its pose in the body frame (a cylinder's axis is
+    /// parry's y axis, turned here onto z).
+    pub fn local_shape(&self) -> (SharedShape, Pose) {
+        let h = self.height as f32;
+        match &self.section {
+            CrossSection::Polygon(vs) => {
+                let pts: Vec<Vector> = vs
+                    .iter()
+                    .flat_map(|v| {
+                        [Vector::new(v[0] as f32, v[1] as f32, -h / 2.0), Vector::new(v[0] as f32, v[1] as f32, h / 2.0)]
+                    })
+                    .collect();
+                let shape = SharedShape::convex_hull(&pts).expect("a validated prism is a non-degenerate convex hull");
+                (shape, Pose::IDENTITY)
+            }
+            CrossSection::Circle(r) => (
+                SharedShape::cylinder(h / 2.0, *r as f32),
+                Pose::from_rotation(Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+            ),
+        }
+    }
+
+    /// Area of the cross-section (m²).
+    pub fn section_area(&self) -> f64 {
+        match &self.section {
+            CrossSection::Polygon(vs) => polygon_area(vs),
+            CrossSection::Circle(r) => PI * r * r,
+        }
+    }
+
+    /// Mass (kg).
+    pub fn mass(&self) -> f64 {
+        self.section_area() * self.height * self.density
+    }
+
+    /// Footprint vertices in world x/y (counter-clockwise); empty for a cylinder.
+    pub fn world_vertices(&self) -> Vec<[f64; 2]> {
+        match &self.section {
+            CrossSection::Polygon(vs) => vs.iter().map(|v| self.to_world(*v)).collect(),
+            CrossSection::Circle(_) => Vec::new(),
+        }
+    }
+
+    /// Maps a point of the object frame's x/y plane to world x/y.
+    pub fn to_world(&self, p: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.azimuth.sin_cos();
+        [self.center[0] + c * p[0] - s * p[1], self.center[1] + s * p[0] + c * p[1]]
+    }
+
+    /// The largest distance from the centre to the boundary (m).
+    pub fn circumradius(&self) -> f64 {
+        match &self.section {
+            CrossSection::Polygon(vs) => vs.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max),
+            CrossSection::Circle(r) => *r,
+        }
+    }
+
+    /// Ground truth (category, symmetry, faces) in world coordinates.
+    pub fn ground_truth(&self) -> GroundTruth {
+        let vertices = self.world_vertices();
+        let n = vertices.len();
+        let mut face_normals = Vec::with_capacity(n);
+        let mut face_midpoints = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let len = dx.hypot(dy);
+            // Counter-clockwise polygon: the outward normal is the edge turned clockwise.
+            face_normals.push([dy / len, -dx / len]);
+            face_midpoints.push([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]);
+        }
+        let symmetry = match self.category {
+            Category::Cube => Some(4),
+            Category::Triangle => Some(3),
+            Category::Cylinder => None,
+        };
+        GroundTruth { category: self.category, symmetry, face_normals, face_midpoints, vertices }
+    }
+}
+
+/// Shoelace area of a polygon.
+fn polygon_area(vs: &[[f64; 2]]) -> f64 {
+    let n = vs.len();
+    (0..n).map(|i| vs[i][0] * vs[(i + 1) % n][1] - vs[(i + 1) % n][0] * vs[i][1]).sum::<f64>().abs() / 2.0
+}
+
+/// Subtracts the mean of the vertices (the centroid, for parallelograms and triangles).
+fn centred(vs: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    let n = vs.len() as f64;
+    let cx = vs.iter().map(|v| v[0]).sum::<f64>() / n;
+    let cy = vs.iter().map(|v| v[1]).sum::<f64>() / n;
+    vs.into_iter().map(|v| [v[0] - cx, v[1] - cy]).collect()
+}
+
+/// A parallelogram with sides `a` (along x) and `b`, interior angle `gamma` at the origin.
+fn parallelogram(a: f64, b: f64, gamma: f64) -> Vec<[f64; 2]> {
+    let (bx, by) = (b * gamma.cos(), b * gamma.sin());
+    centred(vec![[0.0, 0.0], [a, 0.0], [a + bx, by], [bx, by]])
+}
+
+/// Interior angles opposite each side, or `None` when the sides form no triangle.
+fn triangle_angles(s: [f64; 3]) -> Option<[f64; 3]> {
+    let [a, b, c] = s;
+    if a + b <= c || a + c <= b || b + c <= a {
+        return None;
+    }
+    let ang = |opp: f64, x: f64, y: f64| ((x * x + y * y - opp * opp) / (2.0 * x * y)).clamp(-1.0, 1.0).acos();
+    Some([ang(a, b, c), ang(b, a, c), ang(c, a, b)])
+}
+
+/// A counter-clockwise triangle with the given side lengths, centred on its centroid.
+fn triangle_from_sides(s: [f64; 3]) -> Vec<[f64; 2]> {
+    let [a, b, c] = s; // side c along x from the origin; b from the origin to the apex
+    let angle_at_origin = ((b * b + c * c - a * a) / (2.0 * b * c)).clamp(-1.0, 1.0).acos();
+    centred(vec![[0.0, 0.0], [c, 0.0], [b * angle_at_origin.cos(), b * angle_at_origin.sin()]])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Stage};
+
+    #[test]
+    fn sampled_objects_respect_their_distributions() {
+        let params = ObjectParams::default();
+        for seed in 0..200 {
+            let mut rng = stream(seed, 0, Stage::Object);
+            let o = ObjectSpec::sample(&params, &mut rng);
+            assert!((0.038..=0.062).contains(&o.height), "{o:?}");
+            assert!(o.center[0].abs() <= 0.024 + 1e-12);
+            let gt = o.ground_truth();
+            match o.category {
+                Category::Cube => {
+                    assert_eq!(gt.face_normals.len(), 4);
+                    // Opposite faces of a parallelogram are exactly antiparallel.
+                    let (n0, n2) = (gt.face_normals[0], gt.face_normals[2]);
+                    assert!((n0[0] + n2[0]).abs() < 1e-9 && (n0[1] + n2[1]).abs() < 1e-9);
+                }
+                Category::Triangle => {
+                    let vs = match &o.section {
+                        CrossSection::Polygon(v) => v.clone(),
+                        _ => unreachable!(),
+                    };
+                    let side = |i: usize, j: usize| (vs[i][0] - vs[j][0]).hypot(vs[i][1] - vs[j][1]);
+                    let ang = triangle_angles([side(1, 2), side(0, 2), side(0, 1)]).unwrap();
+                    for a in ang {
+                        assert!((50.0 - 1e-6..=70.0 + 1e-6).contains(&a.to_degrees()), "{ang:?}");
+                    }
+                }
+                Category::Cylinder => assert!(gt.face_normals.is_empty()),
+            }
+            // Normals point away from the centre.
+            for (n, m) in gt.face_normals.iter().zip(&gt.face_midpoints) {
+                assert!(n[0] * (m[0] - o.center[0]) + n[1] * (m[1] - o.center[1]) > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn mass_follows_density_and_volume() {
+        let params = ObjectParams::default();
+        let mut rng = stream(1, 0, Stage::Object);
+        let o = ObjectSpec::sample_category(&params, Category::Cylinder, &mut rng);
+        let r = match o.section {
+            CrossSection::Circle(r) => r,
+            _ => unreachable!(),
+        };
+        assert!((o.mass() - PI * r * r * o.height * 600.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn shapes_have_the_sampled_extent() {
+        let params = ObjectParams::default();
+        let mut rng = stream(2, 0, Stage::Object);
+        for cat in Category::ALL {
+            let o = ObjectSpec::sample_category(&params, cat, &mut rng);
+            let (shape, local) = o.local_shape();
+            let aabb = shape.compute_aabb(&local);
+            let ext = aabb.maxs - aabb.mins;
+            assert!((ext.z as f64 - o.height).abs() < 1e-5, "{cat}: {ext:?}");
+        }
+    }
+}

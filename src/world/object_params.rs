@@ -1,0 +1,143 @@
+//! The parametric distributions procedural objects are drawn from (ALGORITHMS.md §1).
+//!
+//! Lengths in metres, angles in degrees (as the scene file writes them).
+//! Every normal distribution is truncated to mean ± `TRUNCATE_SIGMAS`·std
+//! (and to hard geometric limits) so no degenerate object can be produced.
+
+use serde::{Deserialize, Serialize};
+
+use crate::params::{check_non_negative, check_positive, check_range, ParamError};
+
+/// How many standard deviations either side of the mean a distribution keeps.
+pub const TRUNCATE_SIGMAS: f64 = 3.0;
+
+/// Relative weights of the object categories (`objects.mix`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CategoryMix {
+    /// Weight of roughly square prisms.
+    #[serde(default)]
+    pub cube: f64,
+    /// Weight of roughly triangular prisms.
+    #[serde(default)]
+    pub triangle: f64,
+    /// Weight of cylinders.
+    #[serde(default)]
+    pub cylinder: f64,
+}
+
+/// Roughly square prisms: a parallelogram cross-section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CubeParams {
+    /// Mean of the first side a (m).
+    pub side_mean: f64,
+    /// Std of the first side (m).
+    pub side_std: f64,
+    /// Std of the relative difference of the second side, b = a·(1 + N(0, s)).
+    pub aspect_std: f64,
+    /// Std of the interior angle's deviation from 90° (deg).
+    pub angle_std_deg: f64,
+}
+
+/// Roughly equilateral triangular prisms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TriangleParams {
+    /// Mean side length (m).
+    pub side_mean: f64,
+    /// Std of each side (m).
+    pub side_std: f64,
+    /// Smallest interior angle accepted (deg).
+    pub min_angle_deg: f64,
+    /// Largest interior angle accepted (deg).
+    pub max_angle_deg: f64,
+}
+
+/// Cylinders.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderParams {
+    /// Mean radius (m).
+    pub radius_mean: f64,
+    /// Std of the radius (m).
+    pub radius_std: f64,
+}
+
+/// All object distributions (`[objects]` in a scene).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectParams {
+    /// Category weights.
+    pub mix: CategoryMix,
+    /// Prism height mean (m).
+    pub height_mean: f64,
+    /// Prism height std (m).
+    pub height_std: f64,
+    /// Std of the centre's offset from the workspace centre, per axis (m).
+    pub offset_std: f64,
+    /// Material density (kg/m³).
+    pub density: f64,
+    /// Object albedo is drawn uniformly from this range.
+    pub albedo_range: [f64; 2],
+    /// Square prisms.
+    pub cube: CubeParams,
+    /// Triangular prisms.
+    pub triangle: TriangleParams,
+    /// Cylinders.
+    pub cylinder: CylinderParams,
+}
+
+impl Default for ObjectParams {
+    fn default() -> Self {
+        Self {
+            mix: CategoryMix { cube: 1.0, triangle: 1.0, cylinder: 1.0 },
+            height_mean: 0.050,
+            height_std: 0.004,
+            offset_std: 0.008,
+            density: 600.0,
+            albedo_range: [0.55, 0.9],
+            cube: CubeParams { side_mean: 0.050, side_std: 0.003, aspect_std: 0.04, angle_std_deg: 3.0 },
+            triangle: TriangleParams {
+                side_mean: 0.055,
+                side_std: 0.003,
+                min_angle_deg: 50.0,
+                max_angle_deg: 70.0,
+            },
+            cylinder: CylinderParams { radius_mean: 0.025, radius_std: 0.002 },
+        }
+    }
+}
+
+impl ObjectParams {
+    /// Checks every range; keys are relative to `objects`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let m = &self.mix;
+        for (k, w) in [("mix.cube", m.cube), ("mix.triangle", m.triangle), ("mix.cylinder", m.cylinder)] {
+            check_non_negative(k, w)?;
+        }
+        if m.cube + m.triangle + m.cylinder <= 0.0 {
+            return Err(ParamError::new("mix", "at least one category needs a positive weight"));
+        }
+        // The hand reaches around prisms of roughly 30–70 mm (robots/ URDF comments).
+        check_range("height_mean", self.height_mean, 0.02, 0.09)?;
+        check_range("height_std", self.height_std, 0.0, 0.01)?;
+        check_range("offset_std", self.offset_std, 0.0, 0.02)?;
+        check_range("density", self.density, 50.0, 20_000.0)?;
+        let [a0, a1] = self.albedo_range;
+        check_range("albedo_range[0]", a0, 0.0, 1.0)?;
+        check_range("albedo_range[1]", a1, a0, 1.0)?;
+        check_range("cube.side_mean", self.cube.side_mean, 0.03, 0.065)?;
+        check_range("cube.side_std", self.cube.side_std, 0.0, 0.006)?;
+        check_range("cube.aspect_std", self.cube.aspect_std, 0.0, 0.1)?;
+        check_range("cube.angle_std_deg", self.cube.angle_std_deg, 0.0, 8.0)?;
+        check_range("triangle.side_mean", self.triangle.side_mean, 0.035, 0.075)?;
+        check_range("triangle.side_std", self.triangle.side_std, 0.0, 0.006)?;
+        check_range("triangle.min_angle_deg", self.triangle.min_angle_deg, 30.0, 60.0)?;
+        check_range("triangle.max_angle_deg", self.triangle.max_angle_deg, 60.0, 90.0)?;
+        check_range("cylinder.radius_mean", self.cylinder.radius_mean, 0.015, 0.033)?;
+        check_range("cylinder.radius_std", self.cylinder.radius_std, 0.0, 0.004)?;
+        check_positive("height_mean", self.height_mean)?;
+        Ok(())
+    }
+}
