@@ -3,6 +3,7 @@
 //!
 //! Data flows one way: `scene → world/render → vision → cue → haptics → experiment`.
 pub mod cue;
+pub mod draw;
 pub mod experiment;
 pub mod hand;
 pub mod haptics;

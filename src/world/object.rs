@@ -116,7 +116,13 @@ impl ObjectSpec {
         let section = match category {
             Category::Cube => {
                 let c = &params.cube;
-                let a = truncated_normal(rng, c.side_mean, c.side_std, c.side_mean - t * c.side_std, c.side_mean + t * c.side_std);
+                let a = truncated_normal(
+                    rng,
+                    c.side_mean,
+                    c.side_std,
+                    c.side_mean - t * c.side_std,
+                    c.side_mean + t * c.side_std,
+                );
                 let rel = truncated_normal(rng, 0.0, c.aspect_std, -t * c.aspect_std, t * c.aspect_std);
                 let b = a * (1.0 + rel);
                 let dev = truncated_normal(rng, 0.0, c.angle_std_deg, -t * c.angle_std_deg, t * c.angle_std_deg);
@@ -157,10 +163,7 @@ impl ObjectSpec {
         );
         let azimuth = rng.random::<f64>() * TAU;
         let o = params.offset_std;
-        let center = [
-            truncated_normal(rng, 0.0, o, -t * o, t * o),
-            truncated_normal(rng, 0.0, o, -t * o, t * o),
-        ];
+        let center = [truncated_normal(rng, 0.0, o, -t * o, t * o), truncated_normal(rng, 0.0, o, -t * o, t * o)];
         let [a0, a1] = params.albedo_range;
         let albedo = a0 + (a1 - a0) * rng.random::<f64>();
         Self { category, section, height, center, azimuth, albedo, density: params.density }
@@ -183,7 +186,10 @@ impl ObjectSpec {
                 let pts: Vec<Vector> = vs
                     .iter()
                     .flat_map(|v| {
-                        [Vector::new(v[0] as f32, v[1] as f32, -h / 2.0), Vector::new(v[0] as f32, v[1] as f32, h / 2.0)]
+                        [
+                            Vector::new(v[0] as f32, v[1] as f32, -h / 2.0),
+                            Vector::new(v[0] as f32, v[1] as f32, h / 2.0),
+                        ]
                     })
                     .collect();
                 let shape = SharedShape::convex_hull(&pts).expect("a validated prism is a non-degenerate convex hull");
