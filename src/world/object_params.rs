@@ -28,7 +28,7 @@ pub struct CategoryMix {
 
 /// Roughly square prisms: a parallelogram cross-section.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct CubeParams {
     /// Mean of the first side a (m).
     pub side_mean: f64,
@@ -42,7 +42,7 @@ pub struct CubeParams {
 
 /// Roughly equilateral triangular prisms.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct TriangleParams {
     /// Mean side length (m).
     pub side_mean: f64,
@@ -56,7 +56,7 @@ pub struct TriangleParams {
 
 /// Cylinders.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct CylinderParams {
     /// Mean radius (m).
     pub radius_mean: f64,
@@ -66,7 +66,7 @@ pub struct CylinderParams {
 
 /// All object distributions (`[objects]` in a scene).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct ObjectParams {
     /// Category weights.
     pub mix: CategoryMix,
@@ -101,6 +101,24 @@ impl Default for ObjectParams {
             triangle: TriangleParams { side_mean: 0.055, side_std: 0.003, min_angle_deg: 50.0, max_angle_deg: 70.0 },
             cylinder: CylinderParams { radius_mean: 0.025, radius_std: 0.002 },
         }
+    }
+}
+
+impl Default for CubeParams {
+    fn default() -> Self {
+        Self { side_mean: 0.050, side_std: 0.003, aspect_std: 0.04, angle_std_deg: 3.0 }
+    }
+}
+
+impl Default for TriangleParams {
+    fn default() -> Self {
+        Self { side_mean: 0.055, side_std: 0.003, min_angle_deg: 50.0, max_angle_deg: 70.0 }
+    }
+}
+
+impl Default for CylinderParams {
+    fn default() -> Self {
+        Self { radius_mean: 0.025, radius_std: 0.002 }
     }
 }
 

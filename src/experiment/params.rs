@@ -1,0 +1,35 @@
+//! Metric parameters (`[metrics]` in a scene).
+
+use serde::{Deserialize, Serialize};
+
+use crate::params::{check_range, ParamError};
+
+/// How outcomes are classified in summaries and histograms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MetricsParams {
+    /// A grasp is good when μ0 is below this (the papers' 0.35).
+    pub good_mu0: f64,
+    /// A grasp is long when it took at least this many probes.
+    pub long_probes: u32,
+    /// Object displacement during the grasp above which an episode is flagged (m).
+    pub max_object_shift: f64,
+    /// Window of the rolling means in learning curves (episodes).
+    pub curve_window: u32,
+}
+
+impl Default for MetricsParams {
+    fn default() -> Self {
+        Self { good_mu0: 0.35, long_probes: 20, max_object_shift: 0.01, curve_window: 50 }
+    }
+}
+
+impl MetricsParams {
+    /// Checks every range; keys are relative to `metrics`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("good_mu0", self.good_mu0, 0.0, 10.0)?;
+        check_range("long_probes", self.long_probes as f64, 1.0, 1000.0)?;
+        check_range("max_object_shift", self.max_object_shift, 0.0, 0.2)?;
+        check_range("curve_window", self.curve_window as f64, 1.0, 100_000.0)
+    }
+}

@@ -1,0 +1,42 @@
+//! Why a scene could not be loaded: always names the file and, where there is one, the key.
+
+use thiserror::Error;
+
+/// A scene that could not be read, parsed, overridden or validated.
+#[derive(Debug, Error)]
+pub enum SceneError {
+    /// The file could not be read.
+    #[error("{file}: cannot read scene: {source}")]
+    Read {
+        /// The scene file.
+        file: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The TOML is malformed or has a key of the wrong type or an unknown key.
+    #[error("{file}: {message}")]
+    Parse {
+        /// The scene file.
+        file: String,
+        /// The parser's message (with line, column and key).
+        message: String,
+    },
+    /// A `--set KEY=VALUE` override is malformed or names no scene key.
+    #[error("--set {key}: {problem}")]
+    Override {
+        /// The dotted key given.
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A value is out of range or inconsistent.
+    #[error("{file}: {key}: {problem}")]
+    Invalid {
+        /// The scene file.
+        file: String,
+        /// The dotted key.
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+}
