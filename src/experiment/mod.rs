@@ -1,4 +1,11 @@
 //! Experiments: episodes, conditions, metrics and reports (the only module that touches files).
+pub mod histogram;
+pub mod metrics;
+pub mod output;
 pub mod params;
+pub mod plot;
+pub mod record;
 
+pub use metrics::{summarize, summarize_conditions, Figures};
 pub use params::MetricsParams;
+pub use record::{EpisodeRecord, StageTiming};

@@ -1,0 +1,59 @@
+//! One episode's record, as written to `episodes.jsonl` (SYSTEM.md, Outputs).
+
+use serde::{Deserialize, Serialize};
+
+use crate::world::Category;
+
+/// Milliseconds spent in each stage of one episode.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct StageTiming {
+    /// Rendering the overhead image.
+    pub render: f64,
+    /// Measuring the image (scale space, salient points, features).
+    pub vision: f64,
+    /// The learner's recommendation and update.
+    pub learn: f64,
+    /// Simulating the grasp (physics and controller).
+    pub physics: f64,
+}
+
+/// The outcome of one grasp under one condition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// `haptic2`, `haptic3`, `cued`, `oracle` or `online`.
+    pub condition: String,
+    /// Episode index within its phase.
+    pub episode: u64,
+    /// The run seed.
+    pub seed: u64,
+    /// Object category (ground truth).
+    pub object: Category,
+    /// Number of fingers used (2 or 3).
+    pub fingers: u8,
+    /// Hand azimuth of the pre-shape (deg).
+    pub initial_azimuth_deg: f64,
+    /// Hand orientation θ_H at the end of the grasp (deg), when contacts existed.
+    pub final_azimuth_deg: Option<f64>,
+    /// Number of probes (finger displacements with re-approach).
+    pub probes: u32,
+    /// μ0, the friction the grasp needs; `None` when infinite.
+    pub mu0: Option<f64>,
+    /// Whether μ0 is infinite (friction cannot balance the residual, or no grasp).
+    pub mu0_infinite: bool,
+    /// Whether the controller met its convergence criterion.
+    pub converged: bool,
+    /// Whether the lift test held the object (`None` when it was not run).
+    pub held: Option<bool>,
+    /// Horizontal displacement of the object during the grasp (mm).
+    pub object_shift_mm: f64,
+    /// Whether the pre-shape came from a visual cue (not blind).
+    pub cued: bool,
+    /// The learned feature that cued the grasp, if any.
+    pub feature_id: Option<u64>,
+    /// Circular distance between the cued azimuth and the final θ_H (deg).
+    pub prediction_error_deg: Option<f64>,
+    /// How the controller ended (`converged`, `max_probes`, `missed`, …).
+    pub status: String,
+    /// Per-stage time (ms).
+    pub timing_ms: StageTiming,
+}
