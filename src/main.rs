@@ -1,1 +1,187 @@
-fn main() {}
+//! The `preshape` command line: raw arguments → validated configuration → run.
+//!
+//! Exit codes: 0 success, 1 the run failed, 2 bad input (a message names the
+//! file, the key and the problem).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Closed-loop grasping in physics with an online visual learner that pre-shapes each grasp.
+#[derive(Debug, Parser)]
+#[command(name = "preshape", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+    #[command(flatten)]
+    common: Common,
+}
+
+/// Options every subcommand takes.
+#[derive(Debug, Args)]
+struct Common {
+    /// Scene file (TOML); without it the embedded scenes/default.toml is used.
+    #[arg(long, global = true, value_name = "FILE")]
+    scene: Option<PathBuf>,
+    /// Override a scene key, e.g. --set render.noise_sigma=0.03 (repeatable).
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// No progress bars.
+    #[arg(long, global = true)]
+    quiet: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true, value_name = "N")]
+    threads: Option<usize>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ObjectArg {
+    Cube,
+    Triangle,
+    Cylinder,
+}
+
+impl From<ObjectArg> for preshape::world::Category {
+    fn from(o: ObjectArg) -> Self {
+        match o {
+            ObjectArg::Cube => Self::Cube,
+            ObjectArg::Triangle => Self::Triangle,
+            ObjectArg::Cylinder => Self::Cylinder,
+        }
+    }
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// One grasp of one object, printed as JSON.
+    Grasp {
+        /// Object category.
+        #[arg(long, value_enum)]
+        object: ObjectArg,
+        /// Number of fingers (2 or 3).
+        #[arg(long, value_parser = clap::value_parser!(u8).range(2..=3))]
+        fingers: u8,
+        /// Initial hand azimuth in degrees (random when absent).
+        #[arg(long, allow_hyphen_values = true)]
+        azimuth: Option<f64>,
+        /// Run seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Print the outcome as JSON (the default output is a short summary).
+        #[arg(long)]
+        json: bool,
+        /// Also draw the converged grasp over the overhead view into this PNG.
+        #[arg(long, value_name = "PNG")]
+        render: Option<PathBuf>,
+    },
+    /// Blind two- and three-finger grasps of the same objects (conditions haptic2, haptic3).
+    Haptic {
+        /// Number of objects.
+        #[arg(long, default_value_t = 120)]
+        episodes: u64,
+        /// Run seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/haptic")]
+        out: PathBuf,
+    },
+    /// On-line learning from empty feature sets (Algorithm 6.2, condition online).
+    Learn {
+        /// Number of episodes.
+        #[arg(long, default_value_t = 400)]
+        episodes: u64,
+        /// Run seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/learn")]
+        out: PathBuf,
+        /// Continue an interrupted run in --out.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// On-line training, then haptic2 / haptic3 / cued / oracle on the same test objects.
+    Compare {
+        /// On-line training episodes.
+        #[arg(long, default_value_t = 300)]
+        train: u64,
+        /// Test objects (each grasped under every condition).
+        #[arg(long, default_value_t = 200)]
+        test: u64,
+        /// Run seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/compare")]
+        out: PathBuf,
+    },
+    /// Overhead views of sampled objects.
+    Render {
+        /// Object category (random by the scene's mix when absent).
+        #[arg(long, value_enum)]
+        object: Option<ObjectArg>,
+        /// Run seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Number of images; more than one are laid out as a contact sheet.
+        #[arg(long, default_value_t = 1)]
+        count: u32,
+        /// Output PNG.
+        #[arg(long, value_name = "PNG")]
+        out: PathBuf,
+    },
+    /// Salient points of an image, drawn and counted.
+    Features {
+        /// Input image (PNG, converted to grayscale).
+        #[arg(long, value_name = "PNG")]
+        image: PathBuf,
+        /// Draw the salient points into this PNG.
+        #[arg(long, value_name = "PNG")]
+        out: Option<PathBuf>,
+        /// Print the counts (and points) as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(preshape::experiment::CommandError::BadInput(msg)) => {
+            eprintln!("preshape: error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(e) => {
+            eprintln!("preshape: error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
+    use preshape::experiment::{commands, CommandError, RunOptions};
+    let c = cli.common;
+    let scene = preshape::scene::load(c.scene.as_deref(), &c.set).map_err(|e| CommandError::BadInput(e.to_string()))?;
+    if let Some(n) = c.threads {
+        if n == 0 {
+            return Err(CommandError::BadInput("--threads must be at least 1".into()));
+        }
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| CommandError::Run(e.to_string()))?;
+    }
+    let opts = RunOptions { quiet: c.quiet, scene_file: c.scene.as_ref().map(|p| p.display().to_string()) };
+    match cli.command {
+        Command::Grasp { object, fingers, azimuth, seed, json, render } => {
+            commands::grasp(&scene, &opts, object.into(), fingers, azimuth, seed, json, render.as_deref())
+        }
+        Command::Haptic { episodes, seed, out } => commands::haptic(&scene, &opts, episodes, seed, &out),
+        Command::Learn { episodes, seed, out, resume } => commands::learn(&scene, &opts, episodes, seed, &out, resume),
+        Command::Compare { train, test, seed, out } => commands::compare(&scene, &opts, train, test, seed, &out),
+        Command::Render { object, seed, count, out } => {
+            commands::render(&scene, &opts, object.map(Into::into), seed, count, &out)
+        }
+        Command::Features { image, out, json } => commands::features(&scene, &opts, &image, out.as_deref(), json),
+    }
+}

@@ -1,4 +1,5 @@
 //! Experiments: episodes, conditions, metrics and reports (the only module that touches files).
+pub mod commands;
 pub mod histogram;
 pub mod metrics;
 pub mod output;
@@ -6,6 +7,7 @@ pub mod params;
 pub mod plot;
 pub mod record;
 
+pub use commands::{CommandError, RunOptions};
 pub use metrics::{summarize, summarize_conditions, Figures};
 pub use params::MetricsParams;
 pub use record::{EpisodeRecord, StageTiming};

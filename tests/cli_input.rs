@@ -1,0 +1,47 @@
+//! Bad input through the real binary: exit code 2 and a message naming the problem.
+
+use std::process::Command;
+
+fn preshape(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_preshape")).args(args).output().expect("binary runs");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("preshape-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn malformed_scene_exits_2_naming_file_and_key() {
+    let p = temp_file("bad_key.toml", "[render]\nwidht = 64\n");
+    let (code, err) = preshape(&["render", "--scene", p.to_str().unwrap(), "--out", "/tmp/x.png"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("bad_key.toml") && err.contains("widht"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+
+    let p = temp_file("bad_range.toml", "[render]\nlight_elevation_deg = -10.0\n");
+    let (code, err) = preshape(&["render", "--scene", p.to_str().unwrap(), "--out", "/tmp/x.png"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("render.light_elevation_deg"), "{err}");
+
+    let p = temp_file("bad_toml.toml", "[render\nwidth = 1\n");
+    let (code, err) = preshape(&["render", "--scene", p.to_str().unwrap(), "--out", "/tmp/x.png"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("bad_toml.toml"), "{err}");
+}
+
+#[test]
+fn missing_scene_file_and_bad_override_exit_2() {
+    let (code, err) = preshape(&["haptic", "--scene", "/nonexistent/scene.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("/nonexistent/scene.toml"), "{err}");
+    let (code, err) = preshape(&["haptic", "--set", "render.noise_sigma"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, err) = preshape(&["haptic", "--set", "render.noise_sigma=-1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("render.noise_sigma"), "{err}");
+}
