@@ -1,0 +1,36 @@
+//! The ceiling: a pre-shape from ground truth (category and pose).
+//!
+//! Two fingers across a face pair of a cube (the thumb on a face, the finger on
+//! the opposite one), three at the face midpoints of a triangle, two for a
+//! cylinder at a random azimuth. Not a baseline to beat: what a perfect visual
+//! system could ask of the haptic controller.
+
+use std::f64::consts::TAU;
+
+use rand::RngExt;
+
+use super::preshape::{GraspObservation, Preshape, View};
+use super::Cue;
+use crate::learn::FingerClass;
+use crate::rng::PreshapeRng;
+use crate::world::Category;
+
+/// The ground-truth pre-shape source.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Oracle;
+
+impl Cue for Oracle {
+    fn recommend(&mut self, view: &View<'_>, rng: &mut PreshapeRng) -> Preshape {
+        let t = view.truth;
+        // The thumb's azimuth: towards the midpoint direction of face 0, i.e. along its outward normal.
+        let face0 = t.face_normals.first().map(|n| n[1].atan2(n[0]));
+        let (class, azimuth) = match (t.category, face0) {
+            (Category::Triangle, Some(a)) => (FingerClass::Three, a),
+            (Category::Cube, Some(a)) => (FingerClass::Two, a),
+            _ => (FingerClass::Two, rng.random::<f64>() * TAU),
+        };
+        Preshape { class, azimuth: azimuth.rem_euclid(TAU), cued: false, feature_id: None }
+    }
+
+    fn observe(&mut self, _view: &View<'_>, _preshape: &Preshape, _outcome: &GraspObservation, _rng: &mut PreshapeRng) {}
+}

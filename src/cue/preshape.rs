@@ -1,0 +1,41 @@
+//! What a pre-shape source decides before touching, and what it learns from.
+
+use image::GrayImage;
+use serde::{Deserialize, Serialize};
+
+use crate::learn::FingerClass;
+use crate::world::GroundTruth;
+
+/// A pre-shape: the finger class and the hand's initial azimuth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Preshape {
+    /// Two or three fingers.
+    pub class: FingerClass,
+    /// Initial hand azimuth θ_h (rad, world frame).
+    pub azimuth: f64,
+    /// Whether a visual cue chose the azimuth (false: blind or oracle).
+    pub cued: bool,
+    /// The learned feature behind the choice, if any.
+    pub feature_id: Option<u64>,
+}
+
+/// What a cue may look at: the overhead image, and ground truth that only the
+/// oracle reads (the visual learner and blind grasps never touch it).
+#[derive(Debug, Clone, Copy)]
+pub struct View<'a> {
+    /// The rendered overhead image.
+    pub image: &'a GrayImage,
+    /// Ground truth of the object (oracle only).
+    pub truth: &'a GroundTruth,
+}
+
+/// The executed grasp's result, as the learner needs it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GraspObservation {
+    /// Hand orientation θ_H at convergence (rad), `None` when no grasp configuration was reached.
+    pub final_azimuth: Option<f64>,
+    /// μ0 of the final configuration, `None` when infinite.
+    pub mu0: Option<f64>,
+    /// Probes used.
+    pub probes: u32,
+}
