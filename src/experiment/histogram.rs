@@ -45,7 +45,8 @@ pub fn probe_histogram(records: &[&EpisodeRecord]) -> Vec<Bin> {
 
 /// μ0 histogram: 20 bins of width 0.05 over [0, 1), then [1, ∞) (including infinite μ0).
 pub fn mu0_histogram(records: &[&EpisodeRecord]) -> Vec<Bin> {
-    let mut bins: Vec<Bin> = (0..20).map(|k| Bin { lo: k as f64 * 0.05, hi: (k + 1) as f64 * 0.05, count: 0 }).collect();
+    let mut bins: Vec<Bin> =
+        (0..20).map(|k| Bin { lo: k as f64 * 0.05, hi: (k + 1) as f64 * 0.05, count: 0 }).collect();
     bins.push(Bin { lo: 1.0, hi: f64::INFINITY, count: 0 });
     for r in records {
         let m = r.mu0.unwrap_or(f64::INFINITY).max(0.0);

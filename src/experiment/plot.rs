@@ -102,7 +102,8 @@ pub fn learning_curve_png(panels: &[(String, Vec<Series>)]) -> Result<RgbImage, 
         let palette = [RGBColor(70, 110, 170), RGBColor(190, 90, 60), RGBColor(60, 150, 80), RGBColor(120, 80, 160)];
         for ((title, series), area) in panels.iter().zip(areas.iter()) {
             let xmax = series.iter().flat_map(|s| s.1.iter().map(|p| p.0)).fold(1.0, f64::max);
-            let ymax = series.iter().flat_map(|s| s.1.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(0.0, f64::max);
+            let ymax =
+                series.iter().flat_map(|s| s.1.iter().map(|p| p.1)).filter(|v| v.is_finite()).fold(0.0, f64::max);
             let ymax = if ymax <= 0.0 { 1.0 } else { ymax * 1.1 };
             let mut chart = ChartBuilder::on(area)
                 .caption(title, ("sans-serif", 15))
@@ -141,7 +142,8 @@ mod tests {
 
     #[test]
     fn histogram_figure_has_a_column_per_condition_and_draws_bars() {
-        let recs: Vec<EpisodeRecord> = (0..20).map(|i| record("h", Category::Cube, Some(0.03 * i as f64), i + 1)).collect();
+        let recs: Vec<EpisodeRecord> =
+            (0..20).map(|i| record("h", Category::Cube, Some(0.03 * i as f64), i + 1)).collect();
         let refs: Vec<&EpisodeRecord> = recs.iter().collect();
         let img = histograms_png(&[("a".into(), refs.clone()), ("b".into(), refs)]).unwrap();
         assert_eq!((img.width(), img.height()), (640, 480));

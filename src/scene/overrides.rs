@@ -7,10 +7,9 @@ use super::error::SceneError;
 /// Splits `KEY=VALUE`, parsing VALUE as a TOML value (a bare word that is not
 /// valid TOML is taken as a string, so `--set name=foo` works).
 pub fn parse_assignment(text: &str) -> Result<(String, Value), SceneError> {
-    let (key, raw) = text.split_once('=').ok_or_else(|| SceneError::Override {
-        key: text.to_string(),
-        problem: "expected KEY=VALUE".into(),
-    })?;
+    let (key, raw) = text
+        .split_once('=')
+        .ok_or_else(|| SceneError::Override { key: text.to_string(), problem: "expected KEY=VALUE".into() })?;
     let key = key.trim().to_string();
     if key.is_empty() || key.split('.').any(str::is_empty) {
         return Err(SceneError::Override { key, problem: "empty key segment".into() });
@@ -35,7 +34,10 @@ pub fn apply(tree: &mut Table, schema: &Table, key: &str, value: Value) -> Resul
         let expected = schema_node.get(*part).ok_or_else(|| unknown(&here))?;
         if i + 1 == parts.len() {
             if expected.is_table() && !value.is_table() {
-                return Err(SceneError::Override { key: key.into(), problem: "is a section; set one of its keys".into() });
+                return Err(SceneError::Override {
+                    key: key.into(),
+                    problem: "is a section; set one of its keys".into(),
+                });
             }
             node.insert(part.to_string(), value);
             return Ok(());

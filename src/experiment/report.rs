@@ -1,0 +1,112 @@
+//! The files every experiment ends with: `summary.json`, `histograms.csv/.png`,
+//! `learning_curve.csv/.png` (SYSTEM.md, Outputs).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::curve::{curve_csv, curve_panels, learning_curve};
+use super::histogram::histograms_csv;
+use super::metrics::{summarize, Figures};
+use super::output::{write_atomic, write_json_atomic, write_png_atomic};
+use super::params::MetricsParams;
+use super::plot::{histograms_png, learning_curve_png};
+use super::record::EpisodeRecord;
+
+/// Per-episode median stage times and the run's throughput.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimingSummary {
+    /// Wall-clock time of the whole run (s).
+    pub wall_s: f64,
+    /// Grasp episodes (over all conditions) per second of wall time.
+    pub episodes_per_s: f64,
+    /// Median rendering time per episode (ms).
+    pub render_ms: f64,
+    /// Median vision time per episode (ms).
+    pub vision_ms: f64,
+    /// Median learner time per episode (ms).
+    pub learn_ms: f64,
+    /// Median physics and controller time per grasp (ms).
+    pub physics_ms: f64,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Figures per condition.
+    pub conditions: BTreeMap<String, Figures>,
+    /// Timing of the run.
+    pub timing: TimingSummary,
+    /// The learner's size, where a learner ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub learner: Option<serde_json::Value>,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}
+
+/// Median stage times over `records` and throughput over `wall_s`.
+pub fn timing_summary(records: &[EpisodeRecord], wall_s: f64) -> TimingSummary {
+    let col = |f: fn(&EpisodeRecord) -> f64| median(records.iter().map(f).collect());
+    TimingSummary {
+        wall_s,
+        episodes_per_s: if wall_s > 0.0 { records.len() as f64 / wall_s } else { 0.0 },
+        render_ms: col(|r| r.timing_ms.render),
+        vision_ms: col(|r| r.timing_ms.vision),
+        learn_ms: col(|r| r.timing_ms.learn),
+        physics_ms: col(|r| r.timing_ms.physics),
+    }
+}
+
+/// A named group of records that is summarised as one condition.
+pub struct ConditionGroup<'a> {
+    /// The condition name in `summary.json`.
+    pub name: String,
+    /// Its episodes, in order.
+    pub records: Vec<&'a EpisodeRecord>,
+}
+
+/// Writes `summary.json`, `histograms.csv` and `histograms.png` for `groups`
+/// (in column order), and the learning curves of `curve_groups` when non-empty.
+pub fn write_reports(
+    out: &Path,
+    groups: &[ConditionGroup<'_>],
+    curve_groups: &[ConditionGroup<'_>],
+    metrics: &MetricsParams,
+    timing: TimingSummary,
+    learner: Option<serde_json::Value>,
+) -> std::io::Result<Summary> {
+    let conditions: BTreeMap<String, Figures> = groups
+        .iter()
+        .map(|g| (g.name.clone(), summarize(&g.records.iter().map(|r| (*r).clone()).collect::<Vec<_>>(), metrics)))
+        .collect();
+    let summary = Summary { conditions, timing, learner };
+    write_json_atomic(&out.join("summary.json"), &summary)?;
+    let hist_groups: Vec<(String, Vec<&EpisodeRecord>)> = groups
+        .iter()
+        .filter(|g| !g.name.ends_with("_first100") && !g.name.ends_with("_last100"))
+        .map(|g| (g.name.clone(), g.records.clone()))
+        .collect();
+    write_atomic(&out.join("histograms.csv"), histograms_csv(&hist_groups).as_bytes())?;
+    let png = histograms_png(&hist_groups).map_err(std::io::Error::other)?;
+    write_png_atomic(&out.join("histograms.png"), &png)?;
+    if !curve_groups.is_empty() {
+        let curves: Vec<_> =
+            curve_groups.iter().map(|g| (g.name.clone(), learning_curve(&g.records, metrics))).collect();
+        write_atomic(&out.join("learning_curve.csv"), curve_csv(&curves).as_bytes())?;
+        let png = learning_curve_png(&curve_panels(&curves, metrics.curve_window)).map_err(std::io::Error::other)?;
+        write_png_atomic(&out.join("learning_curve.png"), &png)?;
+    }
+    Ok(summary)
+}
