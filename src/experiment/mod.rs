@@ -6,6 +6,7 @@ pub mod metrics;
 pub mod output;
 pub mod params;
 pub mod plot;
+pub mod progress;
 pub mod record;
 pub mod report;
 
