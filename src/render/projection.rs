@@ -1,0 +1,143 @@
+//! Analytic projections of a prism, independent of the ray tracer: its image
+//! silhouette under the pinhole and its shadow on the table under a directional
+//! light. Used to check the tracer and by evaluation code that needs to know
+//! where an object is in the image.
+//!
+//! A right prism is convex, so both projections are convex polygons: the
+//! convex hull of the projected bottom and top outlines (a circle is taken as
+//! a regular polygon of [`CIRCLE_VERTICES`] vertices; area error < 10⁻⁴).
+
+use std::f64::consts::TAU;
+
+use super::camera::Camera;
+use super::tracer::FloatImage;
+use crate::world::{CrossSection, ObjectSpec};
+
+/// Vertices used for a cylinder's circular outline.
+pub const CIRCLE_VERTICES: usize = 512;
+
+/// The outline of the object's cross-section in world x/y (counter-clockwise).
+fn outline(object: &ObjectSpec) -> Vec<[f64; 2]> {
+    match &object.section {
+        CrossSection::Polygon(vs) => vs.iter().map(|v| object.to_world(*v)).collect(),
+        CrossSection::Circle(r) => (0..CIRCLE_VERTICES)
+            .map(|i| {
+                let t = TAU * i as f64 / CIRCLE_VERTICES as f64;
+                [object.center[0] + r * t.cos(), object.center[1] + r * t.sin()]
+            })
+            .collect(),
+    }
+}
+
+/// The object's image silhouette in pixel coordinates: the convex hull of its projected
+/// bottom (z = 0) and top (z = height) outlines.
+pub fn silhouette_polygon(object: &ObjectSpec, camera: &Camera) -> Vec<[f64; 2]> {
+    let base = outline(object);
+    let pts: Vec<[f64; 2]> = [0.0, object.height]
+        .iter()
+        .flat_map(|&z| base.iter().filter_map(move |p| camera.world_to_pixel([p[0], p[1], z])))
+        .collect();
+    convex_hull(&pts)
+}
+
+/// The region of the table (world x/y) that the object keeps from the light whose unit
+/// direction (toward the light) is `light`: the hull of the footprint and of the top outline
+/// projected along −light onto z = 0. It includes the footprint itself.
+pub fn shadow_polygon(object: &ObjectSpec, light: [f64; 3]) -> Vec<[f64; 2]> {
+    let base = outline(object);
+    let shift = [-light[0] * object.height / light[2], -light[1] * object.height / light[2]];
+    let mut pts = base.clone();
+    pts.extend(base.iter().map(|p| [p[0] + shift[0], p[1] + shift[1]]));
+    convex_hull(&pts)
+}
+
+/// Convex hull (Andrew's monotone chain), counter-clockwise in a right-handed x/y frame,
+/// without collinear points.
+pub fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut p = points.to_vec();
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> =
+            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        for &q in iter {
+            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Signed distance from `p` to the boundary of the convex polygon `poly` (either winding):
+/// negative inside, positive outside (exact outside near edges, a lower bound near vertices).
+pub fn signed_distance_convex(poly: &[[f64; 2]], p: [f64; 2]) -> f64 {
+    let n = poly.len();
+    let area2: f64 = (0..n).map(|i| poly[i][0] * poly[(i + 1) % n][1] - poly[(i + 1) % n][0] * poly[i][1]).sum();
+    let sign = if area2 >= 0.0 { 1.0 } else { -1.0 };
+    let mut max_out = f64::NEG_INFINITY;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+        let len = ex.hypot(ey);
+        // Outward normal of a counter-clockwise edge is (ey, −ex).
+        let d = sign * (ey * (p[0] - a[0]) - ex * (p[1] - a[1])) / len;
+        max_out = max_out.max(d);
+    }
+    max_out
+}
+
+/// Fraction of each pixel covered by the convex polygon `poly` (pixel coordinates),
+/// estimated with `samples`×`samples` points per pixel.
+pub fn polygon_coverage(poly: &[[f64; 2]], width: u32, height: u32, samples: u32) -> FloatImage {
+    let s = samples.max(1);
+    FloatImage::from_fn(width, height, |x, y| {
+        let mut inside = 0u32;
+        for j in 0..s * s {
+            let p = [
+                x as f64 + ((j % s) as f64 + 0.5) / s as f64 - 0.5,
+                y as f64 + ((j / s) as f64 + 0.5) / s as f64 - 0.5,
+            ];
+            if signed_distance_convex(poly, p) <= 0.0 {
+                inside += 1;
+            }
+        }
+        image::Luma([inside as f32 / (s * s) as f32])
+    })
+}
+
+/// Soft intersection over union of two coverage images: Σ min(a, b) / Σ max(a, b).
+pub fn coverage_iou(a: &FloatImage, b: &FloatImage) -> f64 {
+    let (mut inter, mut union) = (0.0f64, 0.0f64);
+    for (x, y) in a.as_raw().iter().zip(b.as_raw()) {
+        inter += x.min(*y) as f64;
+        union += x.max(*y) as f64;
+    }
+    if union > 0.0 {
+        inter / union
+    } else {
+        1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hull_of_a_square_with_interior_points() {
+        let pts = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5], [0.5, 0.0]];
+        let h = convex_hull(&pts);
+        assert_eq!(h.len(), 4);
+        assert!((signed_distance_convex(&h, [0.5, 0.5]) + 0.5).abs() < 1e-12);
+        assert!((signed_distance_convex(&h, [2.0, 0.5]) - 1.0).abs() < 1e-12);
+    }
+}
