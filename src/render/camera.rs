@@ -82,7 +82,7 @@ impl Camera {
     /// `None` if the point is not below the camera.
     pub fn world_to_pixel(&self, p: [f64; 3]) -> Option<[f64; 2]> {
         let depth = self.elevation - p[2];
-        if !(depth > 0.0) {
+        if depth.is_nan() || depth <= 0.0 {
             return None;
         }
         let s = self.focal / depth;

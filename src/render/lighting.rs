@@ -65,6 +65,16 @@ impl Lighting {
         &self.directions[j * self.per_sample..(j + 1) * self.per_sample]
     }
 
+    /// All shadow-ray directions; those of sub-sample `j` start at index `j * per_sample()`.
+    pub fn all_directions(&self) -> &[[f32; 3]] {
+        &self.directions
+    }
+
+    /// Shadow rays per camera sub-sample.
+    pub fn per_sample(&self) -> usize {
+        self.per_sample
+    }
+
     /// Radiance of a Lambertian surface point of albedo `albedo` and unit normal `n`,
     /// ignoring shadows (used for convex-object points: a convex body cannot shadow itself
     /// where n·l > 0).

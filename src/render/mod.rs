@@ -2,6 +2,7 @@
 //! (ALGORITHMS.md §5). Build a [`Renderer`] once from [`RenderParams`], then call
 //! [`Renderer::render`] per object with the episode's render stream.
 pub mod camera;
+pub mod intersect;
 pub mod lighting;
 pub mod params;
 pub mod projection;

@@ -6,6 +6,7 @@ use super::camera::Camera;
 use super::lighting::Lighting;
 use super::params::RenderParams;
 use super::sensor;
+use super::target::TracedObject;
 use super::texture::TableTexture;
 use super::tracer::{FloatImage, TracedImage, Tracer};
 use crate::params::ParamError;
@@ -57,6 +58,12 @@ impl Renderer {
     pub fn trace(&self, object: &ObjectSpec, rng: &mut PreshapeRng) -> TracedImage {
         let texture = self.table_texture(rng);
         self.tracer.trace(object, &texture)
+    }
+
+    /// [`Renderer::trace`] of a prepared object (e.g. one that uses parry's own ray casts).
+    pub fn trace_target(&self, target: &TracedObject, rng: &mut PreshapeRng) -> TracedImage {
+        let texture = self.table_texture(rng);
+        self.tracer.trace_target(target, &texture)
     }
 
     /// The 8-bit camera image of `object`: trace, PSF blur, pixel noise, quantisation.
