@@ -96,10 +96,19 @@ pub fn signed_distance_convex(poly: &[[f64; 2]], p: [f64; 2]) -> f64 {
 }
 
 /// Fraction of each pixel covered by the convex polygon `poly` (pixel coordinates),
-/// estimated with `samples`×`samples` points per pixel.
+/// estimated with `samples`×`samples` points in pixels crossed by the boundary (pixels
+/// whose centre is more than half a diagonal inside or outside are 1 or 0 exactly).
 pub fn polygon_coverage(poly: &[[f64; 2]], width: u32, height: u32, samples: u32) -> FloatImage {
     let s = samples.max(1);
+    let half_diagonal = std::f64::consts::FRAC_1_SQRT_2 + 1e-9;
     FloatImage::from_fn(width, height, |x, y| {
+        let d = signed_distance_convex(poly, [x as f64, y as f64]);
+        if d > half_diagonal {
+            return image::Luma([0.0]);
+        }
+        if d < -half_diagonal {
+            return image::Luma([1.0]);
+        }
         let mut inside = 0u32;
         for j in 0..s * s {
             let p = [

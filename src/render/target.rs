@@ -14,7 +14,7 @@ use super::intersect::{ray_cylinder, ray_polytope, Plane};
 use crate::world::ObjectSpec;
 
 /// How far parry casts start behind the requested origin (m).
-const PARRY_BACKOFF: f32 = 0.02;
+const PARRY_BACKOFF: f32 = 0.25;
 
 /// How rays meet the shape.
 #[derive(Clone)]
@@ -133,7 +133,7 @@ impl TracedObject {
                 (t, (self.pose.rotation * Vector::from_array(n)).to_array())
             }
             Geometry::Parry => {
-                // GJK's normal is unreliable when the ray starts within ~10 µm of the surface
+                // GJK converges poorly when the ray starts within ~10 µm of the surface
                 // (as shadow-free camera rays do, entering at the bounding top): back off first.
                 let (o, d) = (Vector::from_array(o), Vector::from_array(dir));
                 let ray = Ray::new(o - d * PARRY_BACKOFF, d);
