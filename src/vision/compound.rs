@@ -1,0 +1,173 @@
+//! Features as data: a primitive or a geometric compound of any number of primitives
+//! (dissertation §3.5.1, Algorithm 3.6), and their value in an image (Eq. 3.14).
+
+use serde::{Deserialize, Serialize};
+
+use super::features::{push_vector, PrimitiveKind};
+use super::measurements::Measurements;
+
+/// One primitive's stored response vector (2 values for an edgel, 15 for a texel).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Primitive {
+    /// Edgel or texel.
+    pub kind: PrimitiveKind,
+    /// The rotation- and scale-normalised response vector.
+    pub response: Vec<f64>,
+}
+
+/// The attitude of subfeature i relative to subfeature i−1 (Algorithm 3.6, step 3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Link {
+    /// d_i: distance in units of the previous subfeature's scale σ_{i−1}.
+    pub distance: f64,
+    /// φ_i: direction of the displacement relative to θ_{i−1} (radians).
+    pub direction: f64,
+    /// Δθ_i: orientation of subfeature i relative to θ_{i−1} (radians).
+    pub rotation: f64,
+    /// Δσ_i = σ_i / σ_{i−1}.
+    pub scale_ratio: f64,
+}
+
+/// A pattern feature: a reference primitive (subfeature 0) followed by linked primitives.
+/// With an empty chain it is a primitive feature.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Feature {
+    /// Subfeature 0, measured at a salient point of its kind.
+    pub reference: Primitive,
+    /// Subfeatures 1.., each placed relative to its predecessor.
+    pub chain: Vec<(Link, Primitive)>,
+}
+
+/// Where and how well a feature matches an image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeatureMatch {
+    /// f_f(I) = max over reference points of max(0, normalised inner product).
+    pub value: f64,
+    /// θ_0 at the best match (radians, [0, 2π)).
+    pub orientation: f64,
+    /// Reference point position [x, y] (pixels).
+    pub position: [f64; 2],
+    /// Reference point scale σ_0 (pixels).
+    pub scale: f64,
+    /// Index of the reference point in `Measurements::salient_points()`.
+    pub reference: usize,
+}
+
+/// The placement of one subfeature in an image (Algorithm 3.6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    /// [x, y] in pixels.
+    pub position: [f64; 2],
+    /// θ_i (radians).
+    pub orientation: f64,
+    /// σ_i (pixels).
+    pub scale: f64,
+}
+
+impl Link {
+    /// The placement of the next subfeature given the previous one (Algorithm 3.6, step 3).
+    pub fn apply(&self, prev: &Placement) -> Placement {
+        let a = prev.orientation + self.direction;
+        let r = prev.scale * self.distance;
+        Placement {
+            position: [prev.position[0] + r * a.cos(), prev.position[1] + r * a.sin()],
+            orientation: prev.orientation + self.rotation,
+            scale: prev.scale * self.scale_ratio,
+        }
+    }
+
+    /// The link that places `next` relative to `prev`.
+    pub fn between(prev: &Placement, next: &Placement) -> Self {
+        let (dx, dy) = (next.position[0] - prev.position[0], next.position[1] - prev.position[1]);
+        let tau = std::f64::consts::TAU;
+        Self {
+            distance: dx.hypot(dy) / prev.scale,
+            direction: (dy.atan2(dx) - prev.orientation).rem_euclid(tau),
+            rotation: (next.orientation - prev.orientation).rem_euclid(tau),
+            scale_ratio: next.scale / prev.scale,
+        }
+    }
+}
+
+impl Feature {
+    /// The number of primitives.
+    pub fn len(&self) -> usize {
+        1 + self.chain.len()
+    }
+
+    /// Never empty: there is always a reference primitive.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// True when every stored vector has its kind's length and every number is finite.
+    pub fn is_well_formed(&self) -> bool {
+        let ok = |p: &Primitive| p.response.len() == p.kind.len() && p.response.iter().all(|v| v.is_finite());
+        ok(&self.reference)
+            && self.chain.iter().all(|(l, p)| {
+                ok(p)
+                    && [l.distance, l.direction, l.rotation, l.scale_ratio].iter().all(|v| v.is_finite())
+                    && l.scale_ratio > 0.0
+            })
+    }
+
+    /// The placements of all subfeatures when the reference sits at salient point `reference`.
+    pub fn placements(&self, m: &Measurements, reference: usize) -> Vec<Placement> {
+        let p = &m.salient_points()[reference];
+        let mut cur = Placement { position: [p.x, p.y], orientation: p.orientation, scale: p.scale };
+        let mut out = vec![cur];
+        for (l, _) in &self.chain {
+            cur = l.apply(&cur);
+            out.push(cur);
+        }
+        out
+    }
+
+    /// The value of the feature at salient point `reference` (Algorithm 3.6 then Eq. 3.13).
+    pub fn value_at(&self, m: &Measurements, reference: usize, buf: &mut Vec<f64>) -> f64 {
+        let p = &m.salient_points()[reference];
+        let own = m.own_vector(reference);
+        let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
+        let mut acc = |f: &[f64], g: &[f64]| {
+            for (x, y) in f.iter().zip(g) {
+                ab += x * y;
+                aa += x * x;
+                bb += y * y;
+            }
+        };
+        acc(&self.reference.response, own);
+        let mut cur = Placement { position: [p.x, p.y], orientation: p.orientation, scale: p.scale };
+        let ss = m.scale_space();
+        for (l, prim) in &self.chain {
+            cur = l.apply(&cur);
+            buf.clear();
+            push_vector(ss, prim.kind, cur.position[0], cur.position[1], cur.scale, cur.orientation, buf);
+            acc(&prim.response, buf);
+        }
+        if aa <= 0.0 || bb <= 0.0 {
+            0.0
+        } else {
+            (ab / (aa * bb).sqrt()).max(0.0)
+        }
+    }
+
+    /// f_f(I): the best match over the salient points of the reference's kind, or `None`
+    /// when the image has no such point or the feature is malformed.
+    pub fn evaluate(&self, m: &Measurements) -> Option<FeatureMatch> {
+        if !self.is_well_formed() {
+            return None;
+        }
+        let mut buf = Vec::with_capacity(15);
+        let mut best: Option<(f64, usize)> = None;
+        for &i in m.indices_of(self.reference.kind) {
+            let v = self.value_at(m, i, &mut buf);
+            if best.is_none_or(|(bv, _)| v > bv) {
+                best = Some((v, i));
+            }
+        }
+        best.map(|(value, i)| {
+            let p = &m.salient_points()[i];
+            FeatureMatch { value, orientation: p.orientation, position: [p.x, p.y], scale: p.scale, reference: i }
+        })
+    }
+}

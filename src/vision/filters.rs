@@ -1,0 +1,272 @@
+//! Gaussian-derivative filters (dissertation §3.2, Eq. 3.8): the five steerable basis responses
+//! I_x, I_y, I_xx, I_xy, I_yy by separable convolution, a pyramid method whose cost does not
+//! grow with σ, and steering to any orientation.
+//!
+//! Border rule: the image is extended by replicating its edge pixels (clamp-to-edge), so a
+//! uniform background produces no spurious border response. Kernels are the sampled analytic
+//! Gaussian derivatives truncated at radius ⌈4σ⌉ (no renormalisation), so the sampled
+//! separable bases steer exactly onto the sampled rotated kernels.
+//!
+//! Coordinates: x = column (to the right), y = row (down); an angle θ is measured from +x
+//! towards +y, so the gradient orientation is atan2(I_y, I_x).
+
+/// A single-channel floating-point image, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plane {
+    /// Columns.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// `width * height` samples, row-major.
+    pub data: Vec<f32>,
+}
+
+impl Plane {
+    /// A plane of zeros.
+    pub fn zeros(width: usize, height: usize) -> Self {
+        Self { width, height, data: vec![0.0; width * height] }
+    }
+
+    /// The 8-bit image as intensities in [0, 1].
+    pub fn from_gray(img: &image::GrayImage) -> Self {
+        let data = img.as_raw().iter().map(|&v| v as f32 / 255.0).collect();
+        Self { width: img.width() as usize, height: img.height() as usize, data }
+    }
+
+    /// The sample at column `x`, row `y`, with clamp-to-edge outside the plane.
+    pub fn at_clamped(&self, x: i64, y: i64) -> f32 {
+        let xc = x.clamp(0, self.width as i64 - 1) as usize;
+        let yc = y.clamp(0, self.height as i64 - 1) as usize;
+        self.data[yc * self.width + xc]
+    }
+}
+
+/// The five basis responses at one scale: I_x, I_y, I_xx, I_xy, I_yy (raw, not scale-normalised).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Derivatives {
+    /// The scale σ in pixels of the original image.
+    pub sigma: f64,
+    /// I_x, I_y, I_xx, I_xy, I_yy.
+    pub planes: [Plane; 5],
+}
+
+/// Taps of the correlation kernel equal to convolution with the 1-D Gaussian derivative of
+/// `order` (0, 1, 2) at scale `sigma`: c[t] = g⁽ᵈ⁾(r − t), t = 0..=2r, r = ⌈4σ⌉.
+pub fn kernel_taps(sigma: f64, order: usize) -> Vec<f32> {
+    let r = (4.0 * sigma).ceil().max(1.0) as i64;
+    let s2 = sigma * sigma;
+    let norm = 1.0 / ((std::f64::consts::TAU).sqrt() * sigma);
+    (0..=2 * r)
+        .map(|t| {
+            let x = (r - t) as f64; // convolution: kernel evaluated at −offset
+            let g = norm * (-x * x / (2.0 * s2)).exp();
+            let v = match order {
+                0 => g,
+                1 => -x / s2 * g,
+                _ => (x * x / (s2 * s2) - 1.0 / s2) * g,
+            };
+            v as f32
+        })
+        .collect()
+}
+
+/// Correlates every row with `taps` (odd length), clamp-to-edge.
+fn rows(src: &Plane, taps: &[f32]) -> Plane {
+    let r = taps.len() / 2;
+    let w = src.width;
+    let mut out = Plane::zeros(w, src.height);
+    let mut buf = vec![0.0f32; w + 2 * r];
+    for y in 0..src.height {
+        let row = &src.data[y * w..(y + 1) * w];
+        for (i, b) in buf.iter_mut().enumerate() {
+            *b = row[(i as i64 - r as i64).clamp(0, w as i64 - 1) as usize];
+        }
+        let o = &mut out.data[y * w..(y + 1) * w];
+        for (t, &c) in taps.iter().enumerate() {
+            for (ov, &bv) in o.iter_mut().zip(&buf[t..t + w]) {
+                *ov += c * bv;
+            }
+        }
+    }
+    out
+}
+
+/// Correlates every column with `taps` (odd length), clamp-to-edge.
+fn cols(src: &Plane, taps: &[f32]) -> Plane {
+    let r = taps.len() as i64 / 2;
+    let (w, h) = (src.width, src.height);
+    let mut out = Plane::zeros(w, h);
+    for y in 0..h {
+        let o = &mut out.data[y * w..(y + 1) * w];
+        for (t, &c) in taps.iter().enumerate() {
+            let yy = (y as i64 + t as i64 - r).clamp(0, h as i64 - 1) as usize;
+            for (ov, &sv) in o.iter_mut().zip(&src.data[yy * w..(yy + 1) * w]) {
+                *ov += c * sv;
+            }
+        }
+    }
+    out
+}
+
+/// Gaussian smoothing at `sigma` (separable, clamp-to-edge).
+pub fn blur(src: &Plane, sigma: f64) -> Plane {
+    let g = kernel_taps(sigma, 0);
+    cols(&rows(src, &g), &g)
+}
+
+/// The five basis responses at `sigma` by direct separable convolution (cost ∝ σ per pixel).
+pub fn derivatives_direct(src: &Plane, sigma: f64) -> Derivatives {
+    let k: Vec<Vec<f32>> = (0..3).map(|d| kernel_taps(sigma, d)).collect();
+    let r0 = rows(src, &k[0]);
+    let r1 = rows(src, &k[1]);
+    let r2 = rows(src, &k[2]);
+    let planes = [cols(&r1, &k[0]), cols(&r0, &k[1]), cols(&r2, &k[0]), cols(&r1, &k[1]), cols(&r0, &k[2])];
+    Derivatives { sigma, planes }
+}
+
+/// Direct (non-separable) convolution with the rotated Gaussian derivative G_d^θ of order
+/// `order` (1 or 2), clamp-to-edge. Slow (cost ∝ σ²); the reference the steering is checked
+/// against.
+pub fn oriented_derivative_direct(src: &Plane, sigma: f64, order: usize, theta: f64) -> Plane {
+    let r = (4.0 * sigma).ceil().max(1.0) as i64;
+    let s2 = sigma * sigma;
+    let norm = 1.0 / (std::f64::consts::TAU * s2);
+    let (c, s) = (theta.cos(), theta.sin());
+    let side = (2 * r + 1) as usize;
+    let mut kern = vec![0.0f64; side * side];
+    for i in -r..=r {
+        for j in -r..=r {
+            let (x, y) = (j as f64, i as f64);
+            let g = norm * (-(x * x + y * y) / (2.0 * s2)).exp();
+            let u = x * c + y * s;
+            kern[((i + r) as usize) * side + (j + r) as usize] =
+                if order == 1 { -u / s2 * g } else { (u * u / (s2 * s2) - 1.0 / s2) * g };
+        }
+    }
+    let mut out = Plane::zeros(src.width, src.height);
+    for y in 0..src.height as i64 {
+        for x in 0..src.width as i64 {
+            let mut acc = 0.0f64;
+            for i in -r..=r {
+                for j in -r..=r {
+                    let k = kern[((i + r) as usize) * side + (j + r) as usize];
+                    acc += k * src.at_clamped(x - j, y - i) as f64;
+                }
+            }
+            out.data[y as usize * src.width + x as usize] = acc as f32;
+        }
+    }
+    out
+}
+
+/// Takes every second sample in both directions: sample j of the result is sample 2j.
+fn decimate(src: &Plane) -> Plane {
+    let (w, h) = (src.width.div_ceil(2), src.height.div_ceil(2));
+    let mut out = Plane::zeros(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            out.data[y * w + x] = src.data[2 * y * src.width + 2 * x];
+        }
+    }
+    out
+}
+
+/// Bilinear upsampling of a pyramid plane of level `k` (sample j ↔ original pixel 2ᵏ j) to
+/// `width` × `height`, clamp-to-edge.
+fn upsample(src: &Plane, k: u32, width: usize, height: usize) -> Plane {
+    let f = 1.0 / (1u32 << k) as f32;
+    let xs: Vec<(usize, usize, f32)> = (0..width).map(|x| lerp_index(x as f32 * f, src.width)).collect();
+    let mut out = Plane::zeros(width, height);
+    for y in 0..height {
+        let (y0, y1, wy) = lerp_index(y as f32 * f, src.height);
+        let (a, b) = (&src.data[y0 * src.width..], &src.data[y1 * src.width..]);
+        let o = &mut out.data[y * width..(y + 1) * width];
+        for (ov, &(x0, x1, wx)) in o.iter_mut().zip(&xs) {
+            let top = a[x0] + wx * (a[x1] - a[x0]);
+            let bot = b[x0] + wx * (b[x1] - b[x0]);
+            *ov = top + wy * (bot - top);
+        }
+    }
+    out
+}
+
+/// Neighbouring indices and weight for linear interpolation at `t` in 0..n (clamped).
+fn lerp_index(t: f32, n: usize) -> (usize, usize, f32) {
+    let t = t.clamp(0.0, (n - 1) as f32);
+    let i0 = (t.floor() as usize).min(n - 1);
+    let i1 = (i0 + 1).min(n - 1);
+    (i0, i1, t - i0 as f32)
+}
+
+/// A Gaussian pyramid for scale-independent filtering cost.
+///
+/// Level k (k ≥ 1) is the image blurred to σ = 2ᵏ original pixels (1 pixel of its own grid)
+/// and decimated by 2ᵏ. A response at scale σ is computed on the coarsest level k with
+/// σ ≥ 2ᵏ⁺¹ using the exact residual σ_r = √((σ/2ᵏ)² − 1) (Gaussians compose in variance),
+/// rescaled by 2⁻ᵏᵈ for derivative order d and upsampled bilinearly. The residual kernels
+/// stay between √3 and √7 level pixels, so the work per level is bounded and the total is
+/// a geometric series in the image area. Aliasing at decimation is below 1 % (the
+/// pre-decimation blur of 2 level pixels attenuates the new Nyquist frequency by e^{−π²/2}).
+#[derive(Debug, Clone)]
+pub struct Pyramid {
+    levels: Vec<Plane>,
+}
+
+impl Pyramid {
+    /// Builds levels until the coarsest side would fall below 4 samples.
+    pub fn new(src: &Plane) -> Self {
+        let mut levels = vec![src.clone()];
+        while levels.last().map(|p| p.width.min(p.height) >= 8).unwrap_or(false) {
+            let prev = levels.last().expect("non-empty");
+            let add = if levels.len() == 1 { 2.0 } else { 3f64.sqrt() };
+            levels.push(decimate(&blur(prev, add)));
+        }
+        Self { levels }
+    }
+
+    /// The five basis responses at `sigma` (original pixels), at full resolution.
+    pub fn derivatives(&self, sigma: f64) -> Derivatives {
+        let full = &self.levels[0];
+        let wanted = if sigma < 4.0 { 0 } else { (sigma / 2.0).log2().floor() as usize };
+        let k = wanted.min(self.levels.len() - 1);
+        if k == 0 {
+            return derivatives_direct(full, sigma);
+        }
+        let f = (1u32 << k) as f64;
+        let resid = ((sigma / f).powi(2) - 1.0).max(0.25).sqrt();
+        let d = derivatives_direct(&self.levels[k], resid);
+        let [a, b, c, e, g] = d.planes;
+        let scale = |p: Plane, order: i32| {
+            let mut up = upsample(&p, k as u32, full.width, full.height);
+            let m = f.powi(-order) as f32;
+            up.data.iter_mut().for_each(|v| *v *= m);
+            up
+        };
+        Derivatives { sigma, planes: [scale(a, 1), scale(b, 1), scale(c, 2), scale(e, 2), scale(g, 2)] }
+    }
+}
+
+/// First-derivative response steered to θ (Eq. 3.8): cos θ I_x + sin θ I_y.
+pub fn steer1(ix: f64, iy: f64, theta: f64) -> f64 {
+    theta.cos() * ix + theta.sin() * iy
+}
+
+/// Second-derivative response steered to θ: cos²θ I_xx + 2 cos θ sin θ I_xy + sin²θ I_yy.
+pub fn steer2(ixx: f64, ixy: f64, iyy: f64, theta: f64) -> f64 {
+    let (c, s) = (theta.cos(), theta.sin());
+    c * c * ixx + 2.0 * c * s * ixy + s * s * iyy
+}
+
+/// The rotation-normalised basis responses at orientation θ: the first-derivative bases at
+/// θ, θ + π/2 and the second-derivative bases at θ, θ + π/3, θ + 2π/3 (dissertation §3.2).
+/// `d` holds I_x, I_y, I_xx, I_xy, I_yy.
+pub fn steered_bases(d: [f64; 5], theta: f64) -> [f64; 5] {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
+    [
+        steer1(d[0], d[1], theta),
+        steer1(d[0], d[1], theta + FRAC_PI_2),
+        steer2(d[2], d[3], d[4], theta),
+        steer2(d[2], d[3], d[4], theta + FRAC_PI_3),
+        steer2(d[2], d[3], d[4], theta + 2.0 * FRAC_PI_3),
+    ]
+}

@@ -1,0 +1,103 @@
+//! Everything measured once per image and shared by all features: the scale space, the
+//! salient points and each salient point's own rotation-normalised primitive vector.
+
+use thiserror::Error;
+
+use super::features::{edgel_vector, texel_vector, PrimitiveKind};
+use super::filters::Plane;
+use super::params::VisionParams;
+use super::salient::{edgels, project_edges, texels, SalientKind, SalientPoint};
+use super::scale_space::{scale_count, ScaleSpace};
+use crate::params::ParamError;
+
+/// Why an image cannot be measured.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum VisionError {
+    /// The parameters failed validation.
+    #[error("invalid vision parameters: {0}")]
+    Params(#[from] ParamError),
+    /// The image is too small for the scale space (needs at least 8 × 8 pixels).
+    #[error("image of {0}×{1} pixels is too small (at least 8×8)")]
+    TooSmall(u32, u32),
+}
+
+/// The per-image measurements (scale space, salient points, cached primitive vectors).
+#[derive(Debug, Clone)]
+pub struct Measurements {
+    space: ScaleSpace,
+    points: Vec<SalientPoint>,
+    edgels: Vec<usize>,
+    texels: Vec<usize>,
+    /// Per salient point: its own vector (edgel 2 or texel 15 values), steered to its orientation.
+    own: Vec<Vec<f64>>,
+}
+
+impl Measurements {
+    /// Computes the scale space (σ from σ_0 up to `max_sigma_fraction` of the smaller side, at
+    /// half-octave steps) and extracts the salient edgels and texels.
+    pub fn new(image: &image::GrayImage, params: &VisionParams) -> Result<Self, VisionError> {
+        params.validate()?;
+        if image.width() < 8 || image.height() < 8 {
+            return Err(VisionError::TooSmall(image.width(), image.height()));
+        }
+        let plane = Plane::from_gray(image);
+        let max_sigma = params.max_sigma_fraction * image.width().min(image.height()) as f64;
+        let space = ScaleSpace::new(&plane, params.sigma_0, scale_count(params.sigma_0, max_sigma));
+        let proj = project_edges(&space);
+        let mut points = edgels(&space, &proj, params);
+        points.extend(texels(&space, &proj, params));
+        let mut m = Self { space, points, edgels: Vec::new(), texels: Vec::new(), own: Vec::new() };
+        for (i, p) in m.points.iter().enumerate() {
+            let v = match PrimitiveKind::of(p.kind) {
+                PrimitiveKind::Edgel => {
+                    m.edgels.push(i);
+                    edgel_vector(&m.space, p.x, p.y, p.scale, p.orientation).to_vec()
+                }
+                PrimitiveKind::Texel => {
+                    m.texels.push(i);
+                    texel_vector(&m.space, p.x, p.y, p.scale, p.orientation).to_vec()
+                }
+            };
+            m.own.push(v);
+        }
+        Ok(m)
+    }
+
+    /// The scale space.
+    pub fn scale_space(&self) -> &ScaleSpace {
+        &self.space
+    }
+
+    /// Image columns.
+    pub fn width(&self) -> usize {
+        self.space.width()
+    }
+
+    /// Image rows.
+    pub fn height(&self) -> usize {
+        self.space.height()
+    }
+
+    /// All salient points (edgels first, then blobs and corners).
+    pub fn salient_points(&self) -> &[SalientPoint] {
+        &self.points
+    }
+
+    /// Indices (into [`Self::salient_points`]) of the points that are references for `kind`.
+    pub fn indices_of(&self, kind: PrimitiveKind) -> &[usize] {
+        match kind {
+            PrimitiveKind::Edgel => &self.edgels,
+            PrimitiveKind::Texel => &self.texels,
+        }
+    }
+
+    /// The number of salient points of `kind`.
+    pub fn count(&self, kind: SalientKind) -> usize {
+        self.points.iter().filter(|p| p.kind == kind).count()
+    }
+
+    /// Salient point `i`'s own rotation-normalised primitive vector.
+    pub fn own_vector(&self, i: usize) -> &[f64] {
+        &self.own[i]
+    }
+}
