@@ -171,31 +171,44 @@ fn decimate(src: &Plane) -> Plane {
     out
 }
 
-/// Bilinear upsampling of a pyramid plane of level `k` (sample j ↔ original pixel 2ᵏ j) to
-/// `width` × `height`, clamp-to-edge.
-fn upsample(src: &Plane, k: u32, width: usize, height: usize) -> Plane {
+/// Cubic (Catmull–Rom) upsampling of a pyramid plane of level `k` (sample j ↔ original
+/// pixel 2ᵏ (j − off)) to `width` × `height`, clamp-to-edge; separable, rows first.
+fn upsample(src: &Plane, k: u32, off: f32, width: usize, height: usize) -> Plane {
     let f = 1.0 / (1u32 << k) as f32;
-    let xs: Vec<(usize, usize, f32)> = (0..width).map(|x| lerp_index(x as f32 * f, src.width)).collect();
+    let xs: Vec<([usize; 4], [f32; 4])> = (0..width).map(|x| cubic_taps(x as f32 * f + off, src.width)).collect();
+    let mut tmp = Plane::zeros(width, src.height);
+    for y in 0..src.height {
+        let row = &src.data[y * src.width..(y + 1) * src.width];
+        for (o, (ix, wx)) in tmp.data[y * width..(y + 1) * width].iter_mut().zip(&xs) {
+            *o = wx[0] * row[ix[0]] + wx[1] * row[ix[1]] + wx[2] * row[ix[2]] + wx[3] * row[ix[3]];
+        }
+    }
     let mut out = Plane::zeros(width, height);
     for y in 0..height {
-        let (y0, y1, wy) = lerp_index(y as f32 * f, src.height);
-        let (a, b) = (&src.data[y0 * src.width..], &src.data[y1 * src.width..]);
+        let (iy, wy) = cubic_taps(y as f32 * f + off, src.height);
         let o = &mut out.data[y * width..(y + 1) * width];
-        for (ov, &(x0, x1, wx)) in o.iter_mut().zip(&xs) {
-            let top = a[x0] + wx * (a[x1] - a[x0]);
-            let bot = b[x0] + wx * (b[x1] - b[x0]);
-            *ov = top + wy * (bot - top);
+        for (t, &wt) in iy.iter().zip(&wy) {
+            for (ov, &v) in o.iter_mut().zip(&tmp.data[t * width..(t + 1) * width]) {
+                *ov += wt * v;
+            }
         }
     }
     out
 }
 
-/// Neighbouring indices and weight for linear interpolation at `t` in 0..n (clamped).
-fn lerp_index(t: f32, n: usize) -> (usize, usize, f32) {
-    let t = t.clamp(0.0, (n - 1) as f32);
-    let i0 = (t.floor() as usize).min(n - 1);
-    let i1 = (i0 + 1).min(n - 1);
-    (i0, i1, t - i0 as f32)
+/// Catmull–Rom sample indices (clamped to 0..n) and weights at coordinate `t`.
+fn cubic_taps(t: f32, n: usize) -> ([usize; 4], [f32; 4]) {
+    let i = t.floor();
+    let u = t - i;
+    let idx = [-1i64, 0, 1, 2].map(|d| (i as i64 + d).clamp(0, n as i64 - 1) as usize);
+    let (u2, u3) = (u * u, u * u * u);
+    let w = [
+        0.5 * (-u3 + 2.0 * u2 - u),
+        0.5 * (3.0 * u3 - 5.0 * u2 + 2.0),
+        0.5 * (-3.0 * u3 + 4.0 * u2 + u),
+        0.5 * (u3 - u2),
+    ];
+    (idx, w)
 }
 
 /// A Gaussian pyramid for scale-independent filtering cost.
@@ -209,19 +222,41 @@ fn lerp_index(t: f32, n: usize) -> (usize, usize, f32) {
 /// pre-decimation blur of 2 level pixels attenuates the new Nyquist frequency by e^{−π²/2}).
 #[derive(Debug, Clone)]
 pub struct Pyramid {
+    /// Level 0 is the unpadded image; levels k ≥ 1 are built from it padded by `pad` pixels
+    /// of clamp-to-edge extension on every side, so that the coarse levels see the same
+    /// border extension as direct filtering (pad is a multiple of 2ᵏ for every level).
     levels: Vec<Plane>,
+    pad: usize,
+}
+
+/// Clamp-to-edge extension of `src` by `pad` pixels on every side.
+fn pad_clamped(src: &Plane, pad: usize) -> Plane {
+    let (w, h) = (src.width + 2 * pad, src.height + 2 * pad);
+    let mut out = Plane::zeros(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            out.data[y * w + x] = src.at_clamped(x as i64 - pad as i64, y as i64 - pad as i64);
+        }
+    }
+    out
 }
 
 impl Pyramid {
-    /// Builds levels until the coarsest side would fall below 4 samples.
+    /// Builds coarser levels while the image side at that level stays at least 8 samples.
     pub fn new(src: &Plane) -> Self {
-        let mut levels = vec![src.clone()];
-        while levels.last().map(|p| p.width.min(p.height) >= 8).unwrap_or(false) {
-            let prev = levels.last().expect("non-empty");
-            let add = if levels.len() == 1 { 2.0 } else { 3f64.sqrt() };
-            levels.push(decimate(&blur(prev, add)));
+        let mut k_max = 0;
+        while src.width.min(src.height) >> (k_max + 1) >= 8 {
+            k_max += 1;
         }
-        Self { levels }
+        let pad = (2usize << k_max).min(64).max(1 << k_max);
+        let mut levels = vec![src.clone()];
+        let mut prev = pad_clamped(src, pad);
+        for k in 1..=k_max {
+            let add = if k == 1 { 2.0 } else { 3f64.sqrt() };
+            prev = decimate(&blur(&prev, add));
+            levels.push(prev.clone());
+        }
+        Self { levels, pad }
     }
 
     /// The five basis responses at `sigma` (original pixels), at full resolution.
@@ -236,8 +271,9 @@ impl Pyramid {
         let resid = ((sigma / f).powi(2) - 1.0).max(0.25).sqrt();
         let d = derivatives_direct(&self.levels[k], resid);
         let [a, b, c, e, g] = d.planes;
+        let off = (self.pad >> k) as f32;
         let scale = |p: Plane, order: i32| {
-            let mut up = upsample(&p, k as u32, full.width, full.height);
+            let mut up = upsample(&p, k as u32, off, full.width, full.height);
             let m = f.powi(-order) as f32;
             up.data.iter_mut().for_each(|v| *v *= m);
             up
