@@ -88,7 +88,10 @@ impl Scene {
                 let mut acc = 0.0;
                 for sy in 0..n {
                     for sx in 0..n {
-                        let p = [x as f64 - 0.5 + (sx as f64 + 0.5) / n as f64, y as f64 - 0.5 + (sy as f64 + 0.5) / n as f64];
+                        let p = [
+                            x as f64 - 0.5 + (sx as f64 + 0.5) / n as f64,
+                            y as f64 - 0.5 + (sy as f64 + 0.5) / n as f64,
+                        ];
                         let mut v = self.background + self.gradient[0] * (p[0] - cx) + self.gradient[1] * (p[1] - cy);
                         for s in &self.shapes {
                             if s.contains(p) {
