@@ -70,8 +70,33 @@ pub fn kernel_taps(sigma: f64, order: usize) -> Vec<f32> {
         .collect()
 }
 
-/// Correlates every row with `taps` (odd length), clamp-to-edge.
-fn rows(src: &Plane, taps: &[f32]) -> Plane {
+/// Accumulates Σ_t taps[t] · src(i + t − r) into `out` for every i, where `src` holds the
+/// clamp-extended signal (length out.len() + 2r). The kernels are even or odd, so
+/// symmetric pairs share one multiply.
+fn correlate_into(out: &mut [f32], src: &[f32], taps: &[f32], odd: bool) {
+    let r = taps.len() / 2;
+    let n = out.len();
+    let c0 = taps[r];
+    for (o, &v) in out.iter_mut().zip(&src[r..r + n]) {
+        *o = c0 * v;
+    }
+    for d in 1..=r {
+        let c = taps[r + d]; // weight of src(i + d); src(i − d) has ±c
+        let (lo, hi) = (&src[r - d..r - d + n], &src[r + d..r + d + n]);
+        if odd {
+            for ((o, &l), &h) in out.iter_mut().zip(lo).zip(hi) {
+                *o += c * (h - l);
+            }
+        } else {
+            for ((o, &l), &h) in out.iter_mut().zip(lo).zip(hi) {
+                *o += c * (h + l);
+            }
+        }
+    }
+}
+
+/// Correlates every row with `taps` (odd length, even or odd symmetry), clamp-to-edge.
+fn rows(src: &Plane, taps: &[f32], odd: bool) -> Plane {
     let r = taps.len() / 2;
     let w = src.width;
     let mut out = Plane::zeros(w, src.height);
@@ -81,27 +106,37 @@ fn rows(src: &Plane, taps: &[f32]) -> Plane {
         for (i, b) in buf.iter_mut().enumerate() {
             *b = row[(i as i64 - r as i64).clamp(0, w as i64 - 1) as usize];
         }
-        let o = &mut out.data[y * w..(y + 1) * w];
-        for (t, &c) in taps.iter().enumerate() {
-            for (ov, &bv) in o.iter_mut().zip(&buf[t..t + w]) {
-                *ov += c * bv;
-            }
-        }
+        correlate_into(&mut out.data[y * w..(y + 1) * w], &buf, taps, odd);
     }
     out
 }
 
-/// Correlates every column with `taps` (odd length), clamp-to-edge.
-fn cols(src: &Plane, taps: &[f32]) -> Plane {
+/// Correlates every column with `taps` (odd length, even or odd symmetry), clamp-to-edge.
+fn cols(src: &Plane, taps: &[f32], odd: bool) -> Plane {
     let r = taps.len() as i64 / 2;
     let (w, h) = (src.width, src.height);
     let mut out = Plane::zeros(w, h);
-    for y in 0..h {
-        let o = &mut out.data[y * w..(y + 1) * w];
-        for (t, &c) in taps.iter().enumerate() {
-            let yy = (y as i64 + t as i64 - r).clamp(0, h as i64 - 1) as usize;
-            for (ov, &sv) in o.iter_mut().zip(&src.data[yy * w..(yy + 1) * w]) {
-                *ov += c * sv;
+    let row = |y: i64| {
+        let yy = y.clamp(0, h as i64 - 1) as usize;
+        &src.data[yy * w..(yy + 1) * w]
+    };
+    for y in 0..h as i64 {
+        let o = &mut out.data[y as usize * w..(y as usize + 1) * w];
+        let c0 = taps[r as usize];
+        for (ov, &v) in o.iter_mut().zip(row(y)) {
+            *ov = c0 * v;
+        }
+        for d in 1..=r {
+            let c = taps[(r + d) as usize];
+            let (lo, hi) = (row(y - d), row(y + d));
+            if odd {
+                for ((ov, &l), &hv) in o.iter_mut().zip(lo).zip(hi) {
+                    *ov += c * (hv - l);
+                }
+            } else {
+                for ((ov, &l), &hv) in o.iter_mut().zip(lo).zip(hi) {
+                    *ov += c * (hv + l);
+                }
             }
         }
     }
@@ -111,16 +146,22 @@ fn cols(src: &Plane, taps: &[f32]) -> Plane {
 /// Gaussian smoothing at `sigma` (separable, clamp-to-edge).
 pub fn blur(src: &Plane, sigma: f64) -> Plane {
     let g = kernel_taps(sigma, 0);
-    cols(&rows(src, &g), &g)
+    cols(&rows(src, &g, false), &g, false)
 }
 
 /// The five basis responses at `sigma` by direct separable convolution (cost ∝ σ per pixel).
 pub fn derivatives_direct(src: &Plane, sigma: f64) -> Derivatives {
     let k: Vec<Vec<f32>> = (0..3).map(|d| kernel_taps(sigma, d)).collect();
-    let r0 = rows(src, &k[0]);
-    let r1 = rows(src, &k[1]);
-    let r2 = rows(src, &k[2]);
-    let planes = [cols(&r1, &k[0]), cols(&r0, &k[1]), cols(&r2, &k[0]), cols(&r1, &k[1]), cols(&r0, &k[2])];
+    let r0 = rows(src, &k[0], false);
+    let r1 = rows(src, &k[1], true);
+    let r2 = rows(src, &k[2], false);
+    let planes = [
+        cols(&r1, &k[0], false),
+        cols(&r0, &k[1], true),
+        cols(&r2, &k[0], false),
+        cols(&r1, &k[1], true),
+        cols(&r0, &k[2], false),
+    ];
     Derivatives { sigma, planes }
 }
 

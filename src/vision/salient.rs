@@ -54,16 +54,18 @@ pub fn project_edges(ss: &ScaleSpace) -> EdgeProjection {
     let n = ss.width() * ss.height();
     let mut value = vec![f32::NEG_INFINITY; n];
     let mut level = vec![0u8; n];
+    // Compare squared values (s_edge² = |σ∇I|² / σ), one square root per pixel at the end.
     for (l, &sigma) in ss.sigmas().iter().enumerate() {
-        let s = sigma as f32;
-        for (i, r) in ss.level(l).iter().enumerate() {
-            let e = s_edge(r, s);
-            if e > value[i] {
-                value[i] = e;
-                level[i] = l as u8;
+        let inv = 1.0 / sigma as f32;
+        for ((r, v), lv) in ss.level(l).iter().zip(value.iter_mut()).zip(level.iter_mut()) {
+            let e2 = (r[0] * r[0] + r[1] * r[1]) * inv;
+            if e2 > *v {
+                *v = e2;
+                *lv = l as u8;
             }
         }
     }
+    value.iter_mut().for_each(|v| *v = v.max(0.0).sqrt());
     EdgeProjection { value, level }
 }
 
@@ -176,7 +178,12 @@ fn scale_space_maxima(
                 if v < thr {
                     continue;
                 }
-                for dl in [-1i64, 0, 1] {
+                // Cheap in-level rejection first; most candidates fail here.
+                let fl = &f[l];
+                if fl[i - 1] >= v || fl[i + 1] > v || fl[i - w] >= v || fl[i + w] > v {
+                    continue;
+                }
+                for dl in [0i64, -1, 1] {
                     for dy in [-1i64, 0, 1] {
                         for dx in [-1i64, 0, 1] {
                             if dl == 0 && dy == 0 && dx == 0 {

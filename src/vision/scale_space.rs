@@ -35,12 +35,12 @@ impl ScaleSpace {
             .map(|&s| {
                 let d = pyr.derivatives(s);
                 let (s1, s2) = (s as f32, (s * s) as f32);
-                let p = &d.planes;
-                (0..plane.data.len())
-                    .map(|i| {
-                        [s1 * p[0].data[i], s1 * p[1].data[i], s2 * p[2].data[i], s2 * p[3].data[i], s2 * p[4].data[i]]
-                    })
-                    .collect()
+                let [a, b, c, e, g] = &d.planes;
+                let mut out = Vec::with_capacity(a.data.len());
+                for ((((&a, &b), &c), &e), &g) in a.data.iter().zip(&b.data).zip(&c.data).zip(&e.data).zip(&g.data) {
+                    out.push([s1 * a, s1 * b, s2 * c, s2 * e, s2 * g]);
+                }
+                out
             })
             .collect();
         Self { width: plane.width, height: plane.height, sigma_0, sigmas, levels }
