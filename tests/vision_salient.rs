@@ -97,3 +97,13 @@ fn measurements_are_deterministic_and_validate_params() {
     let text = toml::to_string(&p).unwrap();
     assert_eq!(toml::from_str::<VisionParams>(&text).unwrap(), p);
 }
+
+#[test]
+fn pure_noise_yields_few_edgels() {
+    let mut s = Scene::new(128, 128);
+    s.noise = 0.02;
+    s.gradient = [0.001, 0.0];
+    let m = Measurements::new(&s.render(), &VisionParams::default()).unwrap();
+    let n = m.count(SalientKind::Edgel);
+    assert!(n < 30, "{n} edgels on pure noise");
+}

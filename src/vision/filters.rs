@@ -5,7 +5,9 @@
 //! Border rule: the image is extended by replicating its edge pixels (clamp-to-edge), so a
 //! uniform background produces no spurious border response. Kernels are the sampled analytic
 //! Gaussian derivatives truncated at radius ⌈4σ⌉ (no renormalisation), so the sampled
-//! separable bases steer exactly onto the sampled rotated kernels.
+//! separable bases steer exactly onto the sampled rotated kernels. Salient points are kept
+//! only where their support disc (radius max(σ, `border_margin`)) lies inside the image, so
+//! the replicated border never creates salient points by itself.
 //!
 //! Coordinates: x = column (to the right), y = row (down); an angle θ is measured from +x
 //! towards +y, so the gradient orientation is atan2(I_y, I_x).

@@ -24,7 +24,8 @@ pub struct VisionParams {
     pub max_edgels: usize,
     /// At most this many texels (the strongest) are kept per image.
     pub max_texels: usize,
-    /// Salient points closer than this many pixels to the image border are dropped.
+    /// Salient points closer than max(this, their scale σ) pixels to the image border are
+    /// dropped, so every kept point's support lies inside the image.
     pub border_margin: f64,
     /// Feature generation links a new primitive only to salient points within this radius (px).
     pub compound_radius: f64,

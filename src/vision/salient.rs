@@ -145,7 +145,15 @@ pub fn edgels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<S
             });
         }
     }
+    out.retain(|q| supported(ss, q, p.border_margin));
     strongest(out, p.max_edgels)
+}
+
+/// True when the point's support (a disc of radius max(σ, margin)) lies inside the image.
+fn supported(ss: &ScaleSpace, q: &SalientPoint, margin: f64) -> bool {
+    let r = q.scale.max(margin);
+    let (w, h) = ((ss.width() - 1) as f64, (ss.height() - 1) as f64);
+    q.x >= r && q.y >= r && q.x <= w - r && q.y <= h - r
 }
 
 fn strongest(mut pts: Vec<SalientPoint>, k: usize) -> Vec<SalientPoint> {
@@ -227,6 +235,8 @@ pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<S
     let corner: Vec<Vec<f32>> = (0..n).map(|l| ss.level(l).iter().map(s_corner).collect()).collect();
     let mut b = scale_space_maxima(ss, &blob, p.blob_threshold, margin, SalientKind::Blob);
     let mut c = scale_space_maxima(ss, &corner, p.corner_threshold, margin, SalientKind::Corner);
+    b.retain(|q| supported(ss, q, p.border_margin));
+    c.retain(|q| supported(ss, q, p.border_margin));
     // Share the budget in proportion to the counts, strongest of each kind first.
     let total = b.len() + c.len();
     if total > p.max_texels {
