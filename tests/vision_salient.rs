@@ -91,6 +91,17 @@ fn measurements_are_deterministic_and_validate_params() {
     let a = Measurements::new(&img, &p).unwrap();
     let b = Measurements::new(&img, &p).unwrap();
     assert_eq!(a.salient_points(), b.salient_points());
+    // Projected texels occupy distinct pixels (one intrinsic scale per salient point).
+    let mut px: Vec<(i64, i64)> = a
+        .salient_points()
+        .iter()
+        .filter(|p| p.kind != SalientKind::Edgel)
+        .map(|p| (p.x.round() as i64, p.y.round() as i64))
+        .collect();
+    let n = px.len();
+    px.sort();
+    px.dedup();
+    assert!(n > 0 && px.len() == n);
     let bad = VisionParams { edgel_threshold: 2.0, ..p.clone() };
     assert!(Measurements::new(&img, &bad).is_err());
     assert!(Measurements::new(&image::GrayImage::new(4, 4), &p).is_err());

@@ -226,7 +226,7 @@ fn scale_space_maxima(
 
 /// Salient texels: the union of the projected scale-space maxima of s_blob and s_corner, each
 /// with the orientation of the gradient at the scale that maximises s_edge at its pixel
-/// (Chomat's rule). Where a blob and a corner project onto the same pixel the larger-scale
+/// (Chomat's rule). Where two maxima project onto the same pixel the larger-scale
 /// one is nudged by one pixel. Strongest first per kind, at most `max_texels` in all.
 pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<SalientPoint> {
     let margin = p.border_margin.max(1.0).ceil() as usize;
@@ -248,17 +248,25 @@ pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<S
         c = strongest(c, usize::MAX);
     }
     let (w, h) = (ss.width(), ss.height());
-    for q in c.iter_mut() {
-        let key = (q.x.round() as i64, q.y.round() as i64);
-        if let Some(bq) = b.iter_mut().find(|bq| (bq.x.round() as i64, bq.y.round() as i64) == key) {
-            if bq.scale >= q.scale {
-                bq.x = (bq.x + 1.0).min((w - 1) as f64);
-            } else {
-                q.x = (q.x + 1.0).min((w - 1) as f64);
+    let mut all: Vec<SalientPoint> = b.into_iter().chain(c).collect();
+    // Projection collisions: the smaller-scale point keeps the pixel, the larger-scale one is
+    // nudged by a pixel (to the first free neighbour), so each pixel has one intrinsic scale.
+    let mut order: Vec<usize> = (0..all.len()).collect();
+    order.sort_by(|&i, &j| all[i].scale.total_cmp(&all[j].scale));
+    let mut taken = std::collections::HashSet::new();
+    for i in order {
+        let q = &mut all[i];
+        let key = |x: f64, y: f64| (x.round() as i64, y.round() as i64);
+        if !taken.insert(key(q.x, q.y)) {
+            for (dx, dy) in [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0), (1.0, 1.0), (-1.0, -1.0)] {
+                let (nx, ny) = ((q.x + dx).clamp(0.0, (w - 1) as f64), (q.y + dy).clamp(0.0, (h - 1) as f64));
+                if taken.insert(key(nx, ny)) {
+                    (q.x, q.y) = (nx, ny);
+                    break;
+                }
             }
         }
     }
-    let mut all: Vec<SalientPoint> = b.into_iter().chain(c).collect();
     for q in all.iter_mut() {
         let xi = (q.x.round() as usize).min(w - 1);
         let yi = (q.y.round() as usize).min(h - 1);
