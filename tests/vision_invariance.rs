@@ -5,7 +5,7 @@ use preshape::rng::PreshapeRng;
 use preshape::vision::generate::{sample_edgel_pair, sample_texel};
 use preshape::vision::{expand_feature, Feature, Measurements, SalientKind, VisionParams};
 use rand::SeedableRng;
-use vision_support::{angle_diff, median, prism_image, Prism};
+use vision_support::{angle_diff, median, prism_image, prism_image_shadowed, Prism};
 
 const N: usize = 24;
 
@@ -25,16 +25,28 @@ fn sample_families(m: &Measurements, seed: u64) -> [Vec<Feature>; 3] {
 
 const FAMILIES: [&str; 3] = ["texels", "2-edgel compounds", "3-primitive compounds"];
 
+fn measure_shadowed(prism: Prism, angle: f64, seed: u64, shadow: Option<[f64; 2]>) -> Measurements {
+    let img = prism_image_shadowed(prism, angle, 1.0, [0.0, 0.0], seed, shadow);
+    Measurements::new(&img, &VisionParams::default()).unwrap()
+}
+
 #[test]
 fn values_and_orientations_survive_rotation() {
     let base = 0.1;
-    for prism in [Prism::Square, Prism::Triangle] {
-        let m0 = measure(prism, base, 1.0, 1);
+    // Without and with a cast shadow that keeps its direction while the object turns (as in
+    // the renderer's views); the per-feature fraction is only required without the shadow.
+    for (prism, shadow) in [
+        (Prism::Square, None),
+        (Prism::Triangle, None),
+        (Prism::Square, Some([6.0, 4.0])),
+        (Prism::Triangle, Some([6.0, 4.0])),
+    ] {
+        let m0 = measure_shadowed(prism, base, 1, shadow);
         let fam = sample_families(&m0, 7);
         let period = std::f64::consts::TAU / prism.symmetry() as f64;
         for deg in [30.0f64, 60.0, 90.0, 145.0] {
             let rot = deg.to_radians();
-            let m = measure(prism, base + rot, 1.0, 2 + deg as u64);
+            let m = measure_shadowed(prism, base + rot, 2 + deg as u64, shadow);
             for (k, fs) in fam.iter().enumerate() {
                 assert!(fs.len() >= 20, "{prism:?}: only {} {}", fs.len(), FAMILIES[k]);
                 let mut vals = Vec::new();
@@ -49,18 +61,18 @@ fn values_and_orientations_survive_rotation() {
                 }
                 let within = errs.iter().filter(|&&e| e <= 5.0).count() as f64 / errs.len() as f64;
                 let (mv, me) = (median(&vals), median(&errs));
-                assert!(mv >= 0.9, "{prism:?} {deg}° {}: median value {mv:.3}", FAMILIES[k]);
-                assert!(me <= 5.0, "{prism:?} {deg}° {}: median orientation error {me:.1}°", FAMILIES[k]);
+                assert!(mv >= 0.9, "{prism:?} {shadow:?} {deg}° {}: median value {mv:.3}", FAMILIES[k]);
+                assert!(me <= 5.0, "{prism:?} {shadow:?} {deg}° {}: median orientation error {me:.1}°", FAMILIES[k]);
                 // Texels at a symmetry centre (the prism's centroid blob) have no defined gradient
                 // orientation (Chomat's rule then reads noise), so the fraction is checked on
                 // compounds only.
                 eprintln!(
-                    "{prism:?} {deg}° {}: median {mv:.3}, orientation error median {me:.1}°, {:.0} % within 5°",
+                    "{prism:?} shadow {shadow:?} {deg}° {}: median {mv:.3}, orientation error median {me:.1}°, {:.0} % within 5°",
                     FAMILIES[k],
                     100.0 * within
                 );
                 assert!(
-                    k == 0 || within >= 0.75,
+                    k == 0 || shadow.is_some() || within >= 0.75,
                     "{prism:?} {deg}° {}: only {:.0} % within 5°",
                     FAMILIES[k],
                     100.0 * within

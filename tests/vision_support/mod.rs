@@ -157,10 +157,28 @@ impl Prism {
 /// A 128×128 overhead view of one prism at the image centre (offset by `shift` px), rotated by
 /// `angle` and zoomed by `zoom`, over a shaded background; `seed` varies the noise.
 pub fn prism_image(prism: Prism, angle: f64, zoom: f64, shift: [f64; 2], seed: u64) -> GrayImage {
+    prism_image_shadowed(prism, angle, zoom, shift, seed, None)
+}
+
+/// As [`prism_image`], with a cast shadow: the cross-section displaced by `shadow` pixels
+/// (fixed light direction, so the shadow does not rotate with the object) painted darker
+/// under the object, like the renderer's overhead views.
+pub fn prism_image_shadowed(
+    prism: Prism,
+    angle: f64,
+    zoom: f64,
+    shift: [f64; 2],
+    seed: u64,
+    shadow: Option<[f64; 2]>,
+) -> GrayImage {
     let mut s = Scene::new(128, 128);
     s.gradient = [0.0008, 0.0005];
     s.seed = seed;
-    s.shapes.push(Shape::Polygon(prism.vertices([64.0 + shift[0], 64.0 + shift[1]], zoom, angle), 0.75));
+    let c = [64.0 + shift[0], 64.0 + shift[1]];
+    if let Some(d) = shadow {
+        s.shapes.push(Shape::Polygon(prism.vertices([c[0] + d[0], c[1] + d[1]], zoom, angle), 0.15));
+    }
+    s.shapes.push(Shape::Polygon(prism.vertices(c, zoom, angle), 0.75));
     s.render()
 }
 
