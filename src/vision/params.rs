@@ -20,6 +20,11 @@ pub struct VisionParams {
     pub blob_threshold: f64,
     /// Corner maxima are kept above this fraction of the image's largest s_corner maximum.
     pub corner_threshold: f64,
+    /// Absolute floor: structures of lower intensity contrast (image intensities in [0, 1]) are
+    /// never salient, so a flat or empty image has no salient points. Applied as
+    /// 0.4 c for s_edge, 0.5 c for s_blob and 0.03 c³ for s_corner (their values for a unit
+    /// step edge, disc and right-angled corner scaled to contrast c).
+    pub min_contrast: f64,
     /// At most this many edgels (the strongest) are kept per image.
     pub max_edgels: usize,
     /// At most this many texels (the strongest) are kept per image.
@@ -44,6 +49,7 @@ impl Default for VisionParams {
             edgel_noise_factor: 4.0,
             blob_threshold: 0.05,
             corner_threshold: 0.02,
+            min_contrast: 0.02,
             max_edgels: 300,
             max_texels: 100,
             border_margin: 2.0,
@@ -63,6 +69,7 @@ impl VisionParams {
         check_range("edgel_noise_factor", self.edgel_noise_factor, 0.0, 100.0)?;
         check_range("blob_threshold", self.blob_threshold, 0.0, 1.0)?;
         check_range("corner_threshold", self.corner_threshold, 0.0, 1.0)?;
+        check_range("min_contrast", self.min_contrast, 0.0, 1.0)?;
         check_range("max_edgels", self.max_edgels as f64, 1.0, 1e6)?;
         check_range("max_texels", self.max_texels as f64, 1.0, 1e6)?;
         check_range("border_margin", self.border_margin, 0.0, 1e3)?;

@@ -114,7 +114,7 @@ pub fn edgels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<S
     let mut sorted = proj.value.clone();
     let mid = sorted.len() / 2;
     let median = *sorted.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1 as f64;
-    let thr = (p.edgel_threshold * vmax).max(p.edgel_noise_factor * median);
+    let thr = (p.edgel_threshold * vmax).max(p.edgel_noise_factor * median).max(0.4 * p.min_contrast);
     let n = ss.sigmas().len();
     let mut out = Vec::new();
     for y in margin..h - margin {
@@ -168,6 +168,7 @@ fn scale_space_maxima(
     ss: &ScaleSpace,
     f: &[Vec<f32>],
     rel_threshold: f64,
+    floor: f64,
     margin: usize,
     kind: SalientKind,
 ) -> Vec<SalientPoint> {
@@ -177,7 +178,7 @@ fn scale_space_maxima(
         return out;
     }
     let vmax = f[1..n - 1].iter().flat_map(|l| l.iter()).cloned().fold(0.0f32, f32::max);
-    let thr = (rel_threshold as f32 * vmax).max(f32::MIN_POSITIVE);
+    let thr = (rel_threshold as f32 * vmax).max(floor as f32).max(f32::MIN_POSITIVE);
     for l in 1..n - 1 {
         for y in margin..h - margin {
             'px: for x in margin..w - margin {
@@ -233,8 +234,9 @@ pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<S
     let n = ss.sigmas().len();
     let blob: Vec<Vec<f32>> = (0..n).map(|l| ss.level(l).iter().map(s_blob).collect()).collect();
     let corner: Vec<Vec<f32>> = (0..n).map(|l| ss.level(l).iter().map(s_corner).collect()).collect();
-    let mut b = scale_space_maxima(ss, &blob, p.blob_threshold, margin, SalientKind::Blob);
-    let mut c = scale_space_maxima(ss, &corner, p.corner_threshold, margin, SalientKind::Corner);
+    let mut b = scale_space_maxima(ss, &blob, p.blob_threshold, 0.5 * p.min_contrast, margin, SalientKind::Blob);
+    let mut c =
+        scale_space_maxima(ss, &corner, p.corner_threshold, 0.03 * p.min_contrast.powi(3), margin, SalientKind::Corner);
     b.retain(|q| supported(ss, q, p.border_margin));
     c.retain(|q| supported(ss, q, p.border_margin));
     // Share the budget in proportion to the counts, strongest of each kind first.
