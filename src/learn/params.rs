@@ -2,16 +2,109 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::ParamError;
+use crate::params::{check_non_negative, check_positive, check_range, ParamError};
 
-/// Online learner settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+/// Online learner settings (ALGORITHMS.md §7 defaults).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct LearnerParams {}
+pub struct LearnerParams {
+    /// Initial correctness threshold t_Δθ (degrees).
+    pub t_delta_theta_start_deg: f64,
+    /// Asymptotic t_Δθ (degrees).
+    pub t_delta_theta_end_deg: f64,
+    /// Time constant of the t_Δθ decay in learning episodes:
+    /// t(n) = end + (start − end) · exp(−n / tau).
+    pub t_delta_theta_tau: f64,
+    /// Largest number of von Mises components K_max.
+    pub k_max: usize,
+    /// EM restarts per K ≥ 2.
+    pub restarts: usize,
+    /// Cap on κ for degenerate data.
+    pub kappa_max: f64,
+    /// A component must model at least this many points to give a prediction (Alg. 6.2 step 3).
+    pub min_component_points: f64,
+    /// Instances kept per finger class (oldest dropped).
+    pub instance_cap: usize,
+    /// Features kept per finger class (hard bound).
+    pub feature_cap: usize,
+    /// Pruning runs every this many learning episodes.
+    pub prune_period: u64,
+    /// Features younger than this (episodes) are never pruned for weakness.
+    pub prune_min_age: u64,
+    /// Features older than `prune_min_age` with KSD below this are pruned.
+    pub prune_min_ksd: f64,
+    /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
+    /// and in the class exploration score.
+    pub mu0_poor: f64,
+    /// A warm-started refit does full model selection again once N_f grows by this factor.
+    pub reselect_growth: f64,
+    /// Below this N_f every refit does full model selection.
+    pub reselect_below: usize,
+}
+
+impl Default for LearnerParams {
+    fn default() -> Self {
+        Self {
+            t_delta_theta_start_deg: 20.0,
+            t_delta_theta_end_deg: 10.0,
+            t_delta_theta_tau: 300.0,
+            k_max: 6,
+            restarts: 3,
+            kappa_max: 1000.0,
+            min_component_points: 3.0,
+            instance_cap: 1000,
+            feature_cap: 200,
+            prune_period: 25,
+            prune_min_age: 60,
+            prune_min_ksd: 0.2,
+            mu0_poor: 2.0,
+            reselect_growth: 1.25,
+            reselect_below: 60,
+        }
+    }
+}
 
 impl LearnerParams {
     /// Checks every range; keys are relative to `learner`.
     pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("t_delta_theta_start_deg", self.t_delta_theta_start_deg, 0.1, 180.0)?;
+        check_range("t_delta_theta_end_deg", self.t_delta_theta_end_deg, 0.1, self.t_delta_theta_start_deg)?;
+        check_positive("t_delta_theta_tau", self.t_delta_theta_tau)?;
+        check_range("k_max", self.k_max as f64, 1.0, 20.0)?;
+        check_range("restarts", self.restarts as f64, 1.0, 100.0)?;
+        check_range("kappa_max", self.kappa_max, 1.0, 1e5)?;
+        check_non_negative("min_component_points", self.min_component_points)?;
+        check_range("instance_cap", self.instance_cap as f64, 10.0, 1e6)?;
+        check_range("feature_cap", self.feature_cap as f64, 2.0, 1e5)?;
+        check_range("prune_period", self.prune_period as f64, 1.0, 1e9)?;
+        check_non_negative("prune_min_age", self.prune_min_age as f64)?;
+        check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
+        check_non_negative("mu0_poor", self.mu0_poor)?;
+        check_range("reselect_growth", self.reselect_growth, 1.0, 100.0)?;
+        check_non_negative("reselect_below", self.reselect_below as f64)?;
         Ok(())
+    }
+
+    /// t_Δθ (radians) after `episodes` learning episodes.
+    pub fn t_delta_theta(&self, episodes: u64) -> f64 {
+        let (s, e) = (self.t_delta_theta_start_deg, self.t_delta_theta_end_deg);
+        (e + (s - e) * (-(episodes as f64) / self.t_delta_theta_tau).exp()).to_radians()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_schedule_shrinks() {
+        let p = LearnerParams::default();
+        p.validate().unwrap();
+        assert!((p.t_delta_theta(0) - 20f64.to_radians()).abs() < 1e-12);
+        assert!(p.t_delta_theta(10_000) < 10.01f64.to_radians());
+        let bad = LearnerParams { t_delta_theta_end_deg: 30.0, ..p.clone() };
+        assert_eq!(bad.validate().unwrap_err().key, "t_delta_theta_end_deg");
+        let bad = LearnerParams { k_max: 0, ..p };
+        assert_eq!(bad.validate().unwrap_err().key, "k_max");
     }
 }

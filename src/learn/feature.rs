@@ -1,0 +1,167 @@
+//! A learned feature: its structure, its record of occurrences, and its model
+//! (α_f, KSD_f, the von Mises mixture of offsets, Ê[μ0]) refitted by Algorithm 6.1.
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize};
+
+use super::expected::expected_mu0;
+use super::ksd::{threshold, Threshold};
+use super::mixture::{fit, refine, FitOptions, Mixture};
+use super::params::LearnerParams;
+use super::von_mises::{circular_distance, wrap};
+use crate::rng::PreshapeRng;
+
+/// One row of the instance list as seen by one feature: what it measured in that image,
+/// what it predicted, and how the grasp turned out (copied here so a refit reads one column).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Occurrence {
+    /// Sequence number of the instance in its class's list.
+    pub seq: u64,
+    /// Response f_f ∈ [0, 1].
+    pub response: f64,
+    /// Orientation θ_f (world azimuth, rad).
+    pub orientation: f64,
+    /// The prediction θ_h(f) = θ_f + μ_k*(f) of the model at that time (None: no usable model).
+    pub prediction: Option<f64>,
+    /// Δθ_f = |θ_H − θ_h(f)|; π when the grasp failed; None without a prediction.
+    pub error: Option<f64>,
+    /// Offset θ_H − θ_f that the mixture models; None when the grasp failed.
+    pub offset: Option<f64>,
+    /// The grasp's μ0 (μ0 = ∞ and failures stored as `mu0_poor`).
+    pub mu0: f64,
+}
+
+/// A feature of F_c with its model (Algorithm 6.1 output) and bookkeeping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LearnedFeature<F> {
+    /// Unique id (over both classes).
+    pub id: u64,
+    /// The feature's structure.
+    pub feature: F,
+    /// Learning episode in which it was created.
+    pub created: u64,
+    /// Times it provided the executed recommendation.
+    pub times_chosen: u64,
+    /// Times it was present (f_f > α_f) when a recommendation was made for its class.
+    pub times_present: u64,
+    /// α_f and KSD_f.
+    pub threshold: Threshold,
+    /// The mixture of offsets over occurrences with f_f > α_f.
+    pub mixture: Option<Mixture>,
+    /// Ê[μ0(f)] (Eq. 6.8).
+    pub expected_mu0: Option<f64>,
+    /// N_f at the last full model selection (warm starts in between).
+    pub n_at_selection: f64,
+    /// The occurrence record (oldest first).
+    pub occurrences: VecDeque<Occurrence>,
+}
+
+impl<F> LearnedFeature<F> {
+    /// A fresh feature without history: KSD 0, no model.
+    pub fn new(id: u64, feature: F, created: u64) -> Self {
+        Self {
+            id,
+            feature,
+            created,
+            times_chosen: 0,
+            times_present: 0,
+            threshold: Threshold { alpha: 1.0, ksd: 0.0 },
+            mixture: None,
+            expected_mu0: None,
+            n_at_selection: 0.0,
+            occurrences: VecDeque::new(),
+        }
+    }
+
+    /// The offset μ_k* of the most concentrated component modelling ≥ `min_points` points.
+    pub fn offset(&self, min_points: f64) -> Option<(f64, f64)> {
+        self.mixture.as_ref()?.most_concentrated(min_points).map(|c| (c.mu, c.kappa))
+    }
+
+    /// θ_h(f) = θ_f + μ_k* for a feature measured at orientation `orientation`.
+    pub fn predict(&self, orientation: f64, min_points: f64) -> Option<f64> {
+        self.offset(min_points).map(|(mu, _)| wrap(orientation + mu))
+    }
+
+    /// Present and usable: f_f > α_f, KSD_f > 0 and a component to predict from.
+    pub fn usable(&self, response: f64, min_points: f64) -> bool {
+        self.threshold.ksd > 0.0 && response > self.threshold.alpha && self.offset(min_points).is_some()
+    }
+
+    /// Algorithm 6.1: (1) α_f, KSD_f from the occurrences labelled by t_Δθ; (2) the mixture of
+    /// offsets over occurrences with f_f > α_f; (3) Ê[μ0] (Eq. 6.8).
+    ///
+    /// Occurrences without a recorded prediction (the feature had no model yet) carry no label;
+    /// while *no* occurrence is labelled the model is provisional: α below every response, KSD 0
+    /// (never chosen) but a mixture over all occurrences, so that the feature starts recording
+    /// predictions. Full K selection runs when N_f is small or has grown by `reselect_growth`
+    /// since the last selection; otherwise EM is warm-started from the current mixture.
+    pub fn refit(&mut self, t_delta_theta: f64, p: &LearnerParams, rng: &mut PreshapeRng) {
+        let pairs: Vec<(f64, bool)> =
+            self.occurrences.iter().filter_map(|o| o.error.map(|e| (o.response, e < t_delta_theta))).collect();
+        self.threshold = if pairs.is_empty() {
+            let low = self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min);
+            Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0 }
+        } else {
+            threshold(&pairs)
+        };
+        // A non-characteristic feature still needs a model to keep recording predictions.
+        let alpha = if self.threshold.ksd > 0.0 {
+            self.threshold.alpha
+        } else {
+            self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min) - 1e-9
+        };
+        let data: Vec<f64> = self.occurrences.iter().filter(|o| o.response > alpha).filter_map(|o| o.offset).collect();
+        let opt = FitOptions {
+            k_max: p.k_max,
+            restarts: p.restarts,
+            kappa_max: p.kappa_max,
+            min_points_per_component: p.min_component_points.max(1.0),
+            ..FitOptions::default()
+        };
+        let n = data.len() as f64;
+        let reselect = data.len() < p.reselect_below
+            || n >= p.reselect_growth * self.n_at_selection
+            || n < self.n_at_selection / p.reselect_growth;
+        self.mixture = match (&self.mixture, reselect) {
+            (Some(m), false) if !data.is_empty() => Some(refine(&data, None, m, &opt)),
+            _ => {
+                self.n_at_selection = n;
+                fit(&data, None, &opt, rng)
+            }
+        };
+        self.expected_mu0 = self.offset(p.min_component_points).and_then(|(_, kappa)| {
+            let pairs: Vec<(f64, f64)> = self
+                .occurrences
+                .iter()
+                .filter(|o| o.response > self.threshold.alpha)
+                .filter_map(|o| o.error.map(|e| (o.mu0, e)))
+                .collect();
+            expected_mu0(&pairs, kappa)
+        });
+    }
+
+    /// Records this feature's measurement of a finished grasp (Algorithm 6.2 step 5).
+    pub fn record(&mut self, seq: u64, measured: (f64, f64), prediction: Option<f64>, outcome: (Option<f64>, f64)) {
+        let (response, orientation) = measured;
+        let (theta_final, mu0) = outcome;
+        let error = prediction.map(|h| theta_final.map_or(std::f64::consts::PI, |t| circular_distance(t, h)));
+        self.occurrences.push_back(Occurrence {
+            seq,
+            response,
+            orientation,
+            prediction,
+            error,
+            offset: theta_final.map(|t| wrap(t - orientation)),
+            mu0,
+        });
+    }
+
+    /// Drops occurrences older than instance `oldest_seq` (instance-list cap).
+    pub fn forget_before(&mut self, oldest_seq: u64) {
+        while self.occurrences.front().is_some_and(|o| o.seq < oldest_seq) {
+            self.occurrences.pop_front();
+        }
+    }
+}

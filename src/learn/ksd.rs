@@ -1,0 +1,118 @@
+//! The Kolmogorov–Smirnov threshold of a feature (Piater §6.4.2, Algorithm 6.1 step 1).
+//!
+//! Given the responses f_f of a feature's occurrences, each labelled correct (its prediction
+//! erred by less than t_Δθ) or false, α_f is the cut that maximises the KS distance between
+//! the two conditional response distributions, signed so that correct cases lie *above* it:
+//! KSD_f = max_α [F_false(α) − F_correct(α)]. When no cut puts more correct than false mass
+//! above it the feature is not characteristic and KSD_f = 0.
+
+use serde::{Deserialize, Serialize};
+
+/// A threshold α_f and its KS distance KSD_f ∈ [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Threshold {
+    /// Cut point: the feature counts as present when f_f > α_f.
+    pub alpha: f64,
+    /// The KS distance at α_f (0 for a non-characteristic feature).
+    pub ksd: f64,
+}
+
+/// Computes (α_f, KSD_f) from `(response, correct)` pairs.
+///
+/// α_f is placed midway between the two distinct responses that the best cut separates.
+/// Conventions for degenerate histories (documented choices): no pairs or no correct case →
+/// KSD 0 with α above every response (never present); correct cases but no false case → KSD 1
+/// with α just below the smallest response (every prediction so far was right). A
+/// non-characteristic feature keeps α at the top response so it is never "present".
+pub fn threshold(pairs: &[(f64, bool)]) -> Threshold {
+    let n_correct = pairs.iter().filter(|p| p.1).count();
+    let n_false = pairs.len() - n_correct;
+    let top = pairs.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    if pairs.is_empty() {
+        return Threshold { alpha: 1.0, ksd: 0.0 };
+    }
+    if n_correct == 0 {
+        return Threshold { alpha: top, ksd: 0.0 };
+    }
+    if n_false == 0 {
+        let low = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        return Threshold { alpha: low - 1e-9 * (1.0 + low.abs()), ksd: 1.0 };
+    }
+    let mut sorted: Vec<(f64, bool)> = pairs.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (fc, ff) = (1.0 / n_correct as f64, 1.0 / n_false as f64);
+    let (mut cdf_c, mut cdf_f) = (0.0, 0.0);
+    let mut best = Threshold { alpha: top, ksd: 0.0 };
+    let mut i = 0;
+    while i < sorted.len() {
+        let v = sorted[i].0;
+        while i < sorted.len() && sorted[i].0 == v {
+            if sorted[i].1 {
+                cdf_c += fc;
+            } else {
+                cdf_f += ff;
+            }
+            i += 1;
+        }
+        if i == sorted.len() {
+            break;
+        }
+        let d = cdf_f - cdf_c;
+        if d > best.ksd + 1e-12 {
+            best = Threshold { alpha: 0.5 * (v + sorted[i].0), ksd: d };
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Stage};
+    use rand::RngExt;
+
+    #[test]
+    fn finds_a_planted_cut() {
+        let mut rng = stream(5, 0, Stage::Learn);
+        // Correct cases have responses in (0.62, 1], false ones in [0, 0.6).
+        let pairs: Vec<(f64, bool)> = (0..400)
+            .map(|i| {
+                let correct = i % 2 == 0;
+                let u: f64 = rng.random();
+                (if correct { 0.62 + 0.38 * u } else { 0.6 * u }, correct)
+            })
+            .collect();
+        let t = threshold(&pairs);
+        assert!((t.ksd - 1.0).abs() < 1e-12, "{t:?}");
+        assert!(t.alpha > 0.58 && t.alpha < 0.64, "{t:?}");
+        // With overlap the cut still lands near the planted value.
+        let noisy: Vec<(f64, bool)> = (0..2000)
+            .map(|_| {
+                let r: f64 = rng.random();
+                let correct = if r > 0.7 { rng.random::<f64>() < 0.9 } else { rng.random::<f64>() < 0.1 };
+                (r, correct)
+            })
+            .collect();
+        let t = threshold(&noisy);
+        assert!((t.alpha - 0.7).abs() < 0.03 && t.ksd > 0.6, "{t:?}");
+    }
+
+    #[test]
+    fn independent_responses_give_near_zero() {
+        let mut rng = stream(6, 0, Stage::Learn);
+        let pairs: Vec<(f64, bool)> = (0..4000).map(|_| (rng.random::<f64>(), rng.random::<f64>() < 0.5)).collect();
+        assert!(threshold(&pairs).ksd < 0.05);
+        // Correct cases *below* the cut: not characteristic.
+        let inverted: Vec<(f64, bool)> = (0..100).map(|i| (i as f64 / 100.0, i < 50)).collect();
+        assert_eq!(threshold(&inverted).ksd, 0.0);
+    }
+
+    #[test]
+    fn degenerate_histories() {
+        assert_eq!(threshold(&[]).ksd, 0.0);
+        assert_eq!(threshold(&[(0.5, false)]).ksd, 0.0);
+        let t = threshold(&[(0.5, true), (0.7, true)]);
+        assert_eq!(t.ksd, 1.0);
+        assert!(t.alpha < 0.5);
+    }
+}

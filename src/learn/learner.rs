@@ -1,0 +1,378 @@
+//! The on-line visual learner (Piater Algorithm 6.2) over any [`FeatureSpace`].
+//!
+//! State: per finger class a feature set F_c, a capped instance list, and the running mean μ0
+//! of the class's grasps (for exploration). Everything serialises, and the learner draws no
+//! randomness of its own (all from the `PreshapeRng` passed in), so a restored learner makes
+//! exactly the same decisions as the original.
+
+use std::collections::VecDeque;
+
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+use super::feature::LearnedFeature;
+use super::params::LearnerParams;
+use super::space::{FeatureSpace, FingerClass};
+use super::von_mises::circular_distance;
+use crate::params::ParamError;
+use crate::rng::PreshapeRng;
+
+/// One executed grasp in a class's instance list (the per-feature columns live in each
+/// feature's [`super::feature::Occurrence`] record under the same `seq`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Instance {
+    /// Sequence number within the class.
+    pub seq: u64,
+    /// Learning episode.
+    pub episode: u64,
+    /// Initial hand azimuth executed (rad).
+    pub azimuth: f64,
+    /// Final hand azimuth θ_H after haptic convergence; None when the grasp failed.
+    pub final_azimuth: Option<f64>,
+    /// Achieved μ0; None = ∞ (no force closure).
+    pub mu0: Option<f64>,
+    /// Probes the haptic controller needed.
+    pub probes: u32,
+}
+
+/// A feature set F_c with its instance list.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClassState<F> {
+    /// F_c.
+    pub features: Vec<LearnedFeature<F>>,
+    /// Capped instance list, oldest first.
+    pub instances: VecDeque<Instance>,
+    /// Next instance sequence number.
+    pub next_seq: u64,
+    /// Sum of effective μ0 over every grasp of this class (exploration score).
+    pub mu0_sum: f64,
+    /// Number of grasps of this class.
+    pub grasps: u64,
+}
+
+impl<F> Default for ClassState<F> {
+    fn default() -> Self {
+        Self { features: Vec::new(), instances: VecDeque::new(), next_seq: 0, mu0_sum: 0.0, grasps: 0 }
+    }
+}
+
+/// A feature measured in the current image at recommendation time (Algorithm 6.2 step 2a).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    /// Feature id.
+    pub id: u64,
+    /// Response f_f.
+    pub response: f64,
+    /// Orientation θ_f (world azimuth).
+    pub orientation: f64,
+    /// Its prediction θ_h(f), if it has a model.
+    pub prediction: Option<f64>,
+}
+
+/// What to do before touching (Algorithm 6.2 steps 1–4), plus what learning needs afterwards.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Recommendation {
+    /// Finger class c.
+    pub class: FingerClass,
+    /// θ_h = θ_f* + μ_k*; None = blind (the caller draws a random azimuth).
+    pub azimuth: Option<f64>,
+    /// Id of f*_c, when a feature is present.
+    pub feature: Option<u64>,
+    /// Score per class (index by [`FingerClass::index`]): Ê[μ0(f*_c)] or, with no feature
+    /// present, the class's mean μ0 (0 before any grasp).
+    pub scores: [f64; 2],
+    /// Measurements of every feature of each class in this image.
+    pub measurements: [Vec<Measurement>; 2],
+}
+
+/// The executed grasp and its outcome, as the learner needs it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GraspRecord {
+    /// Class executed.
+    pub class: FingerClass,
+    /// Initial azimuth executed (the recommendation's, or the caller's random one if blind).
+    pub azimuth: f64,
+    /// Final azimuth θ_H; None when the grasp failed (no convergence / dropped).
+    pub final_azimuth: Option<f64>,
+    /// μ0; None = ∞.
+    pub mu0: Option<f64>,
+    /// Probes used.
+    pub probes: u32,
+}
+
+/// What one learning step did.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct LearnReport {
+    /// Learning is frozen: nothing changed.
+    pub frozen: bool,
+    /// Error of the executed azimuth |θ_H − θ_h| (π for a failed grasp).
+    pub error: f64,
+    /// t_Δθ in force (rad).
+    pub t_delta_theta: f64,
+    /// Whether F_c was refitted (step 7).
+    pub refitted: bool,
+    /// Error of the renewed prediction (step 8); None if no feature was present.
+    pub repredicted_error: Option<f64>,
+    /// Ids of features added (step 10).
+    pub added: Vec<u64>,
+    /// Number of features pruned.
+    pub pruned: usize,
+}
+
+/// The learner's complete state (serialises to `learner.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VisualLearner<F> {
+    /// Settings.
+    pub params: LearnerParams,
+    /// F_2 and F_3 with their instance lists.
+    pub classes: [ClassState<F>; 2],
+    /// Next feature id.
+    pub next_id: u64,
+    /// Learning episodes so far (drives the t_Δθ schedule and pruning).
+    pub episodes: u64,
+    /// When frozen, `learn` changes nothing (test phases).
+    pub frozen: bool,
+}
+
+/// f*_c = argmax KSD over usable measured features; returns (index in F_c, θ_h).
+fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], min_points: f64) -> Option<(usize, f64)> {
+    let mut best: Option<(usize, f64, f64)> = None;
+    for m in meas {
+        let Some(i) = features.iter().position(|f| f.id == m.id) else { continue };
+        let f = &features[i];
+        if !f.usable(m.response, min_points) {
+            continue;
+        }
+        let Some(h) = f.predict(m.orientation, min_points) else { continue };
+        if best.is_none_or(|b| f.threshold.ksd > b.2) {
+            best = Some((i, h, f.threshold.ksd));
+        }
+    }
+    best.map(|b| (b.0, b.1))
+}
+
+impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
+    /// An empty learner (F_2 = F_3 = ∅).
+    pub fn new(params: LearnerParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params, classes: Default::default(), next_id: 0, episodes: 0, frozen: false })
+    }
+
+    /// Freezes or unfreezes learning.
+    pub fn set_frozen(&mut self, frozen: bool) {
+        self.frozen = frozen;
+    }
+
+    /// The feature set F_c.
+    pub fn features(&self, class: FingerClass) -> &[LearnedFeature<F>] {
+        &self.classes[class.index()].features
+    }
+
+    /// t_Δθ in force now (rad).
+    pub fn t_delta_theta(&self) -> f64 {
+        self.params.t_delta_theta(self.episodes)
+    }
+
+    /// Mean effective μ0 of the class's grasps, 0 before any (optimistic exploration score).
+    pub fn class_mean_mu0(&self, class: FingerClass) -> f64 {
+        let s = &self.classes[class.index()];
+        if s.grasps == 0 {
+            0.0
+        } else {
+            s.mu0_sum / s.grasps as f64
+        }
+    }
+
+    /// Algorithm 6.2 steps 1–4: measure F_2 and F_3, take f*_c = argmax KSD among present
+    /// features, choose c = argmin Ê[μ0(f*_c)], and θ_h = θ_f* + μ_k*.
+    ///
+    /// On-line exploration (ALGORITHMS.md §7): a class with no present feature is scored by the
+    /// mean μ0 of its own past grasps (0 before any), so an untried or promising class is
+    /// tried blind until its features decide. Exact ties are broken by one coin from `rng`
+    /// (always drawn, so the stream stays aligned).
+    pub fn recommend<S>(&self, space: &S, image: &S::Image, rng: &mut PreshapeRng) -> Recommendation
+    where
+        S: FeatureSpace<Feature = F>,
+    {
+        let min_points = self.params.min_component_points;
+        let mut measurements: [Vec<Measurement>; 2] = [Vec::new(), Vec::new()];
+        let mut picks = [None, None];
+        let mut scores = [0.0; 2];
+        for c in FingerClass::ALL {
+            let feats = &self.classes[c.index()].features;
+            let meas: Vec<Measurement> = feats
+                .iter()
+                .filter_map(|f| {
+                    space.evaluate(&f.feature, image).map(|(response, orientation)| Measurement {
+                        id: f.id,
+                        response,
+                        orientation,
+                        prediction: f.predict(orientation, min_points),
+                    })
+                })
+                .collect();
+            picks[c.index()] = select(feats, &meas, min_points);
+            scores[c.index()] = match picks[c.index()] {
+                Some((i, _)) => feats[i].expected_mu0.unwrap_or(self.params.mu0_poor),
+                None => self.class_mean_mu0(c),
+            };
+            measurements[c.index()] = meas;
+        }
+        let coin: bool = rng.random();
+        let class = if scores[0] < scores[1] || (scores[0] == scores[1] && coin) {
+            FingerClass::Two
+        } else {
+            FingerClass::Three
+        };
+        let pick = picks[class.index()];
+        Recommendation {
+            class,
+            azimuth: pick.map(|p| p.1),
+            feature: pick.map(|p| self.classes[class.index()].features[p.0].id),
+            scores,
+            measurements,
+        }
+    }
+
+    /// Algorithm 6.2 steps 5–10 for the executed grasp `grasp` following `rec`.
+    ///
+    /// A failed grasp (θ_H = None) is recorded with error π and μ0 = `mu0_poor`: it counts as a
+    /// false prediction for every feature's KSD, lowers Ê[μ0] of features that recommended it,
+    /// contributes no offset to any mixture, and always triggers the refit (step 7) and, lacking
+    /// θ_H to check a renewed prediction against, the addition of new features (step 10).
+    pub fn learn<S>(
+        &mut self,
+        space: &S,
+        image: &S::Image,
+        rec: &Recommendation,
+        grasp: &GraspRecord,
+        rng: &mut PreshapeRng,
+    ) -> LearnReport
+    where
+        S: FeatureSpace<Feature = F>,
+    {
+        let t = self.t_delta_theta();
+        let mut report = LearnReport { frozen: self.frozen, t_delta_theta: t, ..Default::default() };
+        if self.frozen {
+            return report;
+        }
+        let p = self.params.clone();
+        let ci = grasp.class.index();
+        let mu0 = match grasp.final_azimuth {
+            Some(_) => grasp.mu0.unwrap_or(p.mu0_poor).min(p.mu0_poor),
+            None => p.mu0_poor,
+        };
+        let theta_h = grasp.final_azimuth;
+        let episode = self.episodes;
+        let meas = rec.measurements[ci].clone();
+        // Step 5: append the instance.
+        let cls = &mut self.classes[ci];
+        let seq = cls.next_seq;
+        cls.next_seq += 1;
+        cls.instances.push_back(Instance {
+            seq,
+            episode,
+            azimuth: grasp.azimuth,
+            final_azimuth: theta_h,
+            mu0: grasp.mu0,
+            probes: grasp.probes,
+        });
+        cls.mu0_sum += mu0;
+        cls.grasps += 1;
+        for m in &meas {
+            if let Some(f) = cls.features.iter_mut().find(|f| f.id == m.id) {
+                if f.usable(m.response, p.min_component_points) {
+                    f.times_present += 1;
+                }
+                if rec.class == grasp.class && rec.feature == Some(f.id) {
+                    f.times_chosen += 1;
+                }
+                f.record(seq, (m.response, m.orientation), m.prediction, (theta_h, mu0));
+            }
+        }
+        while cls.instances.len() > p.instance_cap {
+            cls.instances.pop_front();
+        }
+        if let Some(oldest) = cls.instances.front().map(|i| i.seq) {
+            cls.features.iter_mut().for_each(|f| f.forget_before(oldest));
+        }
+        // Step 6: was the executed azimuth right?
+        let err = |h: f64| theta_h.map_or(std::f64::consts::PI, |t| circular_distance(t, h));
+        report.error = err(grasp.azimuth);
+        if report.error >= t {
+            // Step 7: refit every feature of the class (Algorithm 6.1).
+            for f in cls.features.iter_mut() {
+                f.refit(t, &p, rng);
+            }
+            report.refitted = true;
+            // Step 8: predict again with c fixed.
+            report.repredicted_error = select(&cls.features, &meas, p.min_component_points).map(|(_, h)| err(h));
+            // Step 9/10: still wrong → a sampled and an expanded feature.
+            if report.repredicted_error.is_none_or(|e| e >= t) {
+                let parent = if cls.features.is_empty() { None } else { Some(rng.random_range(0..cls.features.len())) };
+                let mut new = Vec::new();
+                if let Some(f) = space.sample(image, rng) {
+                    new.push(f);
+                }
+                if let Some(f) = parent.and_then(|i| space.expand(&cls.features[i].feature, image, rng)) {
+                    new.push(f);
+                }
+                for f in new {
+                    if cls.features.iter().any(|g| g.feature == f) {
+                        continue;
+                    }
+                    let mut lf = LearnedFeature::new(self.next_id, f, episode);
+                    self.next_id += 1;
+                    if let Some(m) = space.evaluate(&lf.feature, image) {
+                        lf.record(seq, m, None, (theta_h, mu0));
+                    }
+                    report.added.push(lf.id);
+                    cls.features.push(lf);
+                }
+                report.pruned += enforce_cap(&mut cls.features, p.feature_cap, episode);
+            }
+        }
+        self.episodes += 1;
+        if self.episodes % p.prune_period == 0 {
+            for c in self.classes.iter_mut() {
+                report.pruned += prune(&mut c.features, &p, self.episodes);
+            }
+        }
+        report
+    }
+}
+
+/// Weakest first: lower KSD, then fewer uses, then older.
+fn weakness_order<F>(a: &LearnedFeature<F>, b: &LearnedFeature<F>) -> std::cmp::Ordering {
+    a.threshold.ksd.total_cmp(&b.threshold.ksd).then(a.times_chosen.cmp(&b.times_chosen)).then(a.id.cmp(&b.id))
+}
+
+/// Removes the weakest features created before `episode` until at most `cap` remain.
+fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, cap: usize, episode: u64) -> usize {
+    let mut removed = 0;
+    while features.len() > cap {
+        let victim = features
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.created < episode)
+            .min_by(|a, b| weakness_order(a.1, b.1))
+            .map(|(i, _)| i);
+        match victim {
+            Some(i) => {
+                features.remove(i);
+                removed += 1;
+            }
+            None => break,
+        }
+    }
+    removed
+}
+
+/// Pruning rule (every `prune_period` episodes): drop every feature at least `prune_min_age`
+/// episodes old whose KSD_f is below `prune_min_ksd` (weak features are never chosen, Alg. 6.2
+/// step 2b, so they only cost time); then bound the set to `feature_cap`, weakest first.
+fn prune<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, now: u64) -> usize {
+    let before = features.len();
+    features.retain(|f| now.saturating_sub(f.created) < p.prune_min_age || f.threshold.ksd >= p.prune_min_ksd);
+    before - features.len() + enforce_cap(features, p.feature_cap, now)
+}

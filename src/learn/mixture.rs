@@ -1,0 +1,373 @@
+//! Von Mises mixtures p_mix(θ) = Σ_k P(k) p_vM(θ | μ_k, κ_k) (Piater Eq. 6.4), fitted by
+//! maximum likelihood (Eq. 6.5) with EM and the number of components chosen by ICL.
+//!
+//! Why EM rather than the dissertation's gradient ascent (Eqs. 6.6–6.7): both maximise the
+//! same likelihood, but EM needs no step size, keeps P(k) on the simplex and κ ≥ 0 by
+//! construction, increases the likelihood monotonically, and its κ M-step is exact —
+//! the weighted ML condition A(κ_k) = R̄_k is solved by the Newton inverse
+//! [`a_inverse`] — so it converges in a few dozen cheap iterations.
+
+use std::f64::consts::TAU;
+
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+use super::von_mises::{a_inverse, circular_mean, wrap};
+
+/// One component of a von Mises mixture.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Component {
+    /// Mixing weight P(k).
+    pub weight: f64,
+    /// Mean direction μ_k (rad, in (−π, π]).
+    pub mu: f64,
+    /// Concentration κ_k ≥ 0 (capped).
+    pub kappa: f64,
+}
+
+/// A fitted mixture: its components and the (weighted) number of points N_f it models.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Mixture {
+    /// The components, sorted by mean direction.
+    pub components: Vec<Component>,
+    /// Total weight of the data the mixture was fitted to (N_f).
+    pub n: f64,
+    /// Log-likelihood of that data.
+    pub log_likelihood: f64,
+    /// The ICL criterion value of this fit (lower is better).
+    pub icl: f64,
+}
+
+/// Settings of one mixture fit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitOptions {
+    /// Largest number of components tried (K_max).
+    pub k_max: usize,
+    /// Random restarts per K ≥ 2 (K = 1 is closed form).
+    pub restarts: usize,
+    /// Cap on every κ (degenerate data: identical angles).
+    pub kappa_max: f64,
+    /// EM iteration limit per run.
+    pub max_iter: usize,
+    /// Stop when the log-likelihood improves by less than `tol · N`.
+    pub tol: f64,
+    /// Every component must model at least this many points on average (limits K ≤ N / this).
+    pub min_points_per_component: f64,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self { k_max: 6, restarts: 4, kappa_max: 1000.0, max_iter: 200, tol: 1e-7, min_points_per_component: 3.0 }
+    }
+}
+
+impl Mixture {
+    /// The mixture density p_mix(θ).
+    pub fn density(&self, theta: f64) -> f64 {
+        self.components.iter().map(|c| c.weight * super::von_mises::density(theta, c.mu, c.kappa)).sum()
+    }
+
+    /// k* = argmax κ_k over components modelling at least `min_points` points (N P(k) ≥ 3 in
+    /// Algorithm 6.2 step 3); None when no component qualifies.
+    pub fn most_concentrated(&self, min_points: f64) -> Option<&Component> {
+        self.components
+            .iter()
+            .filter(|c| self.n * c.weight >= min_points - 1e-9)
+            .max_by(|a, b| a.kappa.total_cmp(&b.kappa).then(b.mu.total_cmp(&a.mu)))
+    }
+}
+
+/// Precomputed cos/sin of the data, shared by every EM run.
+struct Data<'a> {
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    w: &'a [f64],
+    total: f64,
+}
+
+/// Per-component log normaliser and the cartesian mean direction.
+#[derive(Clone, Copy)]
+struct Prepared {
+    ln_w: f64,
+    kc: f64,
+    ks: f64,
+    kappa: f64,
+    ln_norm: f64,
+}
+
+fn prepare(c: &[Component]) -> Vec<Prepared> {
+    c.iter()
+        .map(|c| Prepared {
+            ln_w: c.weight.max(1e-300).ln(),
+            kc: c.kappa * c.mu.cos(),
+            ks: c.kappa * c.mu.sin(),
+            kappa: c.kappa,
+            ln_norm: TAU.ln() + pxfm::f_i0e(c.kappa).ln(),
+        })
+        .collect()
+}
+
+/// E-step for one point: fills `resp` with responsibilities, returns ln p_mix.
+fn e_point(p: &[Prepared], cos: f64, sin: f64, resp: &mut [f64]) -> f64 {
+    let mut max = f64::NEG_INFINITY;
+    for (k, c) in p.iter().enumerate() {
+        // κ cos(θ−μ) − κ − ln(2π I0e(κ)) + ln P(k)
+        let l = c.kc * cos + c.ks * sin - c.kappa - c.ln_norm + c.ln_w;
+        resp[k] = l;
+        max = max.max(l);
+    }
+    let mut sum = 0.0;
+    for r in resp.iter_mut() {
+        *r = (*r - max).exp();
+        sum += *r;
+    }
+    for r in resp.iter_mut() {
+        *r /= sum;
+    }
+    max + sum.ln()
+}
+
+/// Runs EM from `init`; returns (components, log-likelihood, soft-assignment entropy).
+fn em(data: &Data, mut comps: Vec<Component>, opt: &FitOptions) -> (Vec<Component>, f64, f64) {
+    let k = comps.len();
+    let n = data.cos.len();
+    let mut resp = vec![0.0; k];
+    let mut prev = f64::NEG_INFINITY;
+    let mut acc = vec![(0.0, 0.0, 0.0); k];
+    for _ in 0..opt.max_iter {
+        let p = prepare(&comps);
+        acc.iter_mut().for_each(|a| *a = (0.0, 0.0, 0.0));
+        let mut ll = 0.0;
+        for i in 0..n {
+            ll += data.w[i] * e_point(&p, data.cos[i], data.sin[i], &mut resp);
+            for (a, &r) in acc.iter_mut().zip(&resp) {
+                let wr = data.w[i] * r;
+                a.0 += wr;
+                a.1 += wr * data.cos[i];
+                a.2 += wr * data.sin[i];
+            }
+        }
+        for (c, a) in comps.iter_mut().zip(&acc) {
+            if a.0 <= 1e-12 * data.total {
+                // An empty component keeps its direction, becomes broad and negligible.
+                c.weight = 1e-12;
+                c.kappa = 0.0;
+                continue;
+            }
+            c.weight = a.0 / data.total;
+            c.mu = a.2.atan2(a.1);
+            let r = ((a.1 * a.1 + a.2 * a.2).sqrt() / a.0).min(1.0);
+            c.kappa = a_inverse(r).min(opt.kappa_max);
+        }
+        if ll - prev < opt.tol * data.total.max(1.0) {
+            prev = ll;
+            break;
+        }
+        prev = ll;
+    }
+    // Final likelihood and entropy with the final parameters.
+    let p = prepare(&comps);
+    let (mut ll, mut ent) = (0.0, 0.0);
+    for i in 0..n {
+        ll += data.w[i] * e_point(&p, data.cos[i], data.sin[i], &mut resp);
+        ent -= data.w[i] * resp.iter().filter(|&&r| r > 0.0).map(|&r| r * r.ln()).sum::<f64>();
+    }
+    let _ = prev;
+    (comps, ll, ent)
+}
+
+/// k-means++-style seeding on the circle: means drawn among the data, κ from the seed partition.
+fn seed(angles: &[f64], k: usize, opt: &FitOptions, rng: &mut impl RngExt) -> Vec<Component> {
+    let n = angles.len();
+    let mut mus = vec![angles[rng.random_range(0..n)]];
+    while mus.len() < k {
+        let d: Vec<f64> =
+            angles.iter().map(|&a| mus.iter().map(|&m| 1.0 - (a - m).cos()).fold(f64::INFINITY, f64::min)).collect();
+        let total: f64 = d.iter().sum();
+        let pick = if total <= 0.0 {
+            rng.random_range(0..n)
+        } else {
+            let mut u = rng.random::<f64>() * total;
+            let mut j = n - 1;
+            for (i, &di) in d.iter().enumerate() {
+                if u < di {
+                    j = i;
+                    break;
+                }
+                u -= di;
+            }
+            j
+        };
+        mus.push(angles[pick]);
+    }
+    // Hard partition → initial κ per component.
+    let mut groups: Vec<Vec<f64>> = vec![Vec::new(); k];
+    for &a in angles {
+        let j = (0..k).min_by(|&x, &y| (1.0 - (a - mus[x]).cos()).total_cmp(&(1.0 - (a - mus[y]).cos()))).unwrap_or(0);
+        groups[j].push(a);
+    }
+    mus.iter()
+        .zip(&groups)
+        .map(|(&mu, g)| {
+            let (_, r) = circular_mean(g, None);
+            let kappa = if g.len() < 2 { 1.0 } else { a_inverse(r).min(opt.kappa_max) };
+            Component { weight: 1.0 / k as f64, mu, kappa }
+        })
+        .collect()
+}
+
+/// ICL = −2 ln L + (3K − 1) ln N + 2 · entropy of the soft assignments.
+fn icl(ll: f64, entropy: f64, k: usize, n: f64) -> f64 {
+    -2.0 * ll + (3 * k - 1) as f64 * n.max(1.0).ln() + 2.0 * entropy
+}
+
+fn finish(mut comps: Vec<Component>, ll: f64, entropy: f64, total: f64) -> Mixture {
+    for c in comps.iter_mut() {
+        c.mu = wrap(c.mu);
+    }
+    comps.sort_by(|a, b| a.mu.total_cmp(&b.mu));
+    let k = comps.len();
+    Mixture { components: comps, n: total, log_likelihood: ll, icl: icl(ll, entropy, k, total) }
+}
+
+/// Fits K = `k` components by EM with `restarts` seeded restarts (best likelihood kept).
+pub fn fit_k(angles: &[f64], weights: Option<&[f64]>, k: usize, opt: &FitOptions, rng: &mut impl RngExt) -> Mixture {
+    let ones;
+    let w = match weights {
+        Some(w) => w,
+        None => {
+            ones = vec![1.0; angles.len()];
+            &ones
+        }
+    };
+    let data = Data {
+        cos: angles.iter().map(|a| a.cos()).collect(),
+        sin: angles.iter().map(|a| a.sin()).collect(),
+        w,
+        total: w.iter().sum(),
+    };
+    let k = k.max(1);
+    if k == 1 {
+        let (mu, r) = circular_mean(angles, Some(w));
+        let c = Component { weight: 1.0, mu, kappa: a_inverse(r).min(opt.kappa_max) };
+        let (comps, ll, ent) = em(&data, vec![c], &FitOptions { max_iter: 0, ..*opt });
+        return finish(comps, ll, ent, data.total);
+    }
+    let mut best: Option<(Vec<Component>, f64, f64)> = None;
+    for _ in 0..opt.restarts.max(1) {
+        let init = seed(angles, k, opt, rng);
+        let run = em(&data, init, opt);
+        if best.as_ref().is_none_or(|b| run.1 > b.1) {
+            best = Some(run);
+        }
+    }
+    let (comps, ll, ent) = best.expect("at least one restart");
+    finish(comps, ll, ent, data.total)
+}
+
+/// Refines an existing mixture by EM on new data (warm start, same K, no model selection).
+pub fn refine(angles: &[f64], weights: Option<&[f64]>, start: &Mixture, opt: &FitOptions) -> Mixture {
+    let ones;
+    let w = match weights {
+        Some(w) => w,
+        None => {
+            ones = vec![1.0; angles.len()];
+            &ones
+        }
+    };
+    let data = Data {
+        cos: angles.iter().map(|a| a.cos()).collect(),
+        sin: angles.iter().map(|a| a.sin()).collect(),
+        w,
+        total: w.iter().sum(),
+    };
+    let (comps, ll, ent) = em(&data, start.components.clone(), opt);
+    finish(comps, ll, ent, data.total)
+}
+
+/// Fits K = 1..K_max and returns the fit with the lowest ICL; None for empty data.
+///
+/// K is limited to N / `min_points_per_component` (at least 1), so tiny data (N < 3) and
+/// degenerate data (all angles equal: R̄ = 1, κ capped at `kappa_max`) give one defined
+/// component, never NaN.
+pub fn fit(angles: &[f64], weights: Option<&[f64]>, opt: &FitOptions, rng: &mut impl RngExt) -> Option<Mixture> {
+    if angles.is_empty() {
+        return None;
+    }
+    let total: f64 = weights.map_or(angles.len() as f64, |w| w.iter().sum());
+    if total <= 0.0 {
+        return None;
+    }
+    let k_cap = ((total / opt.min_points_per_component).floor() as usize).clamp(1, opt.k_max.max(1));
+    let mut best: Option<Mixture> = None;
+    for k in 1..=k_cap {
+        let m = fit_k(angles, weights, k, opt, rng);
+        if best.as_ref().is_none_or(|b| m.icl < b.icl) {
+            best = Some(m);
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::von_mises::{circular_distance, sample};
+    use crate::rng::{stream, Stage};
+
+    #[test]
+    fn degenerate_data_is_defined() {
+        let mut rng = stream(1, 0, Stage::Learn);
+        let opt = FitOptions::default();
+        for data in [vec![0.7], vec![0.7, 0.7], vec![1.0; 50], vec![0.2, 0.4]] {
+            let m = fit(&data, None, &opt, &mut rng).unwrap();
+            assert_eq!(m.components.len(), 1);
+            let c = m.components[0];
+            assert!(c.mu.is_finite() && c.kappa.is_finite() && m.icl.is_finite() && m.log_likelihood.is_finite());
+            assert!(c.kappa <= opt.kappa_max);
+        }
+        assert!(fit(&[], None, &opt, &mut rng).is_none());
+    }
+
+    /// Recovers K and the means for 1, 2 and 4 well separated components in ≥ 90 % of 50 seeds.
+    #[test]
+    fn icl_recovers_known_mixtures() {
+        let truths: [&[(f64, f64, f64)]; 3] = [
+            &[(1.0, 0.8, 30.0)],
+            &[(0.5, -2.0, 25.0), (0.5, 1.0, 40.0)],
+            &[(0.25, -2.5, 40.0), (0.25, -1.0, 30.0), (0.25, 0.6, 50.0), (0.25, 2.2, 35.0)],
+        ];
+        let opt = FitOptions::default();
+        for truth in truths {
+            let mut hits = 0;
+            for seed in 0..50 {
+                let mut rng = stream(seed, truth.len() as u64, Stage::Learn);
+                let mut xs = Vec::new();
+                for &(w, mu, kappa) in truth {
+                    for _ in 0..(w * 200.0) as usize {
+                        xs.push(sample(mu, kappa, &mut rng));
+                    }
+                }
+                let m = fit(&xs, None, &opt, &mut rng).unwrap();
+                let means_ok = m.components.len() == truth.len()
+                    && truth
+                        .iter()
+                        .all(|t| m.components.iter().any(|c| circular_distance(c.mu, t.1) < 5f64.to_radians()));
+                if means_ok {
+                    hits += 1;
+                }
+            }
+            assert!(hits >= 45, "K={}: {hits}/50", truth.len());
+        }
+    }
+
+    #[test]
+    fn weights_act_as_repetitions() {
+        let mut rng = stream(2, 0, Stage::Learn);
+        let opt = FitOptions { k_max: 1, ..FitOptions::default() };
+        let a = fit(&[0.1, 0.3, 0.3], None, &opt, &mut rng).unwrap();
+        let b = fit(&[0.1, 0.3], Some(&[1.0, 2.0]), &opt, &mut rng).unwrap();
+        assert!((a.components[0].mu - b.components[0].mu).abs() < 1e-12);
+        assert!((a.components[0].kappa - b.components[0].kappa).abs() < 1e-9 * a.components[0].kappa);
+    }
+}
