@@ -66,7 +66,7 @@ impl<F> LearnedFeature<F> {
             created,
             times_chosen: 0,
             times_present: 0,
-            threshold: Threshold { alpha: 1.0, ksd: 0.0 },
+            threshold: Threshold { alpha: 1.0, ksd: 0.0, n_correct: 0, n_false: 0 },
             mixture: None,
             expected_mu0: None,
             n_at_selection: 0.0,
@@ -84,9 +84,14 @@ impl<F> LearnedFeature<F> {
         self.offset(min_points).map(|(mu, _)| wrap(orientation + mu))
     }
 
-    /// Present and usable: f_f > α_f, KSD_f > 0 and a component to predict from.
-    pub fn usable(&self, response: f64, min_points: f64) -> bool {
-        self.threshold.ksd > 0.0 && response > self.threshold.alpha && self.offset(min_points).is_some()
+    /// The selection score: KSD_f's lower confidence bound (see [`Threshold::lower_bound`]).
+    pub fn score(&self, confidence: f64) -> f64 {
+        self.threshold.lower_bound(confidence)
+    }
+
+    /// Present and usable: f_f > α_f, a positive selection score and a component to predict from.
+    pub fn usable(&self, response: f64, min_points: f64, confidence: f64) -> bool {
+        self.score(confidence) > 0.0 && response > self.threshold.alpha && self.offset(min_points).is_some()
     }
 
     /// Algorithm 6.1: (1) α_f, KSD_f from the occurrences labelled by t_Δθ; (2) the mixture of
@@ -102,7 +107,7 @@ impl<F> LearnedFeature<F> {
             self.occurrences.iter().filter_map(|o| o.error.map(|e| (o.response, e < t_delta_theta))).collect();
         self.threshold = if pairs.is_empty() {
             let low = self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min);
-            Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0 }
+            Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0, n_correct: 0, n_false: 0 }
         } else {
             threshold(&pairs)
         };

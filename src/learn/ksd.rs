@@ -15,6 +15,24 @@ pub struct Threshold {
     pub alpha: f64,
     /// The KS distance at α_f (0 for a non-characteristic feature).
     pub ksd: f64,
+    /// Number of correct cases in the history.
+    pub n_correct: usize,
+    /// Number of false cases in the history.
+    pub n_false: usize,
+}
+
+impl Threshold {
+    /// KSD_f minus `c` times the two-sample KS scale √((n₁+n₂)/(n₁n₂)) (c = 1.36 is the 5 %
+    /// critical value): a lower confidence bound that keeps features with a handful of lucky
+    /// cases from out-ranking well-supported ones. With no false case, √(1/n₁).
+    pub fn lower_bound(&self, c: f64) -> f64 {
+        if self.ksd <= 0.0 || self.n_correct == 0 {
+            return self.ksd.min(0.0);
+        }
+        let (n1, n2) = (self.n_correct as f64, self.n_false as f64);
+        let scale = if self.n_false == 0 { (1.0 / n1).sqrt() } else { ((n1 + n2) / (n1 * n2)).sqrt() };
+        self.ksd - c * scale
+    }
 }
 
 /// Computes (α_f, KSD_f) from `(response, correct)` pairs.
@@ -29,20 +47,20 @@ pub fn threshold(pairs: &[(f64, bool)]) -> Threshold {
     let n_false = pairs.len() - n_correct;
     let top = pairs.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
     if pairs.is_empty() {
-        return Threshold { alpha: 1.0, ksd: 0.0 };
+        return Threshold { alpha: 1.0, ksd: 0.0, n_correct, n_false };
     }
     if n_correct == 0 {
-        return Threshold { alpha: top, ksd: 0.0 };
+        return Threshold { alpha: top, ksd: 0.0, n_correct, n_false };
     }
     if n_false == 0 {
         let low = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
-        return Threshold { alpha: low - 1e-9 * (1.0 + low.abs()), ksd: 1.0 };
+        return Threshold { alpha: low - 1e-9 * (1.0 + low.abs()), ksd: 1.0, n_correct, n_false };
     }
     let mut sorted: Vec<(f64, bool)> = pairs.to_vec();
     sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (fc, ff) = (1.0 / n_correct as f64, 1.0 / n_false as f64);
     let (mut cdf_c, mut cdf_f) = (0.0, 0.0);
-    let mut best = Threshold { alpha: top, ksd: 0.0 };
+    let mut best = Threshold { alpha: top, ksd: 0.0, n_correct, n_false };
     let mut i = 0;
     while i < sorted.len() {
         let v = sorted[i].0;
@@ -59,7 +77,7 @@ pub fn threshold(pairs: &[(f64, bool)]) -> Threshold {
         }
         let d = cdf_f - cdf_c;
         if d > best.ksd + 1e-12 {
-            best = Threshold { alpha: 0.5 * (v + sorted[i].0), ksd: d };
+            best = Threshold { alpha: 0.5 * (v + sorted[i].0), ksd: d, n_correct, n_false };
         }
     }
     best

@@ -83,6 +83,8 @@ pub struct Recommendation {
     pub scores: [f64; 2],
     /// Measurements of every feature of each class in this image.
     pub measurements: [Vec<Measurement>; 2],
+    /// The class was switched by ε-exploration (not the argmin).
+    pub explored: bool,
 }
 
 /// The executed grasp and its outcome, as the learner needs it.
@@ -134,18 +136,21 @@ pub struct VisualLearner<F> {
     pub frozen: bool,
 }
 
-/// f*_c = argmax KSD over usable measured features; returns (index in F_c, θ_h).
-fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], min_points: f64) -> Option<(usize, f64)> {
+/// f*_c = argmax KSD over usable measured features (ranked by the KSD lower confidence bound,
+/// see [`LearnedFeature::score`]); returns (index in F_c, θ_h).
+fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(usize, f64)> {
+    let min_points = p.min_component_points;
     let mut best: Option<(usize, f64, f64)> = None;
     for m in meas {
         let Some(i) = features.iter().position(|f| f.id == m.id) else { continue };
         let f = &features[i];
-        if !f.usable(m.response, min_points) {
+        if !f.usable(m.response, min_points, p.ksd_confidence) {
             continue;
         }
         let Some(h) = f.predict(m.orientation, min_points) else { continue };
-        if best.is_none_or(|b| f.threshold.ksd > b.2) {
-            best = Some((i, h, f.threshold.ksd));
+        let score = f.score(p.ksd_confidence);
+        if best.is_none_or(|b| score > b.2) {
+            best = Some((i, h, score));
         }
     }
     best.map(|b| (b.0, b.1))
@@ -188,8 +193,11 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     ///
     /// On-line exploration (ALGORITHMS.md §7): a class with no present feature is scored by the
     /// mean μ0 of its own past grasps (0 before any), so an untried or promising class is
-    /// tried blind until its features decide. Exact ties are broken by one coin from `rng`
-    /// (always drawn, so the stream stays aligned).
+    /// tried blind until its features decide. Exact ties are broken by a coin from `rng`.
+    /// In addition, while learning is not frozen, the other class is taken with the decaying
+    /// probability ε (`explore_*`): Algorithm 6.2 learns only from *angle* errors, so a wrong
+    /// class whose feature still gets the angle right would otherwise never be revisited.
+    /// Two uniforms are always drawn, so the stream stays aligned.
     pub fn recommend<S>(&self, space: &S, image: &S::Image, rng: &mut PreshapeRng) -> Recommendation
     where
         S: FeatureSpace<Feature = F>,
@@ -211,7 +219,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                     })
                 })
                 .collect();
-            picks[c.index()] = select(feats, &meas, min_points);
+            picks[c.index()] = select(feats, &meas, &self.params);
             scores[c.index()] = match picks[c.index()] {
                 Some((i, _)) => feats[i].expected_mu0.unwrap_or(self.params.mu0_poor),
                 None => self.class_mean_mu0(c),
@@ -219,11 +227,16 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             measurements[c.index()] = meas;
         }
         let coin: bool = rng.random();
-        let class = if scores[0] < scores[1] || (scores[0] == scores[1] && coin) {
+        let u: f64 = rng.random();
+        let mut class = if scores[0] < scores[1] || (scores[0] == scores[1] && coin) {
             FingerClass::Two
         } else {
             FingerClass::Three
         };
+        let explored = !self.frozen && u < self.params.explore_probability(self.episodes);
+        if explored {
+            class = FingerClass::ALL[1 - class.index()];
+        }
         let pick = picks[class.index()];
         Recommendation {
             class,
@@ -231,6 +244,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             feature: pick.map(|p| self.classes[class.index()].features[p.0].id),
             scores,
             measurements,
+            explored,
         }
     }
 
@@ -281,7 +295,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         cls.grasps += 1;
         for m in &meas {
             if let Some(f) = cls.features.iter_mut().find(|f| f.id == m.id) {
-                if f.usable(m.response, p.min_component_points) {
+                if f.usable(m.response, p.min_component_points, p.ksd_confidence) {
                     f.times_present += 1;
                 }
                 if rec.class == grasp.class && rec.feature == Some(f.id) {
@@ -306,7 +320,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             }
             report.refitted = true;
             // Step 8: predict again with c fixed.
-            report.repredicted_error = select(&cls.features, &meas, p.min_component_points).map(|(_, h)| err(h));
+            report.repredicted_error = select(&cls.features, &meas, &p).map(|(_, h)| err(h));
             // Step 9/10: still wrong → a sampled and an expanded feature.
             if report.repredicted_error.is_none_or(|e| e >= t) {
                 let parent = if cls.features.is_empty() { None } else { Some(rng.random_range(0..cls.features.len())) };

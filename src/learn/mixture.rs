@@ -57,7 +57,7 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     fn default() -> Self {
-        Self { k_max: 6, restarts: 4, kappa_max: 1000.0, max_iter: 200, tol: 1e-7, min_points_per_component: 3.0 }
+        Self { k_max: 6, restarts: 4, kappa_max: 1000.0, max_iter: 100, tol: 1e-5, min_points_per_component: 3.0 }
     }
 }
 

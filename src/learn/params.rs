@@ -23,6 +23,8 @@ pub struct LearnerParams {
     pub kappa_max: f64,
     /// A component must model at least this many points to give a prediction (Alg. 6.2 step 3).
     pub min_component_points: f64,
+    /// Features are ranked by KSD_f − c·√((n₁+n₂)/(n₁n₂)); this is c (0 = the plain KSD).
+    pub ksd_confidence: f64,
     /// Instances kept per finger class (oldest dropped).
     pub instance_cap: usize,
     /// Features kept per finger class (hard bound).
@@ -36,6 +38,12 @@ pub struct LearnerParams {
     /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
     /// and in the class exploration score.
     pub mu0_poor: f64,
+    /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
+    pub explore_start: f64,
+    /// Asymptotic exploration probability.
+    pub explore_end: f64,
+    /// Time constant of the exploration decay (learning episodes).
+    pub explore_tau: f64,
     /// A warm-started refit does full model selection again once N_f grows by this factor.
     pub reselect_growth: f64,
     /// Below this N_f every refit does full model selection.
@@ -52,12 +60,16 @@ impl Default for LearnerParams {
             restarts: 3,
             kappa_max: 1000.0,
             min_component_points: 3.0,
+            ksd_confidence: 1.36,
             instance_cap: 1000,
             feature_cap: 200,
             prune_period: 25,
             prune_min_age: 60,
             prune_min_ksd: 0.2,
             mu0_poor: 2.0,
+            explore_start: 0.2,
+            explore_end: 0.02,
+            explore_tau: 150.0,
             reselect_growth: 1.25,
             reselect_below: 60,
         }
@@ -74,15 +86,24 @@ impl LearnerParams {
         check_range("restarts", self.restarts as f64, 1.0, 100.0)?;
         check_range("kappa_max", self.kappa_max, 1.0, 1e5)?;
         check_non_negative("min_component_points", self.min_component_points)?;
+        check_range("ksd_confidence", self.ksd_confidence, 0.0, 10.0)?;
         check_range("instance_cap", self.instance_cap as f64, 10.0, 1e6)?;
         check_range("feature_cap", self.feature_cap as f64, 2.0, 1e5)?;
         check_range("prune_period", self.prune_period as f64, 1.0, 1e9)?;
         check_non_negative("prune_min_age", self.prune_min_age as f64)?;
         check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
         check_non_negative("mu0_poor", self.mu0_poor)?;
+        check_range("explore_start", self.explore_start, 0.0, 1.0)?;
+        check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
+        check_positive("explore_tau", self.explore_tau)?;
         check_range("reselect_growth", self.reselect_growth, 1.0, 100.0)?;
         check_non_negative("reselect_below", self.reselect_below as f64)?;
         Ok(())
+    }
+
+    /// ε, the probability of exploring the other finger class after `episodes` episodes.
+    pub fn explore_probability(&self, episodes: u64) -> f64 {
+        self.explore_end + (self.explore_start - self.explore_end) * (-(episodes as f64) / self.explore_tau).exp()
     }
 
     /// t_Δθ (radians) after `episodes` learning episodes.

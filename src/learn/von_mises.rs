@@ -103,9 +103,12 @@ pub fn a_inverse(r: f64) -> f64 {
     let mut lo = 2.0 * r * 0.5;
     let mut hi = (1.0 / (1.0 - r)).max(4.0 * r + 1.0);
     let mut k = a_inverse_initial(r).clamp(lo, hi);
-    for _ in 0..100 {
+    for _ in 0..60 {
         let a = a_ratio(k);
         let f = a - r;
+        if f == 0.0 {
+            break;
+        }
         if f > 0.0 {
             hi = k;
         } else {
@@ -113,12 +116,12 @@ pub fn a_inverse(r: f64) -> f64 {
         }
         let d = a_derivative(k, a);
         let mut next = k - f / d;
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next >= lo && next <= hi) || !next.is_finite() {
             next = 0.5 * (lo + hi);
         }
         let step = (next - k).abs();
         k = next;
-        if step <= 1e-15 * k.max(1e-300) || hi - lo <= 1e-15 * hi {
+        if step <= 1e-12 * k || hi - lo <= 1e-15 * hi {
             break;
         }
     }

@@ -1,0 +1,237 @@
+//! The visual learner on a synthetic grasping task with a toy feature space.
+//!
+//! An "image" is a set of points, each with a descriptor (unit vector) and an orientation.
+//! Object type A (needs two fingers) and type B (needs three) each show one point with a
+//! characteristic descriptor, oriented at the object's azimuth φ; the correct hand angle is
+//! φ + a type-specific offset. Clutter points have random descriptors and orientations.
+//! Features are descriptor prototypes sampled from image points (value = best cosine
+//! similarity, orientation of the best point); expansion adds a second prototype from another
+//! point (value = min of the two best similarities).
+
+use preshape::learn::von_mises::{circular_distance, wrap};
+use preshape::learn::{FeatureSpace, FingerClass, GraspRecord, LearnerParams, Recommendation, VisualLearner};
+use preshape::rng::{standard_normal, stream, PreshapeRng, Stage};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+const D: usize = 6;
+const OFFSETS: [f64; 2] = [0.7, -1.2];
+const RIGHT_CLASS: [FingerClass; 2] = [FingerClass::Two, FingerClass::Three];
+
+struct Point {
+    desc: [f64; D],
+    orientation: f64,
+}
+
+struct Image {
+    points: Vec<Point>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Proto(Vec<[f64; D]>);
+
+struct Toy;
+
+fn cos_sim(a: &[f64; D], b: &[f64; D]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>().max(0.0)
+}
+
+fn unit(rng: &mut PreshapeRng) -> [f64; D] {
+    let mut v = [0.0; D];
+    v.iter_mut().for_each(|x| *x = standard_normal(rng));
+    let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    v.map(|x| x / n)
+}
+
+fn characteristic(t: usize) -> [f64; D] {
+    let mut v = [0.0; D];
+    v[t] = 1.0;
+    v
+}
+
+impl Toy {
+    fn best(&self, p: &[f64; D], image: &Image, skip: Option<usize>) -> Option<(usize, f64)> {
+        image
+            .points
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| Some(*i) != skip)
+            .map(|(i, q)| (i, cos_sim(p, &q.desc)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+impl FeatureSpace for Toy {
+    type Feature = Proto;
+    type Image = Image;
+
+    fn evaluate(&self, f: &Proto, image: &Image) -> Option<(f64, f64)> {
+        let (i, s) = self.best(&f.0[0], image, None)?;
+        let v = f.0[1..].iter().map(|p| self.best(p, image, Some(i)).map_or(0.0, |b| b.1)).fold(s, f64::min);
+        Some((v, image.points[i].orientation))
+    }
+
+    fn sample(&self, image: &Image, rng: &mut PreshapeRng) -> Option<Proto> {
+        if image.points.is_empty() {
+            return None;
+        }
+        Some(Proto(vec![image.points[rng.random_range(0..image.points.len())].desc]))
+    }
+
+    fn expand(&self, f: &Proto, image: &Image, rng: &mut PreshapeRng) -> Option<Proto> {
+        let (i, _) = self.best(&f.0[0], image, None)?;
+        if image.points.len() < 2 || f.0.len() >= 3 {
+            return None;
+        }
+        let mut j = rng.random_range(0..image.points.len() - 1);
+        if j >= i {
+            j += 1;
+        }
+        let mut parts = f.0.clone();
+        parts.push(image.points[j].desc);
+        Some(Proto(parts))
+    }
+}
+
+/// One trial's world: object type, its azimuth, the image.
+fn world(seed: u64, trial: u64) -> (usize, f64, Image) {
+    let mut rng = stream(seed, trial, Stage::Object);
+    let t = rng.random_range(0..2usize);
+    let phi = wrap(rng.random::<f64>() * std::f64::consts::TAU);
+    let mut desc = characteristic(t);
+    desc.iter_mut().for_each(|x| *x += 0.05 * standard_normal(&mut rng));
+    let n = desc.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut points =
+        vec![Point { desc: desc.map(|x| x / n), orientation: wrap(phi + 0.03 * standard_normal(&mut rng)) }];
+    for _ in 0..5 {
+        let d = unit(&mut rng);
+        points.push(Point { desc: d, orientation: wrap(rng.random::<f64>() * std::f64::consts::TAU) });
+    }
+    let k = rng.random_range(0..points.len());
+    points.swap(0, k);
+    (t, phi, Image { points })
+}
+
+/// Simulated haptic outcome: converges to the correct angle (3 % failures); μ0 low for the right class.
+fn grasp(seed: u64, trial: u64, t: usize, phi: f64, class: FingerClass, azimuth: f64) -> GraspRecord {
+    let mut rng = stream(seed, trial, Stage::Controller);
+    let right = wrap(phi + OFFSETS[t]);
+    let failed = rng.random::<f64>() < 0.03;
+    let base = if class == RIGHT_CLASS[t] { 0.15 } else { 0.6 };
+    let mu0 = base + 0.05 * rng.random::<f64>() + 0.1 * (circular_distance(azimuth, right) > 0.5) as u8 as f64;
+    GraspRecord {
+        class,
+        azimuth,
+        final_azimuth: (!failed).then(|| wrap(right + 0.03 * standard_normal(&mut rng))),
+        mu0: (!failed).then_some(mu0),
+        probes: 3,
+    }
+}
+
+/// One recommend → grasp → learn cycle; returns (recommendation, executed azimuth, type, φ).
+fn step(learner: &mut VisualLearner<Proto>, seed: u64, trial: u64) -> (Recommendation, f64, usize, f64) {
+    let (t, phi, image) = world(seed, trial);
+    let mut cue = stream(seed, trial, Stage::Cue);
+    let rec = learner.recommend(&Toy, &image, &mut cue);
+    let azimuth = rec.azimuth.unwrap_or_else(|| wrap(cue.random::<f64>() * std::f64::consts::TAU));
+    let g = grasp(seed, trial, t, phi, rec.class, azimuth);
+    let mut lr = stream(seed, trial, Stage::Learn);
+    learner.learn(&Toy, &image, &rec, &g, &mut lr);
+    (rec, azimuth, t, phi)
+}
+
+#[test]
+fn learns_angles_and_finger_classes() {
+    let trials = 400;
+    for seed in [1u64, 2, 3] {
+        let mut learner = VisualLearner::new(LearnerParams::default()).unwrap();
+        let (mut good_angle, mut good_class, mut counted) = (0, [0, 0], [0, 0]);
+        for trial in 0..trials {
+            if trial == 300 {
+                learner.set_frozen(true);
+            }
+            let (rec, azimuth, t, phi) = step(&mut learner, seed, trial);
+            if trial >= 300 {
+                let right = wrap(phi + OFFSETS[t]);
+                if rec.azimuth.is_some() && circular_distance(azimuth, right) < learner.t_delta_theta() {
+                    good_angle += 1;
+                }
+                counted[t] += 1;
+                good_class[t] += (rec.class == RIGHT_CLASS[t]) as usize;
+            }
+        }
+        let n = (trials - 300) as f64;
+        let sizes = [learner.features(FingerClass::Two).len(), learner.features(FingerClass::Three).len()];
+        assert!(good_angle as f64 >= 0.9 * n, "seed {seed}: angle right in {good_angle}/{n}, sets {sizes:?}");
+        for t in 0..2 {
+            assert!(
+                good_class[t] as f64 >= 0.9 * counted[t] as f64,
+                "seed {seed} type {t}: {good_class:?}/{counted:?}"
+            );
+        }
+        assert!(sizes.iter().all(|&s| s <= learner.params.feature_cap));
+        // The most used feature of each class models that class's object offset.
+        let all = learner.summaries();
+        for (t, class) in RIGHT_CLASS.iter().enumerate() {
+            let top = all.iter().filter(|s| s.class == *class).max_by_key(|s| (s.times_chosen, s.id)).unwrap();
+            assert!(circular_distance(top.offset.unwrap(), OFFSETS[t]) < 5f64.to_radians(), "{top:?}");
+        }
+    }
+}
+
+#[test]
+fn both_classes_are_explored() {
+    let mut learner = VisualLearner::new(LearnerParams::default()).unwrap();
+    let mut used = [0usize; 2];
+    for trial in 0..20 {
+        let (rec, ..) = step(&mut learner, 9, trial);
+        used[rec.class.index()] += 1;
+    }
+    assert!(used[0] >= 3 && used[1] >= 3, "{used:?}");
+    // An untried class scores 0 and is tried next, whatever the coin says.
+    let mut fresh = VisualLearner::<Proto>::new(LearnerParams::default()).unwrap();
+    let (_, _, image) = world(9, 0);
+    let rec = fresh.recommend(&Toy, &image, &mut stream(9, 0, Stage::Cue));
+    assert_eq!(rec.scores, [0.0, 0.0]);
+    let g = GraspRecord { class: rec.class, azimuth: 0.0, final_azimuth: Some(1.0), mu0: Some(0.4), probes: 1 };
+    fresh.learn(&Toy, &image, &rec, &g, &mut stream(9, 0, Stage::Learn));
+    fresh.set_frozen(true); // no ε-exploration: the score rule alone
+    for k in 0..10 {
+        let next = fresh.recommend(&Toy, &image, &mut stream(9, k, Stage::Cue));
+        assert_ne!(next.class, rec.class);
+        assert!(next.azimuth.is_none());
+    }
+}
+
+#[test]
+fn restored_learner_decides_identically() {
+    let seed = 4;
+    let mut a = VisualLearner::new(LearnerParams::default()).unwrap();
+    for trial in 0..120 {
+        step(&mut a, seed, trial);
+    }
+    let json = serde_json::to_string(&a).unwrap();
+    let mut b: VisualLearner<Proto> = serde_json::from_str(&json).unwrap();
+    assert_eq!(a, b);
+    for trial in 120..170 {
+        let (ra, za, ..) = step(&mut a, seed, trial);
+        let (rb, zb, ..) = step(&mut b, seed, trial);
+        assert_eq!(ra, rb, "trial {trial}");
+        assert_eq!(za.to_bits(), zb.to_bits());
+    }
+    assert_eq!(a, b);
+}
+
+#[test]
+fn frozen_learner_does_not_change() {
+    let mut a = VisualLearner::new(LearnerParams::default()).unwrap();
+    for trial in 0..60 {
+        step(&mut a, 5, trial);
+    }
+    a.set_frozen(true);
+    let before = a.clone();
+    for trial in 60..80 {
+        step(&mut a, 5, trial);
+    }
+    assert_eq!(a, before);
+}
