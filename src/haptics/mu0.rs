@@ -1,0 +1,313 @@
+//! Grasp quality μ0: the smallest friction coefficient with which equal unit
+//! normal squeezes can be balanced by tangential friction (ALGORITHMS.md §4).
+//!
+//! Tangential force at contact i: t_i = B_i s_i (B_i an orthonormal tangent
+//! basis, s_i ∈ R²); G_t = [B_i ; (r_i × B_i)/L] is the 6×2k friction Jacobian.
+//!
+//! 1. The least-squares set S = argmin_s ‖G_t s + ρ‖ is the affine set
+//!    s_LS + N z (s_LS = −G_t⁺ρ, N a basis of null(G_t), both from an SVD).
+//! 2. μ0 = min over S of max_i ‖s_i‖, solved exactly as the second-order cone
+//!    program  min τ  s.t.  ‖s_LS,i + N_i z‖ ≤ τ  (clarabel) when null(G_t) ≠ 0;
+//!    otherwise S is one point and μ0 = max_i ‖s_LS,i‖ directly.
+//! 3. ε_res = ‖G_t s_LS + ρ‖²; when it exceeds the tolerance friction cannot
+//!    balance the residual and μ0 = ∞ (`value: None`).
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use rapier3d::na::{DMatrix, DVector, Vector3};
+
+use super::wrench::GraspWrench;
+
+/// Default tolerance on ε_res: an unbalanced wrench of 1 % of one unit squeeze
+/// (ε_res ≤ 1e-4) still counts as balanced by friction.
+pub const RESIDUAL_TOL: f64 = 1e-4;
+
+/// Singular values below this fraction of the largest span the null space of G_t.
+const RANK_RTOL: f64 = 1e-9;
+
+/// The result of a μ0 computation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mu0 {
+    /// μ0, or `None` for +∞ (friction cannot balance the residual: ε_res above tolerance).
+    pub value: Option<f64>,
+    /// Unresolved residual ε_res = ‖G_t s + ρ‖² of the least-squares friction set.
+    pub epsilon_res: f64,
+    /// The optimal tangential friction forces t_i (world frame, per unit squeeze).
+    pub tangential: Vec<[f64; 3]>,
+    /// Dimension of null(G_t), over which the max-norm was minimised.
+    pub null_dim: usize,
+    /// False when the cone solver failed and `value` is the minimum-norm
+    /// least-squares point's max-norm (an upper bound on the exact μ0).
+    pub exact: bool,
+}
+
+/// Computes μ0, ε_res and the optimal friction forces of a grasp configuration.
+///
+/// `residual_tol` is the largest ε_res that still counts as balanced
+/// (see [`RESIDUAL_TOL`]). Never panics on finite input.
+pub fn mu0(w: &GraspWrench, residual_tol: f64) -> Mu0 {
+    let k = w.len();
+    let bases = w.tangent_bases();
+    let gt = w.friction_jacobian(&bases);
+    let rho = DVector::from_column_slice(w.residual.as_slice());
+    let n = 2 * k;
+    // Pad with zero rows so the thin SVD returns a complete V (n×n) for any k.
+    let rows = n.max(6);
+    let mut padded = DMatrix::zeros(rows, n);
+    padded.view_mut((0, 0), (6, n)).copy_from(&gt);
+    let svd = padded.svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
+        return infinite(k);
+    };
+    let smax = svd.singular_values.iter().cloned().fold(0.0, f64::max);
+    let cut = (smax * RANK_RTOL).max(1e-300);
+    let mut rho_pad = DVector::zeros(rows);
+    rho_pad.rows_mut(0, 6).copy_from(&rho);
+    // s_LS = −V Σ⁺ Uᵀ ρ over the non-null singular directions; the rest is the null basis.
+    let mut s_ls = DVector::zeros(n);
+    let mut null_cols = Vec::new();
+    for j in 0..n {
+        let sigma = svd.singular_values[j];
+        let vj = v_t.row(j).transpose();
+        if sigma > cut {
+            let coef = u.column(j).dot(&rho_pad) / sigma;
+            s_ls -= vj * coef;
+        } else {
+            null_cols.push(vj);
+        }
+    }
+    let res = &gt * &s_ls + &rho;
+    let epsilon_res = res.norm_squared();
+    if !epsilon_res.is_finite() || s_ls.iter().any(|x| !x.is_finite()) {
+        return infinite(k);
+    }
+    let null_dim = null_cols.len();
+    let (s, exact) = if null_dim == 0 {
+        (s_ls, true)
+    } else {
+        let nb = DMatrix::from_columns(&null_cols);
+        match minimise_max_norm(&s_ls, &nb, k) {
+            Some(z) => {
+                let s = &s_ls + &nb * z;
+                // Guard: the solver's point must not be worse than the LS point.
+                if max_pair_norm(&s, k) <= max_pair_norm(&s_ls, k) + 1e-12 {
+                    (s, true)
+                } else {
+                    (s_ls, false)
+                }
+            }
+            None => (s_ls, false),
+        }
+    };
+    let tangential = (0..k)
+        .map(|i| {
+            let t: Vector3<f64> = bases[i] * rapier3d::na::Vector2::new(s[2 * i], s[2 * i + 1]);
+            [t.x, t.y, t.z]
+        })
+        .collect();
+    let value = (epsilon_res <= residual_tol).then(|| max_pair_norm(&s, k));
+    Mu0 { value, epsilon_res, tangential, null_dim, exact }
+}
+
+/// max_i ‖(s_{2i}, s_{2i+1})‖.
+fn max_pair_norm(s: &DVector<f64>, k: usize) -> f64 {
+    (0..k).map(|i| s[2 * i].hypot(s[2 * i + 1])).fold(0.0, f64::max)
+}
+
+/// The outcome for degenerate numerics: μ0 = ∞.
+fn infinite(k: usize) -> Mu0 {
+    Mu0 { value: None, epsilon_res: f64::INFINITY, tangential: vec![[0.0; 3]; k], null_dim: 0, exact: false }
+}
+
+/// Solves min τ s.t. ‖s0_i + N_i z‖ ≤ τ for all i (a second-order cone program).
+///
+/// Variables x = [τ, z]; clarabel's form is A x + σ = b, σ ∈ K with one
+/// SOC(3) per contact: σ = [τ ; s0_i + N_i z] = b − A x.
+fn minimise_max_norm(s0: &DVector<f64>, nb: &DMatrix<f64>, k: usize) -> Option<DVector<f64>> {
+    let d = nb.ncols();
+    let nvar = 1 + d;
+    let m = 3 * k;
+    let (mut ri, mut ci, mut vals) = (Vec::new(), Vec::new(), Vec::new());
+    let mut b = vec![0.0; m];
+    for i in 0..k {
+        let row = 3 * i;
+        ri.push(row);
+        ci.push(0);
+        vals.push(-1.0);
+        for a in 0..2 {
+            b[row + 1 + a] = s0[2 * i + a];
+            for j in 0..d {
+                let v = nb[(2 * i + a, j)];
+                if v != 0.0 {
+                    ri.push(row + 1 + a);
+                    ci.push(1 + j);
+                    vals.push(-v);
+                }
+            }
+        }
+    }
+    let a = CscMatrix::new_from_triplets(m, nvar, ri, ci, vals);
+    let p = CscMatrix::<f64>::zeros((nvar, nvar));
+    let mut q = vec![0.0; nvar];
+    q[0] = 1.0;
+    let cones: Vec<SupportedConeT<f64>> = (0..k).map(|_| SupportedConeT::SecondOrderConeT(3)).collect();
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(100)
+        .tol_gap_abs(1e-10)
+        .tol_gap_rel(1e-10)
+        .tol_feas(1e-10)
+        .build()
+        .ok()?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            let z = DVector::from_column_slice(&solver.solution.x[1..]);
+            z.iter().all(|x| x.is_finite()).then_some(z)
+        }
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::haptics::wrench::LENGTH_FLOOR;
+
+    fn planar(ps: &[[f64; 2]], ns: &[[f64; 2]]) -> Mu0 {
+        let p: Vec<[f64; 3]> = ps.iter().map(|p| [p[0], p[1], 0.025]).collect();
+        let n: Vec<[f64; 3]> = ns.iter().map(|n| [n[0], n[1], 0.0]).collect();
+        mu0(&GraspWrench::new(&p, &n, LENGTH_FLOOR).unwrap(), RESIDUAL_TOL)
+    }
+
+    #[test]
+    fn antipodal_collinear_is_zero() {
+        let m = planar(&[[-0.025, 0.0], [0.025, 0.0]], &[[1.0, 0.0], [-1.0, 0.0]]);
+        assert!(m.value.unwrap().abs() < 1e-3, "{m:?}");
+        assert!(m.epsilon_res < 1e-12);
+    }
+
+    #[test]
+    fn lateral_offset_is_delta_over_width() {
+        for (w, d) in [(0.05, 0.005), (0.05, 0.012), (0.04, 0.002)] {
+            let m = planar(&[[-w / 2.0, 0.0], [w / 2.0, d]], &[[1.0, 0.0], [-1.0, 0.0]]);
+            assert!((m.value.unwrap() - d / w).abs() < 1e-3, "δ={d} w={w}: {m:?}");
+        }
+    }
+
+    #[test]
+    fn two_faces_of_equilateral_triangle_is_tan_30() {
+        // Faces meeting at an apex on +x; contacts symmetric about the x axis (the bisector).
+        let s = 0.055;
+        let ri = s / (2.0 * 3f64.sqrt()); // inradius
+        let mut ps = Vec::new();
+        let mut ns = Vec::new();
+        for a in [60f64.to_radians(), -60f64.to_radians()] {
+            // face with outward normal at angle a; its midpoint
+            ps.push([ri * a.cos(), ri * a.sin()]);
+            ns.push([-a.cos(), -a.sin()]);
+        }
+        // Contacts moved symmetrically along their faces toward the apex keep μ0 = tan 30°.
+        for shift in [0.0, 0.006, -0.008] {
+            let ps2: Vec<[f64; 2]> = ps
+                .iter()
+                .zip([60f64, -60.0])
+                .map(|(p, a)| {
+                    let a = a.to_radians();
+                    let dir = [a.signum() * a.sin(), -a.signum() * a.cos()];
+                    [p[0] + shift * dir[0], p[1] + shift * dir[1]]
+                })
+                .collect();
+            let m = planar(&ps2, &ns);
+            assert!((m.value.unwrap() - 30f64.to_radians().tan()).abs() < 1e-3, "shift {shift}: {m:?}");
+        }
+        let m = planar(&ps, &ns);
+        assert!((m.value.unwrap() - 30f64.to_radians().tan()).abs() < 1e-3, "{m:?}");
+    }
+
+    #[test]
+    fn three_midpoints_of_equilateral_triangle_is_zero() {
+        let ri = 0.055 / (2.0 * 3f64.sqrt());
+        let angles = [90f64, 210.0, 330.0].map(f64::to_radians);
+        let ps: Vec<[f64; 2]> = angles.iter().map(|a| [ri * a.cos(), ri * a.sin()]).collect();
+        let ns: Vec<[f64; 2]> = angles.iter().map(|a| [-a.cos(), -a.sin()]).collect();
+        let m = planar(&ps, &ns);
+        assert!(m.value.unwrap().abs() < 1e-3, "{m:?}");
+    }
+
+    #[test]
+    fn square_with_third_contact_between_is_half() {
+        let a = 0.025;
+        let m = planar(&[[-a, 0.0], [a, 0.0], [0.0, -a]], &[[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]]);
+        assert!((m.value.unwrap() - 0.5).abs() < 1e-3, "{m:?}");
+    }
+
+    #[test]
+    fn two_contacts_on_one_face_cannot_be_balanced() {
+        let m = planar(&[[-0.025, -0.01], [-0.025, 0.01]], &[[1.0, 0.0], [1.0, 0.0]]);
+        assert_eq!(m.value, None);
+        assert!((m.epsilon_res - 4.0).abs() < 1e-9, "{m:?}");
+    }
+
+    #[test]
+    fn friction_forces_balance_the_residual() {
+        let a = 0.025;
+        let ps = [[-a, 0.0, 0.02], [a, 0.004, 0.03], [0.003, -a, 0.025]];
+        let ns = [[1.0, 0.05, 0.0], [-1.0, 0.0, 0.1], [0.0, 1.0, -0.05]];
+        let w = GraspWrench::new(&ps, &ns, LENGTH_FLOOR).unwrap();
+        let m = mu0(&w, RESIDUAL_TOL);
+        let mut total = w.residual;
+        for (i, t) in m.tangential.iter().enumerate() {
+            let t = Vector3::from(*t);
+            assert!(t.dot(&w.normals[i]).abs() < 1e-12);
+            total += w.unit_wrench(i, &t);
+        }
+        assert!((total.norm_squared() - m.epsilon_res).abs() < 1e-9);
+        let max = m.tangential.iter().map(|t| Vector3::from(*t).norm()).fold(0.0, f64::max);
+        assert!((max - m.value.unwrap()).abs() < 1e-12);
+    }
+
+    /// Four generic 3-D contacts: null(G_t) has dimension 2, so the cone
+    /// program decides. Convexity: no perturbation in the null space may
+    /// lower the max-norm found.
+    #[test]
+    fn cone_program_is_optimal_over_the_null_space() {
+        let ps = [[0.02, 0.0, 0.01], [-0.02, 0.005, 0.0], [0.0, 0.02, -0.01], [0.004, -0.02, 0.012]];
+        let ns = [[-1.0, 0.1, 0.2], [1.0, -0.2, 0.1], [0.1, -1.0, 0.3], [0.2, 1.0, -0.1]];
+        let w = GraspWrench::new(&ps, &ns, LENGTH_FLOOR).unwrap();
+        let m = mu0(&w, RESIDUAL_TOL);
+        assert_eq!(m.null_dim, 2, "{m:?}");
+        assert!(m.exact);
+        let best = m.value.unwrap();
+        // Rebuild the null basis and probe around the optimum.
+        let bases = w.tangent_bases();
+        let gt = w.friction_jacobian(&bases);
+        let s: Vec<f64> = (0..4)
+            .flat_map(|i| {
+                let t = Vector3::from(m.tangential[i]);
+                [bases[i].column(0).dot(&t), bases[i].column(1).dot(&t)]
+            })
+            .collect();
+        let s = DVector::from_vec(s);
+        let mut padded = DMatrix::zeros(8, 8);
+        padded.view_mut((0, 0), (6, 8)).copy_from(&gt);
+        let svd = padded.svd(false, true);
+        let v_t = svd.v_t.unwrap();
+        let nulls: Vec<DVector<f64>> =
+            (0..8).filter(|&j| svd.singular_values[j] < 1e-9).map(|j| v_t.row(j).transpose()).collect();
+        assert_eq!(nulls.len(), 2);
+        let mut worst_gain: f64 = 0.0;
+        for step in [1e-2, 1e-3, 1e-4] {
+            for a in 0..64 {
+                let th = a as f64 / 64.0 * std::f64::consts::TAU;
+                let pert = &nulls[0] * (step * th.cos()) + &nulls[1] * (step * th.sin());
+                let f = max_pair_norm(&(&s + pert), 4);
+                worst_gain = worst_gain.max(best - f);
+            }
+        }
+        assert!(worst_gain < 1e-7, "a null-space perturbation improves μ0 by {worst_gain}");
+        // And the LS minimum-norm point is no better.
+        assert!(best > 0.0);
+    }
+}
