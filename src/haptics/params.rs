@@ -1,17 +1,109 @@
-//! Haptic controller parameters (`[controller]` in a scene).
+//! Haptic controller parameters (`[controller]` in a scene), ALGORITHMS.md §3–4.
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::ParamError;
+use crate::params::{check_positive, check_range, ParamError};
 
 /// Haptic controller settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct ControllerParams {}
+pub struct ControllerParams {
+    /// Converged when ε = ρᵀρ falls below this (dimensionless, unit squeezes).
+    pub epsilon_tol: f64,
+    /// Step gain α (dimensionless). The step is Δ_i = −α·(L²/2)·g_i: the
+    /// doc's −α g_i with α measured in units of L²/2, so that α = 1 is the
+    /// one-finger Gauss–Newton step that cancels a pure moment residual.
+    pub alpha: f64,
+    /// Smallest step length (m): shorter steps are lengthened to this.
+    pub d_min: f64,
+    /// Largest step length (m): longer steps are shortened to this.
+    pub d_max: f64,
+    /// Give up after this many probes (the initial contact is probe 1).
+    pub max_probes: u32,
+    /// Floor of the characteristic length L (m).
+    pub length_floor: f64,
+    /// Assumed curvature radius R = max(curvature_scale·L, curvature_min) for the force gradient.
+    pub curvature_scale: f64,
+    /// Floor of the assumed curvature radius (m).
+    pub curvature_min: f64,
+    /// Converged when the best predicted decrease of ε is below this fraction of ε.
+    pub convergence_fraction: f64,
+    /// Converged when ε has not improved on its best value for this many consecutive probes.
+    pub stall_probes: u32,
+    /// Largest unresolved residual ε_res for which μ0 is finite.
+    pub mu0_residual_tol: f64,
+    /// When a finger loses contact (or a probe misses), re-approach it this many times before giving up.
+    pub reapproach_attempts: u32,
+}
+
+impl Default for ControllerParams {
+    fn default() -> Self {
+        Self {
+            epsilon_tol: 1e-3,
+            alpha: 1.0,
+            d_min: 0.002,
+            d_max: 0.015,
+            max_probes: 30,
+            length_floor: super::wrench::LENGTH_FLOOR,
+            curvature_scale: 1.0,
+            curvature_min: 0.010,
+            convergence_fraction: 0.01,
+            stall_probes: 3,
+            mu0_residual_tol: super::mu0::RESIDUAL_TOL,
+            reapproach_attempts: 1,
+        }
+    }
+}
 
 impl ControllerParams {
     /// Checks every range; keys are relative to `controller`.
     pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("epsilon_tol", self.epsilon_tol, 0.0, 1.0)?;
+        check_range("alpha", self.alpha, 1e-3, 10.0)?;
+        check_range("d_min", self.d_min, 0.0, 0.01)?;
+        check_range("d_max", self.d_max, self.d_min.max(1e-4), 0.05)?;
+        if !(1..=1000).contains(&self.max_probes) {
+            return Err(ParamError::new("max_probes", format!("must be in [1, 1000], got {}", self.max_probes)));
+        }
+        check_range("length_floor", self.length_floor, 1e-4, 0.1)?;
+        check_range("curvature_scale", self.curvature_scale, 0.1, 100.0)?;
+        check_positive("curvature_min", self.curvature_min)?;
+        check_range("curvature_min", self.curvature_min, 1e-4, 1.0)?;
+        check_range("convergence_fraction", self.convergence_fraction, 0.0, 1.0)?;
+        if !(1..=100).contains(&self.stall_probes) {
+            return Err(ParamError::new("stall_probes", format!("must be in [1, 100], got {}", self.stall_probes)));
+        }
+        check_range("mu0_residual_tol", self.mu0_residual_tol, 0.0, 1.0)?;
+        if self.reapproach_attempts > 10 {
+            return Err(ParamError::new(
+                "reapproach_attempts",
+                format!("must be at most 10, got {}", self.reapproach_attempts),
+            ));
+        }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_are_named() {
+        assert_eq!(ControllerParams::default().validate(), Ok(()));
+        let p = ControllerParams { d_max: 0.001, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().key, "d_max");
+        let p = ControllerParams { max_probes: 0, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().key, "max_probes");
+        let p = ControllerParams { alpha: f64::NAN, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().key, "alpha");
+    }
+
+    #[test]
+    fn unknown_keys_are_rejected_and_missing_ones_default() {
+        let p: ControllerParams = toml::from_str("d_max = 0.01").unwrap();
+        assert_eq!(p.d_max, 0.01);
+        assert_eq!(p.max_probes, 30);
+        assert!(toml::from_str::<ControllerParams>("dmax = 0.01").is_err());
     }
 }

@@ -1,0 +1,352 @@
+//! The probing grasp controller π_c (Coelho & Grupen; ALGORITHMS.md §3).
+//!
+//! Pre-shape around θ_h, guarded approach of every finger, then probes one
+//! finger at a time down the gradient of ε (see [`super::step`]), re-sensing
+//! every contact after each probe, until a convergence rule holds or the
+//! probe budget is spent. Every way a grasp can end is a recorded
+//! [`HapticStatus`]; the controller never panics.
+//!
+//! Probe counting (comparable with the papers' histograms, where "1 probe"
+//! is a grasp that converged on first contact): the pre-shape with the
+//! initial guarded approaches is probe 1, and every further displacement
+//! with its re-approach adds one. `max_probes` = 30 therefore allows 29
+//! displacements; a configuration reached by the 30th probe is still tested
+//! for convergence before the controller gives up.
+//!
+//! Convergence (checked on every configuration, in this order): ε < ε_tol;
+//! no new lowest ε for `stall_probes` consecutive probes ("ε failed to
+//! decrease", measured against the best ε so far so that oscillations
+//! terminate too); the best predicted decrease is below
+//! `convergence_fraction`·ε. The final configuration is the current one
+//! (where the hand is), not the best one visited.
+
+use serde::{Deserialize, Serialize};
+
+use super::finger_set::{wrap_angle, FingerSet};
+use super::mu0::mu0;
+use super::orientation::hand_orientation;
+use super::params::ControllerParams;
+use super::step::best_step;
+use super::wrench::GraspWrench;
+use crate::hand::{Approach, FingerId, Fingertips, SensedContact};
+
+/// What the arm and pre-shape do before touching.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GraspPlan {
+    /// Grasp centre on the table (world x, y; m): the approach axis.
+    pub center: [f64; 2],
+    /// Height of the fingertips (m), e.g. the object's mid-height.
+    pub contact_height: f64,
+    /// Radius of the open pre-shape circle (m), outside the object.
+    pub open_radius: f64,
+    /// The controller's finger subset.
+    pub fingers: FingerSet,
+    /// Initial hand azimuth θ_h (rad).
+    pub azimuth: f64,
+}
+
+/// How a grasp ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum HapticStatus {
+    /// ε fell below ε_tol.
+    ConvergedTolerance,
+    /// ε did not improve on its best value for `stall_probes` consecutive probes.
+    ConvergedStalled,
+    /// The best predicted decrease of ε fell below `convergence_fraction`·ε (or no finger can move).
+    ConvergedLocalMinimum,
+    /// `max_probes` probes without convergence.
+    ProbeLimit,
+    /// The plan or the parameters are invalid.
+    InvalidInput {
+        /// What is wrong.
+        reason: String,
+    },
+    /// The hand refused the pre-shape.
+    PreshapeFailed {
+        /// The hand's error.
+        reason: String,
+    },
+    /// A finger's initial guarded approach reached its travel limit without touching.
+    ApproachMissed {
+        /// The finger.
+        finger: FingerId,
+    },
+    /// A finger lost contact (or a probe missed) and re-approaching did not regain it.
+    ContactLost {
+        /// The finger.
+        finger: FingerId,
+    },
+    /// A motion primitive failed during probing.
+    MotionFailed {
+        /// The finger commanded.
+        finger: FingerId,
+        /// The hand's error.
+        reason: String,
+    },
+    /// The sensed contacts yield no wrench (non-finite or zero normals).
+    BadContacts {
+        /// The wrench error.
+        reason: String,
+    },
+}
+
+impl HapticStatus {
+    /// Whether the controller converged (any of the three convergence rules).
+    pub fn converged(&self) -> bool {
+        matches!(self, Self::ConvergedTolerance | Self::ConvergedStalled | Self::ConvergedLocalMinimum)
+    }
+
+    /// Whether the grasp ended with a complete contact configuration (converged or probe limit).
+    pub fn completed(&self) -> bool {
+        self.converged() || matches!(self, Self::ProbeLimit)
+    }
+}
+
+/// One configuration of the trace: after the initial approach (probe 1) or after a probe.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ProbeRecord {
+    /// Probe number (1 = the initial contact configuration).
+    pub probe: u32,
+    /// The finger displaced (None for the initial approach).
+    pub finger: Option<FingerId>,
+    /// The commanded displacement (m; zero for the initial approach).
+    pub delta: [f64; 3],
+    /// The predicted decrease of ε that chose this probe (0 for the initial approach).
+    pub predicted_decrease: f64,
+    /// ε of the configuration reached.
+    pub epsilon: f64,
+}
+
+/// The result of one haptic grasp.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HapticOutcome {
+    /// The controller's finger subset.
+    pub fingers: FingerSet,
+    /// Initial hand azimuth θ_h (rad, wrapped to [0, 2π)).
+    pub initial_azimuth: f64,
+    /// Hand orientation θ_H of the final configuration (rad), None without a complete configuration.
+    pub final_azimuth: Option<f64>,
+    /// Probes executed (the initial contact is probe 1; 0 if it never completed).
+    pub probes: u32,
+    /// μ0 of the final configuration; None = +∞ (or no configuration).
+    pub mu0: Option<f64>,
+    /// ε of the final configuration.
+    pub epsilon: Option<f64>,
+    /// Unresolved residual ε_res of the μ0 computation.
+    pub epsilon_res: Option<f64>,
+    /// Whether a convergence rule ended the grasp.
+    pub converged: bool,
+    /// How the grasp ended.
+    pub status: HapticStatus,
+    /// Final contacts, in the order of `fingers.fingers()` (may be partial after a failure).
+    pub contacts: Vec<SensedContact>,
+    /// ε after every probe, starting with the initial configuration.
+    pub trace: Vec<ProbeRecord>,
+}
+
+/// Runs the controller π_c of `plan.fingers` on `hand` (ALGORITHMS.md §3).
+pub fn run_grasp<F: Fingertips>(hand: &mut F, plan: &GraspPlan, params: &ControllerParams) -> HapticOutcome {
+    let mut run = Run::new(plan);
+    let status = run.execute(hand, plan, params);
+    run.finish(status, params)
+}
+
+/// The state of one grasp in progress.
+struct Run {
+    fingers: FingerSet,
+    initial_azimuth: f64,
+    contacts: Vec<Option<SensedContact>>,
+    probes: u32,
+    trace: Vec<ProbeRecord>,
+    epsilon: Option<f64>,
+}
+
+impl Run {
+    fn new(plan: &GraspPlan) -> Self {
+        Self {
+            fingers: plan.fingers,
+            initial_azimuth: if plan.azimuth.is_finite() { wrap_angle(plan.azimuth) } else { plan.azimuth },
+            contacts: vec![None; plan.fingers.count()],
+            probes: 0,
+            trace: Vec::new(),
+            epsilon: None,
+        }
+    }
+
+    fn execute<F: Fingertips>(&mut self, hand: &mut F, plan: &GraspPlan, params: &ControllerParams) -> HapticStatus {
+        if let Err(e) = params.validate() {
+            return HapticStatus::InvalidInput { reason: e.to_string() };
+        }
+        let finite = plan.center.iter().all(|x| x.is_finite()) && plan.contact_height.is_finite();
+        if !finite || !plan.azimuth.is_finite() || !(plan.open_radius.is_finite() && plan.open_radius > 0.0) {
+            return HapticStatus::InvalidInput { reason: format!("non-finite or non-positive plan: {plan:?}") };
+        }
+        let placements = plan.fingers.placements(plan.azimuth);
+        if let Err(e) = hand.preshape(plan.center, plan.contact_height, plan.open_radius, &placements) {
+            return HapticStatus::PreshapeFailed { reason: e.to_string() };
+        }
+        for (slot, &finger) in plan.fingers.fingers().iter().enumerate() {
+            match hand.approach(finger) {
+                Ok(Approach::Touch(c)) => self.contacts[slot] = Some(c),
+                Ok(Approach::Miss { .. }) => return HapticStatus::ApproachMissed { finger },
+                Err(e) => return HapticStatus::MotionFailed { finger, reason: e.to_string() },
+            }
+        }
+        self.probes = 1;
+        let mut eps = match self.record(None, [0.0; 3], 0.0, params) {
+            Ok(e) => e,
+            Err(s) => return s,
+        };
+        let mut best = eps;
+        let mut stall = 0u32;
+        loop {
+            if eps < params.epsilon_tol {
+                return HapticStatus::ConvergedTolerance;
+            }
+            if stall >= params.stall_probes {
+                return HapticStatus::ConvergedStalled;
+            }
+            let w = match self.wrench(params) {
+                Ok(w) => w,
+                Err(s) => return s,
+            };
+            let step = match best_step(&w, params) {
+                Some(s) if s.predicted_decrease >= params.convergence_fraction * eps => s,
+                _ => return HapticStatus::ConvergedLocalMinimum,
+            };
+            if self.probes >= params.max_probes {
+                return HapticStatus::ProbeLimit;
+            }
+            let finger = self.fingers.fingers()[step.contact];
+            let delta = [step.delta.x, step.delta.y, step.delta.z];
+            if let Err(s) = self.probe(hand, step.contact, delta, params) {
+                return s;
+            }
+            if let Err(s) = self.resense(hand, step.contact, params) {
+                return s;
+            }
+            eps = match self.record(Some(finger), delta, step.predicted_decrease, params) {
+                Ok(e) => e,
+                Err(s) => return s,
+            };
+            if eps < best {
+                best = eps;
+                stall = 0;
+            } else {
+                stall += 1;
+            }
+        }
+    }
+
+    /// Probe contact `slot` by `delta`. On a miss the finger is off the
+    /// object: it is moved back by −Δ and re-approached (one more counted
+    /// probe), then re-approached in place, `reapproach_attempts` times in all.
+    fn probe<F: Fingertips>(
+        &mut self,
+        hand: &mut F,
+        slot: usize,
+        delta: [f64; 3],
+        params: &ControllerParams,
+    ) -> Result<(), HapticStatus> {
+        let finger = self.fingers.fingers()[slot];
+        self.probes += 1;
+        self.contacts[slot] = None;
+        let mut result = hand.probe(finger, delta);
+        for attempt in 0..params.reapproach_attempts {
+            if !matches!(result, Ok(Approach::Miss { .. })) {
+                break;
+            }
+            result = if attempt == 0 {
+                self.probes += 1;
+                hand.probe(finger, [-delta[0], -delta[1], -delta[2]])
+            } else {
+                hand.approach(finger)
+            };
+        }
+        match result {
+            Ok(Approach::Touch(c)) => {
+                self.contacts[slot] = Some(c);
+                Ok(())
+            }
+            Ok(Approach::Miss { .. }) => Err(HapticStatus::ContactLost { finger }),
+            Err(e) => Err(HapticStatus::MotionFailed { finger, reason: e.to_string() }),
+        }
+    }
+
+    /// Re-reads every contact but the probed one; a lost contact is re-approached.
+    fn resense<F: Fingertips>(
+        &mut self,
+        hand: &mut F,
+        probed: usize,
+        params: &ControllerParams,
+    ) -> Result<(), HapticStatus> {
+        for (slot, &finger) in self.fingers.fingers().iter().enumerate() {
+            if slot == probed {
+                continue;
+            }
+            let mut contact = hand.sense(finger);
+            let mut attempts = 0;
+            while contact.is_none() && attempts < params.reapproach_attempts {
+                attempts += 1;
+                contact = match hand.approach(finger) {
+                    Ok(Approach::Touch(c)) => Some(c),
+                    Ok(Approach::Miss { .. }) => None,
+                    Err(e) => return Err(HapticStatus::MotionFailed { finger, reason: e.to_string() }),
+                };
+            }
+            match contact {
+                Some(c) => self.contacts[slot] = Some(c),
+                None => {
+                    self.contacts[slot] = None;
+                    return Err(HapticStatus::ContactLost { finger });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn complete_contacts(&self) -> Option<Vec<SensedContact>> {
+        self.contacts.iter().copied().collect()
+    }
+
+    fn wrench(&self, params: &ControllerParams) -> Result<GraspWrench, HapticStatus> {
+        let cs = self.complete_contacts().ok_or(HapticStatus::BadContacts { reason: "incomplete".into() })?;
+        GraspWrench::from_contacts(&cs, params.length_floor)
+            .map_err(|e| HapticStatus::BadContacts { reason: e.to_string() })
+    }
+
+    /// Appends the current configuration to the trace and returns its ε.
+    fn record(
+        &mut self,
+        finger: Option<FingerId>,
+        delta: [f64; 3],
+        predicted_decrease: f64,
+        params: &ControllerParams,
+    ) -> Result<f64, HapticStatus> {
+        let eps = self.wrench(params)?.epsilon();
+        self.epsilon = Some(eps);
+        self.trace.push(ProbeRecord { probe: self.probes, finger, delta, predicted_decrease, epsilon: eps });
+        Ok(eps)
+    }
+
+    fn finish(self, status: HapticStatus, params: &ControllerParams) -> HapticOutcome {
+        let complete = if status.completed() { self.complete_contacts() } else { None };
+        let wrench = complete.as_ref().and_then(|cs| GraspWrench::from_contacts(cs, params.length_floor).ok());
+        let quality = wrench.as_ref().map(|w| mu0(w, params.mu0_residual_tol));
+        let final_azimuth = complete.as_ref().and_then(|cs| hand_orientation(self.fingers, cs));
+        HapticOutcome {
+            fingers: self.fingers,
+            initial_azimuth: self.initial_azimuth,
+            final_azimuth,
+            probes: self.probes,
+            mu0: quality.as_ref().and_then(|q| q.value),
+            epsilon: wrench.as_ref().map(|w| w.epsilon()).or(self.epsilon),
+            epsilon_res: quality.as_ref().map(|q| q.epsilon_res),
+            converged: status.converged(),
+            status,
+            contacts: self.contacts.into_iter().flatten().collect(),
+            trace: self.trace,
+        }
+    }
+}

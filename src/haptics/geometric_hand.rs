@@ -1,0 +1,485 @@
+//! The idealised hand: an exact geometric implementation of [`Fingertips`]
+//! for tests and fast analytic experiments. It is **not** the physics.
+//!
+//! Each fingertip is a point (or, optionally, a sphere of radius
+//! `tip_radius`) that moves along horizontal straight lines; a guarded
+//! approach travels toward the vertical axis through the grasp centre and
+//! stops at the first contact with the analytic prism of an [`ObjectSpec`]
+//! (its world cross-section, extruded from z = 0 to its height). The object
+//! never moves, contacts are exact (no sensor noise), the touch force is the
+//! constant `touch_force`, and a probe lifts the tip `lift_off` along the
+//! sensed normal, displaces it by Δ, and approaches again.
+//!
+//! Normals: on a face, the face's inward normal. A point tip hitting a
+//! polygon vertex exactly gets the normal of a *rounded-edge model* in the
+//! limit of vanishing rounding radius: the corner is replaced by a circular
+//! arc of radius ρ → 0 tangent to both faces, and the normal is the arc's
+//! normal where the approach ray meets it (for an approach along the corner's
+//! bisector, the bisector; a ray that would miss the arc gets the normal of
+//! the face it meets). A sphere tip of radius r > 0 touches a vertex with the
+//! normal from the tip centre to the vertex — the same rounded-edge model
+//! with ρ = r — which makes edge contacts a finite-probability event.
+
+use std::f64::consts::PI;
+
+use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact};
+use crate::params::{check_range, ParamError};
+use crate::world::{CrossSection, ObjectSpec};
+
+/// Number of fingers of the Stanford/JPL hand.
+const FINGERS: usize = 3;
+
+/// Settings of the idealised hand.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometricHandParams {
+    /// Fingertip radius (m); 0 for point fingertips (the default).
+    pub tip_radius: f64,
+    /// Retraction along the sensed normal before a probe's displacement (m).
+    pub lift_off: f64,
+    /// Normal force reported by every contact (N): the touch threshold.
+    pub touch_force: f64,
+    /// Longest guarded approach (m); the approach also stops (a miss) at the centre axis.
+    pub max_travel: f64,
+}
+
+impl Default for GeometricHandParams {
+    fn default() -> Self {
+        Self { tip_radius: 0.0, lift_off: 0.005, touch_force: 0.2, max_travel: 0.2 }
+    }
+}
+
+impl GeometricHandParams {
+    /// Checks every range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("tip_radius", self.tip_radius, 0.0, 0.05)?;
+        check_range("lift_off", self.lift_off, 0.0, 0.05)?;
+        check_range("touch_force", self.touch_force, 0.0, 100.0)?;
+        check_range("max_travel", self.max_travel, 1e-3, 10.0)
+    }
+}
+
+/// The analytic cross-section in world x/y.
+#[derive(Debug, Clone, PartialEq)]
+enum Section {
+    /// Convex polygon, counter-clockwise.
+    Polygon(Vec<[f64; 2]>),
+    /// Circle: centre and radius.
+    Circle([f64; 2], f64),
+}
+
+/// One finger's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Finger {
+    /// Whether the current pre-shape placed this finger.
+    placed: bool,
+    /// Tip centre (world, m).
+    tip: [f64; 3],
+    /// The current contact, if touching.
+    contact: Option<SensedContact>,
+}
+
+/// The idealised geometric hand around one static object.
+#[derive(Debug, Clone)]
+pub struct GeometricHand {
+    section: Section,
+    height: f64,
+    params: GeometricHandParams,
+    center: [f64; 2],
+    fingers: [Finger; FINGERS],
+}
+
+impl GeometricHand {
+    /// A hand around the (static) object `spec`.
+    pub fn new(spec: &ObjectSpec, params: GeometricHandParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let section = match &spec.section {
+            CrossSection::Polygon(_) => Section::Polygon(spec.world_vertices()),
+            CrossSection::Circle(r) => Section::Circle(spec.center, *r),
+        };
+        let idle = Finger { placed: false, tip: [0.0; 3], contact: None };
+        Ok(Self { section, height: spec.height, params, center: spec.center, fingers: [idle; FINGERS] })
+    }
+
+    /// The tip centre of `finger` (world, m), if it exists.
+    pub fn tip(&self, finger: FingerId) -> Option<[f64; 3]> {
+        self.fingers.get(finger).map(|f| f.tip)
+    }
+
+    /// The hand's settings.
+    pub fn params(&self) -> &GeometricHandParams {
+        &self.params
+    }
+
+    fn finger_mut(&mut self, finger: FingerId) -> Result<&mut Finger, MotionError> {
+        match self.fingers.get_mut(finger) {
+            Some(f) if f.placed => Ok(f),
+            _ => Err(MotionError::NotPreshaped(finger)),
+        }
+    }
+
+    /// Horizontal distance from `q` to the (dilated) cross-section: ≤ 0 inside.
+    fn clearance(&self, q: [f64; 2]) -> f64 {
+        let r = self.params.tip_radius;
+        match &self.section {
+            Section::Circle(c, rad) => (q[0] - c[0]).hypot(q[1] - c[1]) - rad - r,
+            Section::Polygon(vs) => {
+                let (cp, _) = closest_on_polygon(vs, q);
+                let d = (q[0] - cp[0]).hypot(q[1] - cp[1]);
+                if inside_polygon(vs, q) {
+                    -d - r
+                } else {
+                    d - r
+                }
+            }
+        }
+    }
+
+    /// The guarded approach of the tip at `tip` toward the centre axis.
+    fn approach_from(&self, finger: FingerId, tip: [f64; 3]) -> (Approach, [f64; 3]) {
+        let q = [tip[0], tip[1]];
+        let to_axis = [self.center[0] - q[0], self.center[1] - q[1]];
+        let dist = to_axis[0].hypot(to_axis[1]);
+        let limit = dist.min(self.params.max_travel);
+        let in_height = (0.0..=self.height).contains(&tip[2]);
+        if dist < 1e-12 || !in_height || !tip.iter().all(|x| x.is_finite()) {
+            return (Approach::Miss { travel: 0.0 }, tip);
+        }
+        let u = [to_axis[0] / dist, to_axis[1] / dist];
+        let hit = if self.clearance(q) <= 0.0 { Some(0.0) } else { self.first_hit(q, u) };
+        match hit {
+            Some(t) if t <= limit => {
+                let m = [q[0] + t * u[0], q[1] + t * u[1]];
+                let (point, normal) = self.contact_at(m, u);
+                let contact = SensedContact {
+                    finger,
+                    position: [point[0], point[1], tip[2]],
+                    normal: [normal[0], normal[1], 0.0],
+                    force: self.params.touch_force,
+                };
+                (Approach::Touch(contact), [m[0], m[1], tip[2]])
+            }
+            _ => (Approach::Miss { travel: limit }, [q[0] + limit * u[0], q[1] + limit * u[1], tip[2]]),
+        }
+    }
+
+    /// Smallest t ≥ 0 at which the tip centre q + t·u touches the object.
+    fn first_hit(&self, q: [f64; 2], u: [f64; 2]) -> Option<f64> {
+        let r = self.params.tip_radius;
+        match &self.section {
+            Section::Circle(c, rad) => ray_circle(q, u, *c, rad + r),
+            Section::Polygon(vs) => {
+                let n = vs.len();
+                let mut best: Option<f64> = None;
+                let mut keep = |t: Option<f64>| {
+                    if let Some(t) = t {
+                        if best.is_none_or(|b| t < b) {
+                            best = Some(t);
+                        }
+                    }
+                };
+                for i in 0..n {
+                    let (a, b) = (vs[i], vs[(i + 1) % n]);
+                    let no = outward_normal(a, b);
+                    if dot(u, no) >= 0.0 {
+                        continue; // the ray cannot enter through this face
+                    }
+                    let (a2, b2) = ([a[0] + r * no[0], a[1] + r * no[1]], [b[0] + r * no[0], b[1] + r * no[1]]);
+                    keep(ray_segment(q, u, a2, b2));
+                    if r > 0.0 {
+                        keep(ray_circle(q, u, a, r));
+                    }
+                }
+                best
+            }
+        }
+    }
+
+    /// Contact point on the object and inward normal for the tip centre `m` touching it.
+    fn contact_at(&self, m: [f64; 2], u: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+        match &self.section {
+            Section::Circle(c, rad) => {
+                let (dx, dy) = (c[0] - m[0], c[1] - m[1]);
+                let d = dx.hypot(dy);
+                if d < 1e-15 {
+                    return (m, u);
+                }
+                let n = [dx / d, dy / d];
+                ([c[0] - rad * n[0], c[1] - rad * n[1]], n)
+            }
+            Section::Polygon(vs) => {
+                let (cp, edge) = closest_on_polygon(vs, m);
+                let d = (cp[0] - m[0]).hypot(cp[1] - m[1]);
+                if self.params.tip_radius > 0.0 && d > 1e-12 {
+                    return (cp, [(cp[0] - m[0]) / d, (cp[1] - m[1]) / d]);
+                }
+                // Point tip on the boundary: a face, or a vertex (rounded-edge limit).
+                let n = vs.len();
+                let (a, b) = (vs[edge], vs[(edge + 1) % n]);
+                let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+                let tol = 1e-9 * len;
+                let da = (cp[0] - a[0]).hypot(cp[1] - a[1]);
+                let db = (cp[0] - b[0]).hypot(cp[1] - b[1]);
+                let no = if da <= tol {
+                    let prev = vs[(edge + n - 1) % n];
+                    rounded_vertex_normal(outward_normal(prev, a), outward_normal(a, b), u)
+                } else if db <= tol {
+                    let next = vs[(edge + 2) % n];
+                    rounded_vertex_normal(outward_normal(a, b), outward_normal(b, next), u)
+                } else {
+                    outward_normal(a, b)
+                };
+                (cp, [-no[0], -no[1]])
+            }
+        }
+    }
+}
+
+impl Fingertips for GeometricHand {
+    fn preshape(&mut self, center: [f64; 2], z: f64, radius: f64, placements: &[Placement]) -> Result<(), MotionError> {
+        let bad = |finger, why: &str| MotionError::Unreachable { finger, why: why.to_string() };
+        for p in placements {
+            if p.finger >= FINGERS {
+                return Err(bad(p.finger, "no such finger"));
+            }
+            if !(center.iter().all(|x| x.is_finite()) && z.is_finite() && radius > 0.0 && p.azimuth.is_finite()) {
+                return Err(bad(p.finger, "non-finite or non-positive pre-shape"));
+            }
+            let tip = [center[0] + radius * p.azimuth.cos(), center[1] + radius * p.azimuth.sin()];
+            if (0.0..=self.height).contains(&z) && self.clearance(tip) <= 0.0 {
+                return Err(bad(p.finger, "pre-shape position inside the object"));
+            }
+        }
+        self.center = center;
+        for f in &mut self.fingers {
+            *f = Finger { placed: false, tip: [0.0; 3], contact: None };
+        }
+        for p in placements {
+            let tip = [center[0] + radius * p.azimuth.cos(), center[1] + radius * p.azimuth.sin(), z];
+            self.fingers[p.finger] = Finger { placed: true, tip, contact: None };
+        }
+        Ok(())
+    }
+
+    fn approach(&mut self, finger: FingerId) -> Result<Approach, MotionError> {
+        let tip = self.finger_mut(finger)?.tip;
+        let (result, tip) = self.approach_from(finger, tip);
+        let f = self.finger_mut(finger)?;
+        f.tip = tip;
+        f.contact = match result {
+            Approach::Touch(c) => Some(c),
+            Approach::Miss { .. } => None,
+        };
+        Ok(result)
+    }
+
+    fn probe(&mut self, finger: FingerId, delta: [f64; 3]) -> Result<Approach, MotionError> {
+        let lift = self.params.lift_off;
+        let f = self.finger_mut(finger)?;
+        let mut tip = f.tip;
+        if let Some(c) = f.contact.take() {
+            for k in 0..3 {
+                tip[k] -= lift * c.normal[k];
+            }
+        }
+        for k in 0..3 {
+            tip[k] += delta[k];
+        }
+        f.tip = tip;
+        self.approach(finger)
+    }
+
+    fn sense(&mut self, finger: FingerId) -> Option<SensedContact> {
+        self.fingers.get(finger).and_then(|f| f.contact)
+    }
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// Outward unit normal of the edge a→b of a counter-clockwise polygon.
+fn outward_normal(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let l = dx.hypot(dy).max(1e-300);
+    [dy / l, -dx / l]
+}
+
+/// Whether `q` lies inside (or on) the counter-clockwise convex polygon `vs`.
+fn inside_polygon(vs: &[[f64; 2]], q: [f64; 2]) -> bool {
+    let n = vs.len();
+    (0..n).all(|i| {
+        let (a, b) = (vs[i], vs[(i + 1) % n]);
+        cross([b[0] - a[0], b[1] - a[1]], [q[0] - a[0], q[1] - a[1]]) >= 0.0
+    })
+}
+
+/// Closest boundary point of the polygon to `q`, and the index of its edge.
+fn closest_on_polygon(vs: &[[f64; 2]], q: [f64; 2]) -> ([f64; 2], usize) {
+    let n = vs.len();
+    let mut best = (vs[0], 0, f64::INFINITY);
+    for i in 0..n {
+        let (a, b) = (vs[i], vs[(i + 1) % n]);
+        let e = [b[0] - a[0], b[1] - a[1]];
+        let ee = dot(e, e).max(1e-300);
+        let s = (dot([q[0] - a[0], q[1] - a[1]], e) / ee).clamp(0.0, 1.0);
+        let p = [a[0] + s * e[0], a[1] + s * e[1]];
+        let d = (q[0] - p[0]).hypot(q[1] - p[1]);
+        if d < best.2 {
+            best = (p, i, d);
+        }
+    }
+    (best.0, best.1)
+}
+
+/// First t ≥ 0 where q + t·u meets the segment a–b.
+fn ray_segment(q: [f64; 2], u: [f64; 2], a: [f64; 2], b: [f64; 2]) -> Option<f64> {
+    let e = [b[0] - a[0], b[1] - a[1]];
+    let den = cross(u, e);
+    if den.abs() < 1e-300 {
+        return None;
+    }
+    let aq = [a[0] - q[0], a[1] - q[1]];
+    let t = cross(aq, e) / den;
+    let s = cross(aq, u) / den;
+    (t >= 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s)).then_some(t)
+}
+
+/// First t ≥ 0 where q + t·u meets the circle (c, r) from outside.
+fn ray_circle(q: [f64; 2], u: [f64; 2], c: [f64; 2], r: f64) -> Option<f64> {
+    let w = [q[0] - c[0], q[1] - c[1]];
+    let b = dot(w, u);
+    let disc = b * b - (dot(w, w) - r * r);
+    if disc < 0.0 {
+        return None;
+    }
+    let t = -b - disc.sqrt();
+    (t >= 0.0).then_some(t)
+}
+
+/// Outward normal of a vertex rounded by a vanishing arc, met by a ray along `u`
+/// (faces before and after the vertex have outward normals `na`, `nb`).
+///
+/// The arc's centre sits at v − (ρ / cos(φ/2))·b (b the outward bisector, φ the
+/// angle between na and nb); the ray through v passes it at the lateral offset
+/// d⊥ = (ρ / cos(φ/2))·(b − (b·u)u), so the normal is −√(1 − |s|²)·u + s with
+/// s = d⊥/ρ, clamped to the arc's range [na, nb].
+fn rounded_vertex_normal(na: [f64; 2], nb: [f64; 2], u: [f64; 2]) -> [f64; 2] {
+    let bs = [na[0] + nb[0], na[1] + nb[1]];
+    let bl = bs[0].hypot(bs[1]);
+    if bl < 1e-12 {
+        return na;
+    }
+    let b = [bs[0] / bl, bs[1] / bl];
+    let half = dot(na, nb).clamp(-1.0, 1.0).acos() / 2.0;
+    let bu = dot(b, u);
+    let s = [(b[0] - bu * u[0]) / half.cos(), (b[1] - bu * u[1]) / half.cos()];
+    let ss = dot(s, s);
+    let m = if ss <= 1.0 {
+        let c = (1.0 - ss).sqrt();
+        [-c * u[0] + s[0], -c * u[1] + s[1]]
+    } else {
+        b // the ray grazes; the clamp below picks a face
+    };
+    // Clamp the angle of m into the arc from na to nb (counter-clockwise, < π).
+    let ang = |v: [f64; 2]| v[1].atan2(v[0]);
+    let span = (ang(nb) - ang(na)).rem_euclid(2.0 * PI);
+    let off = (ang(m) - ang(na)).rem_euclid(2.0 * PI);
+    if off <= span {
+        m
+    } else if off - span < 2.0 * PI - off {
+        nb
+    } else {
+        na
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::Category;
+
+    fn square(side: f64) -> ObjectSpec {
+        let h = side / 2.0;
+        ObjectSpec {
+            category: Category::Cube,
+            section: CrossSection::Polygon(vec![[-h, -h], [h, -h], [h, h], [-h, h]]),
+            height: 0.05,
+            center: [0.0, 0.0],
+            azimuth: 0.0,
+            albedo: 0.7,
+            density: 600.0,
+        }
+    }
+
+    fn place(f: usize, az: f64) -> Placement {
+        Placement { finger: f, azimuth: az }
+    }
+
+    #[test]
+    fn approach_hits_the_face_with_its_normal() {
+        let mut hand = GeometricHand::new(&square(0.05), GeometricHandParams::default()).unwrap();
+        hand.preshape([0.0, 0.01], 0.025, 0.08, &[place(0, 0.0), place(1, PI)]).unwrap();
+        let Approach::Touch(c) = hand.approach(0).unwrap() else { panic!("miss") };
+        assert!((c.position[0] - 0.025).abs() < 1e-12 && (c.position[1] - 0.01).abs() < 1e-12);
+        assert!((c.normal[0] + 1.0).abs() < 1e-12 && c.normal[1].abs() < 1e-12);
+        assert_eq!(hand.sense(0), Some(c));
+        assert_eq!(hand.sense(1), None);
+        assert!(matches!(hand.approach(2), Err(MotionError::NotPreshaped(2))));
+    }
+
+    #[test]
+    fn vertex_hit_along_bisector_gets_the_bisector_normal() {
+        let mut hand = GeometricHand::new(&square(0.05), GeometricHandParams::default()).unwrap();
+        hand.preshape([0.0, 0.0], 0.025, 0.08, &[place(0, PI / 4.0)]).unwrap();
+        let Approach::Touch(c) = hand.approach(0).unwrap() else { panic!("miss") };
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((c.normal[0] + s).abs() < 1e-9 && (c.normal[1] + s).abs() < 1e-9, "{c:?}");
+        // Off the bisector the limit normal tilts toward the approach direction's side.
+        let m = rounded_vertex_normal([1.0, 0.0], [0.0, 1.0], [-(0.3f64.cos()), -(0.3f64.sin())]);
+        assert!((m[0].hypot(m[1]) - 1.0).abs() < 1e-12);
+        assert!(m[0] > 0.0 && m[1] > 0.0);
+    }
+
+    #[test]
+    fn probe_slides_across_an_edge_onto_the_next_face() {
+        let mut hand = GeometricHand::new(&square(0.05), GeometricHandParams::default()).unwrap();
+        hand.preshape([0.0, 0.0], 0.025, 0.08, &[place(0, 0.0)]).unwrap();
+        hand.approach(0).unwrap();
+        // Slide 40 mm up along the +x face: the tip ends above the corner and approaches toward the centre.
+        let Approach::Touch(c) = hand.probe(0, [0.0, 0.04, 0.0]).unwrap() else { panic!("miss") };
+        // Tip (0.03, 0.04) toward the origin enters through the top face y = 0.025.
+        assert!((c.position[1] - 0.025).abs() < 1e-12, "{c:?}");
+        assert!((c.normal[1] + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sphere_tip_touches_vertices_with_intermediate_normals() {
+        let params = GeometricHandParams { tip_radius: 0.008, ..Default::default() };
+        let mut hand = GeometricHand::new(&square(0.05), params).unwrap();
+        hand.preshape([0.0, 0.0], 0.025, 0.1, &[place(0, 0.7)]).unwrap();
+        let Approach::Touch(c) = hand.approach(0).unwrap() else { panic!("miss") };
+        assert!((c.position[0] - 0.025).abs() < 1e-9 && (c.position[1] - 0.025).abs() < 1e-9, "{c:?}");
+        let tip = hand.tip(0).unwrap();
+        assert!(((tip[0] - 0.025).hypot(tip[1] - 0.025) - 0.008).abs() < 1e-9);
+        assert!(c.normal[0] < -0.1 && c.normal[1] < -0.1);
+    }
+
+    #[test]
+    fn circle_and_misses() {
+        let spec = ObjectSpec { section: CrossSection::Circle(0.02), category: Category::Cylinder, ..square(0.05) };
+        let mut hand = GeometricHand::new(&spec, GeometricHandParams::default()).unwrap();
+        hand.preshape([0.005, 0.0], 0.025, 0.08, &[place(0, PI / 2.0), place(1, 0.0)]).unwrap();
+        let Approach::Touch(c) = hand.approach(0).unwrap() else { panic!("miss") };
+        assert!((c.position[0].hypot(c.position[1]) - 0.02).abs() < 1e-12);
+        assert!((c.normal[0] * c.position[0] + c.normal[1] * c.position[1] + 0.02).abs() < 1e-12);
+        // Above the object: a miss after travelling to the axis.
+        hand.preshape([0.0, 0.0], 0.07, 0.08, &[place(0, 0.0)]).unwrap();
+        assert!(matches!(hand.approach(0).unwrap(), Approach::Miss { .. }));
+        // A pre-shape inside the object is refused.
+        assert!(hand.preshape([0.0, 0.0], 0.025, 0.01, &[place(0, 0.0)]).is_err());
+    }
+}
