@@ -13,12 +13,22 @@
 //! displacements; a configuration reached by the 30th probe is still tested
 //! for convergence before the controller gives up.
 //!
-//! Convergence (checked on every configuration, in this order): ε < ε_tol;
-//! no new lowest ε for `stall_probes` consecutive probes ("ε failed to
-//! decrease", measured against the best ε so far so that oscillations
-//! terminate too); the best predicted decrease is below
-//! `convergence_fraction`·ε. The final configuration is the current one
-//! (where the hand is), not the best one visited.
+//! Convergence (checked on every configuration): ε < ε_tol; no new lowest ε
+//! for `stall_probes` consecutive probes ("ε failed to decrease", measured
+//! against the best ε so far so that oscillations terminate too); the best
+//! predicted decrease is below `convergence_fraction`·ε. The final
+//! configuration is the current one (where the hand is), not the best visited.
+//!
+//! Two phases (design choice, a documented deviation from ALGORITHMS.md §3):
+//! the curvature assumption that makes contacts migrate across edges is a
+//! fiction on flat faces, and where no opposing face exists (two fingers on
+//! a triangle, three on a cube) it would keep contacts circling the object
+//! while projecting the moment step away. So the controller starts with the
+//! curvature model ([`ForceModel::Curvature`]) and, when that phase meets a
+//! convergence rule or the force error ρ_fᵀρ_f has not reached a new low for
+//! `curvature_patience` probes, continues with the flat-face model
+//! ([`ForceModel::Flat`], the true gradient inside a face: moment only),
+//! whose convergence ends the grasp. The stall count restarts at the switch.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +36,7 @@ use super::finger_set::{wrap_angle, FingerSet};
 use super::mu0::mu0;
 use super::orientation::hand_orientation;
 use super::params::ControllerParams;
-use super::step::best_step;
+use super::step::{best_step, ForceModel};
 use super::wrench::GraspWrench;
 use crate::hand::{Approach, FingerId, Fingertips, SensedContact};
 
@@ -114,8 +124,12 @@ pub struct ProbeRecord {
     pub delta: [f64; 3],
     /// The predicted decrease of ε that chose this probe (0 for the initial approach).
     pub predicted_decrease: f64,
+    /// Whether the step used the curvature assumption (true for the initial record).
+    pub curvature: bool,
     /// ε of the configuration reached.
     pub epsilon: f64,
+    /// Its force part ρ_fᵀρ_f.
+    pub force_error: f64,
 }
 
 /// The result of one haptic grasp.
@@ -194,26 +208,35 @@ impl Run {
             }
         }
         self.probes = 1;
-        let mut eps = match self.record(None, [0.0; 3], 0.0, params) {
+        let mut eps = match self.record(None, [0.0; 3], 0.0, true, params) {
             Ok(e) => e,
             Err(s) => return s,
         };
-        let mut best = eps;
-        let mut stall = 0u32;
+        let mut model = if params.curvature_patience == 0 { ForceModel::Flat } else { ForceModel::Curvature };
+        let (mut best, mut stall) = (eps, 0u32);
+        let (mut best_f, mut force_stall) = (self.force_error(params), 0u32);
         loop {
             if eps < params.epsilon_tol {
                 return HapticStatus::ConvergedTolerance;
-            }
-            if stall >= params.stall_probes {
-                return HapticStatus::ConvergedStalled;
             }
             let w = match self.wrench(params) {
                 Ok(w) => w,
                 Err(s) => return s,
             };
-            let step = match best_step(&w, params) {
-                Some(s) if s.predicted_decrease >= params.convergence_fraction * eps => s,
-                _ => return HapticStatus::ConvergedLocalMinimum,
+            let step =
+                best_step(&w, model, params).filter(|s| s.predicted_decrease >= params.convergence_fraction * eps);
+            let converged = step.is_none() || stall >= params.stall_probes;
+            if model == ForceModel::Curvature && (converged || force_stall >= params.curvature_patience) {
+                // Migration across edges has stopped paying: the flat-face controller takes over afresh.
+                model = ForceModel::Flat;
+                (best, stall) = (eps, 0);
+                continue;
+            }
+            if stall >= params.stall_probes {
+                return HapticStatus::ConvergedStalled;
+            }
+            let Some(step) = step else {
+                return HapticStatus::ConvergedLocalMinimum;
             };
             if self.probes >= params.max_probes {
                 return HapticStatus::ProbeLimit;
@@ -226,15 +249,21 @@ impl Run {
             if let Err(s) = self.resense(hand, step.contact, params) {
                 return s;
             }
-            eps = match self.record(Some(finger), delta, step.predicted_decrease, params) {
+            let curvature = model == ForceModel::Curvature;
+            eps = match self.record(Some(finger), delta, step.predicted_decrease, curvature, params) {
                 Ok(e) => e,
                 Err(s) => return s,
             };
             if eps < best {
-                best = eps;
-                stall = 0;
+                (best, stall) = (eps, 0);
             } else {
                 stall += 1;
+            }
+            let eps_f = self.force_error(params);
+            if eps_f < best_f - 1e-12 {
+                (best_f, force_stall) = (eps_f, 0);
+            } else {
+                force_stall += 1;
             }
         }
     }
@@ -322,12 +351,28 @@ impl Run {
         finger: Option<FingerId>,
         delta: [f64; 3],
         predicted_decrease: f64,
+        curvature: bool,
         params: &ControllerParams,
     ) -> Result<f64, HapticStatus> {
-        let eps = self.wrench(params)?.epsilon();
+        let w = self.wrench(params)?;
+        let eps = w.epsilon();
         self.epsilon = Some(eps);
-        self.trace.push(ProbeRecord { probe: self.probes, finger, delta, predicted_decrease, epsilon: eps });
+        let force_error = w.force_residual().norm_squared();
+        self.trace.push(ProbeRecord {
+            probe: self.probes,
+            finger,
+            delta,
+            predicted_decrease,
+            curvature,
+            epsilon: eps,
+            force_error,
+        });
         Ok(eps)
+    }
+
+    /// ρ_fᵀρ_f of the last recorded configuration.
+    fn force_error(&self, _params: &ControllerParams) -> f64 {
+        self.trace.last().map_or(f64::INFINITY, |r| r.force_error)
     }
 
     fn finish(self, status: HapticStatus, params: &ControllerParams) -> HapticOutcome {

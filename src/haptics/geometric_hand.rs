@@ -7,8 +7,8 @@
 //! stops at the first contact with the analytic prism of an [`ObjectSpec`]
 //! (its world cross-section, extruded from z = 0 to its height). The object
 //! never moves, contacts are exact (no sensor noise), the touch force is the
-//! constant `touch_force`, and a probe lifts the tip `lift_off` along the
-//! sensed normal, displaces it by Δ, and approaches again.
+//! constant `touch_force`, and a probe retracts the tip `lift_off` back along
+//! its approach direction, displaces it by Δ, and approaches again.
 //!
 //! Normals: on a face, the face's inward normal. A point tip hitting a
 //! polygon vertex exactly gets the normal of a *rounded-edge model* in the
@@ -34,7 +34,7 @@ const FINGERS: usize = 3;
 pub struct GeometricHandParams {
     /// Fingertip radius (m); 0 for point fingertips (the default).
     pub tip_radius: f64,
-    /// Retraction along the sensed normal before a probe's displacement (m).
+    /// Retraction back along the approach direction before a probe's displacement (m).
     pub lift_off: f64,
     /// Normal force reported by every contact (N): the touch threshold.
     pub touch_force: f64,
@@ -274,11 +274,16 @@ impl Fingertips for GeometricHand {
 
     fn probe(&mut self, finger: FingerId, delta: [f64; 3]) -> Result<Approach, MotionError> {
         let lift = self.params.lift_off;
+        let center = self.center;
         let f = self.finger_mut(finger)?;
         let mut tip = f.tip;
-        if let Some(c) = f.contact.take() {
-            for k in 0..3 {
-                tip[k] -= lift * c.normal[k];
+        if f.contact.take().is_some() {
+            // Retract straight back along the approach direction (away from the axis).
+            let (dx, dy) = (tip[0] - center[0], tip[1] - center[1]);
+            let d = dx.hypot(dy);
+            if d > 1e-12 {
+                tip[0] += lift * dx / d;
+                tip[1] += lift * dy / d;
             }
         }
         for k in 0..3 {

@@ -20,7 +20,7 @@ use super::wrench::GraspWrench;
 
 /// Default tolerance on ε_res: an unbalanced wrench of 1 % of one unit squeeze
 /// (ε_res ≤ 1e-4) still counts as balanced by friction.
-pub const RESIDUAL_TOL: f64 = 1e-4;
+pub const RESIDUAL_TOL: f64 = 1e-2;
 
 /// Singular values below this fraction of the largest span the null space of G_t.
 const RANK_RTOL: f64 = 1e-9;

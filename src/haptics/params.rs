@@ -30,6 +30,9 @@ pub struct ControllerParams {
     pub convergence_fraction: f64,
     /// Converged when ε has not improved on its best value for this many consecutive probes.
     pub stall_probes: u32,
+    /// The curvature assumption is dropped (flat-face model from then on) after
+    /// this many consecutive probes without a new lowest force error ρ_fᵀρ_f.
+    pub curvature_patience: u32,
     /// Largest unresolved residual ε_res for which μ0 is finite.
     pub mu0_residual_tol: f64,
     /// When a finger loses contact (or a probe misses), re-approach it this many times before giving up.
@@ -49,6 +52,7 @@ impl Default for ControllerParams {
             curvature_min: 0.010,
             convergence_fraction: 0.01,
             stall_probes: 3,
+            curvature_patience: 3,
             mu0_residual_tol: super::mu0::RESIDUAL_TOL,
             reapproach_attempts: 1,
         }
@@ -72,6 +76,12 @@ impl ControllerParams {
         check_range("convergence_fraction", self.convergence_fraction, 0.0, 1.0)?;
         if !(1..=100).contains(&self.stall_probes) {
             return Err(ParamError::new("stall_probes", format!("must be in [1, 100], got {}", self.stall_probes)));
+        }
+        if self.curvature_patience > 100 {
+            return Err(ParamError::new(
+                "curvature_patience",
+                format!("must be at most 100, got {}", self.curvature_patience),
+            ));
         }
         check_range("mu0_residual_tol", self.mu0_residual_tol, 0.0, 1.0)?;
         if self.reapproach_attempts > 10 {

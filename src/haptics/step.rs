@@ -9,11 +9,24 @@
 //! The moment objective is subordinate to the force objective: its gradient
 //! is projected onto the null space of g_f (the directions that leave the
 //! linearised force error unchanged) before the two are added.
+//!
+//! [`ForceModel::Flat`] drops the curvature assumption (g_f = 0, the true
+//! gradient inside a face): the controller switches to it once migrating
+//! across edges has stopped reducing the force residual (see the controller).
 
 use rapier3d::na::{Matrix3, Vector3};
 
 use super::params::ControllerParams;
 use super::wrench::GraspWrench;
+
+/// How the force residual is assumed to vary as a contact slides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceModel {
+    /// The assumed sphere of radius R: contacts migrate across edges.
+    Curvature,
+    /// A flat face: ∂ρ_f/∂p_i = 0, only the moment residual drives the step.
+    Flat,
+}
 
 /// The proposed probe of one finger.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,20 +44,29 @@ pub fn curvature_radius(w: &GraspWrench, params: &ControllerParams) -> f64 {
     (params.curvature_scale * w.length).max(params.curvature_min)
 }
 
-/// The gradient parts (g_f, g_m) of ε at contact `i`.
-pub fn gradients(w: &GraspWrench, i: usize, params: &ControllerParams) -> (Vector3<f64>, Vector3<f64>) {
+/// The gradient parts (g_f, g_m) of ε at contact `i` under the force model.
+pub fn gradients(
+    w: &GraspWrench,
+    i: usize,
+    model: ForceModel,
+    params: &ControllerParams,
+) -> (Vector3<f64>, Vector3<f64>) {
     let n = w.normals[i];
-    let tangent = Matrix3::identity() - n * n.transpose();
-    let r = curvature_radius(w, params);
-    let g_f = -2.0 * tangent * w.force_residual() / r;
+    let g_f = match model {
+        ForceModel::Curvature => {
+            let tangent = Matrix3::identity() - n * n.transpose();
+            -2.0 * tangent * w.force_residual() / curvature_radius(w, params)
+        }
+        ForceModel::Flat => Vector3::zeros(),
+    };
     let g_m = 2.0 * n.cross(&w.moment_residual()) / w.length;
     (g_f, g_m)
 }
 
 /// The step of contact `i`, or `None` when it has no admissible direction
 /// (a vertical normal, or a vanishing gradient).
-pub fn propose(w: &GraspWrench, i: usize, params: &ControllerParams) -> Option<StepProposal> {
-    let (g_f, g_m) = gradients(w, i, params);
+pub fn propose(w: &GraspWrench, i: usize, model: ForceModel, params: &ControllerParams) -> Option<StepProposal> {
+    let (g_f, g_m) = gradients(w, i, model, params);
     let gf2 = g_f.norm_squared();
     let composed = if gf2 > 1e-24 { g_f + (g_m - g_f * (g_f.dot(&g_m) / gf2)) } else { g_m };
     let raw = composed * (-params.alpha * w.length * w.length / 2.0);
@@ -66,10 +88,10 @@ pub fn propose(w: &GraspWrench, i: usize, params: &ControllerParams) -> Option<S
 }
 
 /// The step with the largest predicted decrease over all contacts (first on ties).
-pub fn best_step(w: &GraspWrench, params: &ControllerParams) -> Option<StepProposal> {
+pub fn best_step(w: &GraspWrench, model: ForceModel, params: &ControllerParams) -> Option<StepProposal> {
     let mut best: Option<StepProposal> = None;
     for i in 0..w.len() {
-        if let Some(p) = propose(w, i, params) {
+        if let Some(p) = propose(w, i, model, params) {
             if best.is_none_or(|b| p.predicted_decrease > b.predicted_decrease) {
                 best = Some(p);
             }
@@ -92,7 +114,7 @@ mod tests {
         let w =
             GraspWrench::new(&[[-0.025, 0.0, 0.0], [0.025, 0.006, 0.0]], &[[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]], 0.01)
                 .unwrap();
-        let s = best_step(&w, &params()).unwrap();
+        let s = best_step(&w, ForceModel::Curvature, &params()).unwrap();
         assert!(s.delta.x.abs() < 1e-15 && s.delta.z == 0.0);
         assert!((s.delta.norm() - 0.006).abs() < 0.0005, "{s:?}");
         // Moving the chosen contact by Δ reduces the offset.
@@ -110,10 +132,12 @@ mod tests {
         // pushes the −x contact toward +y (onto the +y face beyond the corner).
         let w = GraspWrench::new(&[[-0.025, 0.0, 0.0], [0.0, -0.025, 0.0]], &[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], 0.01)
             .unwrap();
-        let s0 = propose(&w, 0, &params()).unwrap();
+        let s0 = propose(&w, 0, ForceModel::Curvature, &params()).unwrap();
         assert!(s0.delta.y > 0.0 && (s0.delta.norm() - params().d_max).abs() < 1e-12, "{s0:?}");
-        let s1 = propose(&w, 1, &params()).unwrap();
+        let s1 = propose(&w, 1, ForceModel::Curvature, &params()).unwrap();
         assert!(s1.delta.x > 0.0, "{s1:?}");
+        // Without the curvature assumption nothing drives them (the moment is balanced).
+        assert_eq!(best_step(&w, ForceModel::Flat, &params()), None);
     }
 
     #[test]
@@ -122,7 +146,7 @@ mod tests {
             GraspWrench::new(&[[-0.025, 0.0, 0.0], [0.025, 0.0001, 0.0]], &[[1.0, 0.0, 0.05], [-1.0, 0.0, 0.0]], 0.01)
                 .unwrap();
         for i in 0..2 {
-            if let Some(s) = propose(&w, i, &params()) {
+            if let Some(s) = propose(&w, i, ForceModel::Curvature, &params()) {
                 let l = s.delta.norm();
                 assert!(l >= params().d_min - 1e-15 && l <= params().d_max + 1e-15);
                 assert_eq!(s.delta.z, 0.0);
@@ -132,6 +156,6 @@ mod tests {
         // A vertical normal admits no horizontal tangent step.
         let w =
             GraspWrench::new(&[[0.0, 0.0, 0.0], [0.0, 0.0, 0.05]], &[[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]], 0.01).unwrap();
-        assert_eq!(best_step(&w, &params()), None);
+        assert_eq!(best_step(&w, ForceModel::Curvature, &params()), None);
     }
 }
