@@ -1,8 +1,12 @@
 //! The Stanford/JPL hand: URDF loading, finger kinematics, motors, fingertip sensors.
 pub mod contact;
 pub mod fingertips;
+pub mod kinematics;
+pub mod model;
 pub mod params;
 
 pub use contact::{FingerId, SensedContact, THUMB};
 pub use fingertips::{Approach, Fingertips, MotionError, Placement};
+pub use kinematics::{FingerGeometry, FingerJoints};
+pub use model::{HandError, HandModel, NUM_FINGERS};
 pub use params::HandParams;

@@ -1,0 +1,307 @@
+//! The hand model: the URDF read, checked for the structure the kinematics and the
+//! grasp controller rely on, and the finger geometry extracted from it.
+
+use std::path::Path;
+
+use rapier3d_urdf::urdf_rs::{self, Geometry, JointType, Robot};
+
+use super::kinematics::FingerGeometry;
+use crate::params::ParamError;
+
+/// Number of fingers of the Stanford/JPL hand.
+pub const NUM_FINGERS: usize = 3;
+
+/// The palm link's name.
+pub const PALM_LINK: &str = "palm";
+
+/// Names of the links of finger `i`: knuckle, proximal, distal, tip.
+pub fn finger_links(i: usize) -> [String; 4] {
+    ["knuckle", "proximal", "distal", "tip"].map(|s| format!("f{i}_{s}"))
+}
+
+/// Names of the joints of finger `i`: abduction, flexion 1, flexion 2 (revolute), tip (fixed).
+pub fn finger_joints(i: usize) -> [String; 4] {
+    ["abduction", "flex1", "flex2", "tip_fixed"].map(|s| format!("f{i}_{s}"))
+}
+
+/// Why a hand could not be built: names the file, the element and the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HandError {
+    /// The URDF file could not be read.
+    #[error("{file}: cannot read the URDF: {reason}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The text is not well-formed URDF XML.
+    #[error("{file}: malformed URDF: {reason}")]
+    Xml {
+        /// The file (or source name).
+        file: String,
+        /// The parser's reason.
+        reason: String,
+    },
+    /// The URDF parses but does not describe the hand preshape needs.
+    #[error("{file}: {element}: {reason}")]
+    Model {
+        /// The file (or source name).
+        file: String,
+        /// The element, e.g. `<link name="f1_tip">`.
+        element: String,
+        /// What is wrong or missing.
+        reason: String,
+    },
+    /// The hand parameters are invalid.
+    #[error("hand.{0}")]
+    Params(ParamError),
+    /// The object cannot be placed in the world.
+    #[error("object: {0}")]
+    Object(String),
+}
+
+/// A loaded, checked hand model (the URDF and the geometry of its fingers).
+#[derive(Debug, Clone)]
+pub struct HandModel {
+    /// Where the URDF came from (file path or a name), for messages.
+    pub source: String,
+    /// The parsed URDF (urdf-rs 0.9 as re-exported by rapier3d-urdf).
+    pub robot: Robot,
+    /// The geometry of fingers 0 (thumb), 1, 2.
+    pub fingers: [FingerGeometry; NUM_FINGERS],
+    /// Fingertip sphere radius (m), the same for all fingers.
+    pub tip_radius: f64,
+}
+
+/// The URDF embedded in the library.
+pub const DEFAULT_URDF: &str = include_str!("../../robots/stanford_jpl_hand.urdf");
+
+impl HandModel {
+    /// The embedded `robots/stanford_jpl_hand.urdf`.
+    pub fn default_model() -> Self {
+        Self::from_urdf_str(DEFAULT_URDF, "robots/stanford_jpl_hand.urdf")
+            .expect("the embedded URDF is checked by the tests")
+    }
+
+    /// Reads and checks a URDF file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, HandError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text =
+            std::fs::read_to_string(path).map_err(|e| HandError::Io { file: file.clone(), reason: e.to_string() })?;
+        Self::from_urdf_str(&text, &file)
+    }
+
+    /// Parses and checks URDF text; `source` names it in errors.
+    pub fn from_urdf_str(text: &str, source: &str) -> Result<Self, HandError> {
+        let robot = urdf_rs::read_from_string(text)
+            .map_err(|e| HandError::Xml { file: source.to_string(), reason: e.to_string() })?;
+        let checker = Checker { file: source, robot: &robot };
+        checker.structure()?;
+        let mut fingers = Vec::with_capacity(NUM_FINGERS);
+        let mut tip_radius = None;
+        for i in 0..NUM_FINGERS {
+            fingers.push(checker.finger(i)?);
+            let r = checker.tip_radius(i)?;
+            match tip_radius {
+                None => tip_radius = Some(r),
+                Some(r0) if (r0 - r).abs() > 1e-9 => {
+                    return Err(checker.err("link", &finger_links(i)[3], "fingertip radii differ between fingers"))
+                }
+                _ => {}
+            }
+        }
+        let fingers = [fingers[0], fingers[1], fingers[2]];
+        Ok(Self { source: source.to_string(), robot, fingers, tip_radius: tip_radius.unwrap_or(0.0) })
+    }
+
+    /// Index of the link named `name` in the URDF.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.robot.links.iter().position(|l| l.name == name)
+    }
+}
+
+/// Structural checks of a parsed URDF.
+struct Checker<'a> {
+    file: &'a str,
+    robot: &'a Robot,
+}
+
+impl Checker<'_> {
+    fn err(&self, kind: &str, name: &str, reason: impl Into<String>) -> HandError {
+        HandError::Model {
+            file: self.file.to_string(),
+            element: format!("<{kind} name=\"{name}\">"),
+            reason: reason.into(),
+        }
+    }
+
+    fn link(&self, name: &str) -> Result<&urdf_rs::Link, HandError> {
+        self.robot.links.iter().find(|l| l.name == name).ok_or_else(|| self.err("link", name, "missing"))
+    }
+
+    fn joint(&self, name: &str) -> Result<&urdf_rs::Joint, HandError> {
+        self.robot.joints.iter().find(|j| j.name == name).ok_or_else(|| self.err("joint", name, "missing"))
+    }
+
+    /// Every joint refers to existing links; joint counts and types; positive masses.
+    fn structure(&self) -> Result<(), HandError> {
+        for j in &self.robot.joints {
+            for l in [&j.parent.link, &j.child.link] {
+                if !self.robot.links.iter().any(|k| &k.name == l) {
+                    return Err(self.err("joint", &j.name, format!("refers to the missing link \"{l}\"")));
+                }
+            }
+        }
+        self.link(PALM_LINK)?;
+        let revolute = self.robot.joints.iter().filter(|j| j.joint_type == JointType::Revolute).count();
+        if revolute != 3 * NUM_FINGERS {
+            return Err(self.err(
+                "robot",
+                &self.robot.name,
+                format!("has {revolute} revolute joints, the hand needs {}", 3 * NUM_FINGERS),
+            ));
+        }
+        if let Some(j) =
+            self.robot.joints.iter().find(|j| !matches!(j.joint_type, JointType::Revolute | JointType::Fixed))
+        {
+            return Err(self.err("joint", &j.name, "only revolute and fixed joints are supported"));
+        }
+        for l in &self.robot.links {
+            let m = l.inertial.mass.value;
+            if !(m.is_finite() && m > 0.0) {
+                return Err(self.err("link", &l.name, format!("needs a positive <inertial> mass, got {m}")));
+            }
+        }
+        Ok(())
+    }
+
+    fn expect_joint(
+        &self,
+        name: &str,
+        kind: JointType,
+        parent: &str,
+        child: &str,
+    ) -> Result<&urdf_rs::Joint, HandError> {
+        let j = self.joint(name)?;
+        if j.joint_type != kind {
+            return Err(self.err("joint", name, format!("must be {kind:?}, is {:?}", j.joint_type)));
+        }
+        if j.parent.link != parent || j.child.link != child {
+            return Err(self.err("joint", name, format!("must connect \"{parent}\" to \"{child}\"")));
+        }
+        Ok(j)
+    }
+
+    fn axis_is(&self, j: &urdf_rs::Joint, want: [f64; 3]) -> Result<(), HandError> {
+        let a = j.axis.xyz.0;
+        let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        if n == 0.0 || (0..3).any(|k| (a[k] / n - want[k]).abs() > 1e-6) {
+            return Err(self.err(
+                "joint",
+                &j.name,
+                format!("axis must be {want:?} for the analytic inverse kinematics"),
+            ));
+        }
+        Ok(())
+    }
+
+    fn no_rotation(&self, j: &urdf_rs::Joint, what: &str) -> Result<(), HandError> {
+        if j.origin.rpy.0.iter().any(|r| r.abs() > 1e-9) {
+            return Err(self.err("joint", &j.name, format!("{what}: origin must not be rotated")));
+        }
+        Ok(())
+    }
+
+    /// The finger's chain, checked against the structure the analytic IK assumes.
+    fn finger(&self, i: usize) -> Result<FingerGeometry, HandError> {
+        let [knuckle, prox, dist, tip] = finger_links(i);
+        for l in [&knuckle, &prox, &dist, &tip] {
+            self.link(l)?;
+        }
+        let [ja, jf1, jf2, jt] = finger_joints(i);
+        let a = self.expect_joint(&ja, JointType::Revolute, PALM_LINK, &knuckle)?;
+        let f1 = self.expect_joint(&jf1, JointType::Revolute, &knuckle, &prox)?;
+        let f2 = self.expect_joint(&jf2, JointType::Revolute, &prox, &dist)?;
+        let t = self.expect_joint(&jt, JointType::Fixed, &dist, &tip)?;
+        let rpy = a.origin.rpy.0;
+        if rpy[0].abs() > 1e-9 || rpy[1].abs() > 1e-9 {
+            return Err(self.err("joint", &ja, "the abduction axis must be vertical: origin roll and pitch must be 0"));
+        }
+        self.axis_is(a, [0.0, 0.0, 1.0])?;
+        self.axis_is(f1, [0.0, -1.0, 0.0])?;
+        self.axis_is(f2, [0.0, -1.0, 0.0])?;
+        for j in [f1, f2, t] {
+            self.no_rotation(j, "flexion chain")?;
+        }
+        let o1 = f1.origin.xyz.0;
+        if o1.iter().any(|x| x.abs() > 1e-9) {
+            return Err(self.err("joint", &jf1, "flexion 1 must sit on the abduction axis (origin 0 0 0)"));
+        }
+        let along_minus_z = |j: &urdf_rs::Joint| -> Result<f64, HandError> {
+            let o = j.origin.xyz.0;
+            if o[0].abs() > 1e-9 || o[1].abs() > 1e-9 || o[2] >= 0.0 {
+                return Err(self.err("joint", &j.name, "origin must lie on the link's -z axis"));
+            }
+            Ok(-o[2])
+        };
+        let proximal = along_minus_z(f2)?;
+        let distal = along_minus_z(t)?;
+        let lim = |j: &urdf_rs::Joint| -> Result<[f64; 2], HandError> {
+            if !(j.limit.lower < j.limit.upper) {
+                return Err(self.err("joint", &j.name, "<limit> lower must be below upper"));
+            }
+            Ok([j.limit.lower, j.limit.upper])
+        };
+        let o = a.origin.xyz.0;
+        Ok(FingerGeometry {
+            finger: i,
+            base: o,
+            inward: rpy[2],
+            proximal,
+            distal,
+            limits: [lim(a)?, lim(f1)?, lim(f2)?],
+        })
+    }
+
+    /// The fingertip link must carry exactly one sphere collider centred on its frame.
+    fn tip_radius(&self, i: usize) -> Result<f64, HandError> {
+        let name = &finger_links(i)[3];
+        let link = self.link(name)?;
+        match link.collision.as_slice() {
+            [c] => match c.geometry {
+                Geometry::Sphere { radius } if radius > 0.0 && c.origin.xyz.0.iter().all(|x| x.abs() < 1e-9) => {
+                    Ok(radius)
+                }
+                _ => Err(self.err("link", name, "the fingertip collider must be a sphere centred on the link frame")),
+            },
+            _ => Err(self.err("link", name, "the fingertip needs exactly one <collision> (a sphere)")),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_model_loads_with_three_fingers() {
+        let m = HandModel::default_model();
+        assert_eq!(m.robot.joints.iter().filter(|j| j.joint_type == JointType::Revolute).count(), 9);
+        assert!((m.tip_radius - 0.008).abs() < 1e-12);
+        assert!((m.fingers[0].proximal - 0.05).abs() < 1e-12);
+        assert!((m.fingers[1].base[1] - 0.03 * (120f64).to_radians().sin()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_inputs_give_typed_errors() {
+        let e = HandModel::from_urdf_str("<robot name=\"x\"><link name=", "bad.urdf").unwrap_err();
+        assert!(matches!(e, HandError::Xml { ref file, .. } if file == "bad.urdf"), "{e}");
+        let no_tip = DEFAULT_URDF.replace("<link name=\"f2_tip\">", "<link name=\"f2_tap\">");
+        let e = HandModel::from_urdf_str(&no_tip, "no_tip.urdf").unwrap_err();
+        assert!(e.to_string().contains("no_tip.urdf") && e.to_string().contains("f2_tip"), "{e}");
+        let e = HandModel::from_file("/nonexistent/hand.urdf").unwrap_err();
+        assert!(matches!(e, HandError::Io { .. }));
+    }
+}
