@@ -4,6 +4,7 @@ pub mod fingertips;
 pub mod kinematics;
 pub mod model;
 pub mod params;
+pub mod sensor;
 
 pub use contact::{FingerId, SensedContact, THUMB};
 pub use fingertips::{Approach, Fingertips, MotionError, Placement};

@@ -30,6 +30,9 @@ pub struct HandParams {
     pub probe_retract: f64,
     /// Position-motor stiffness of every joint (N·m/rad, `MotorModel::ForceBased`).
     pub motor_stiffness: f64,
+    /// Lower motor stiffness with which a touching fingertip presses (N·m/rad): force control
+    /// through a compliant position target, so sub-0.1 mm contact offsets do not change the force much.
+    pub press_stiffness: f64,
     /// Position-motor damping of every joint (N·m·s/rad).
     pub motor_damping: f64,
     /// Bound on each joint motor's torque (N·m).
@@ -40,6 +43,20 @@ pub struct HandParams {
     pub solver_iterations: usize,
     /// Longest simulated time of one approach before it gives up (s), a safety bound.
     pub max_approach_time: f64,
+    /// Normal force a touching fingertip keeps pressing with after its approach (N).
+    pub hold_force: f64,
+    /// Height of the palm's finger bases above the object's top (m); the workspace needs 15–25 mm.
+    pub palm_clearance: f64,
+    /// Lift test: how far the arm raises the palm (m).
+    pub lift_height: f64,
+    /// Lift test: time to build up the grip force before lifting (s).
+    pub squeeze_time: f64,
+    /// Lift test: duration of the raise (s).
+    pub lift_time: f64,
+    /// Lift test: how long the raised grasp is held (s).
+    pub hold_time: f64,
+    /// Lift test: the largest slip of the object relative to the hand that still counts as held (m).
+    pub max_slip: f64,
 }
 
 impl Default for HandParams {
@@ -53,14 +70,22 @@ impl Default for HandParams {
             touch_force: 0.2,
             travel_limit: 0.06,
             approach_speed: 0.05,
-            contact_gap: 0.0005,
+            contact_gap: 0.00025,
             probe_retract: 0.003,
             motor_stiffness: 5.0,
+            press_stiffness: 1.0,
             motor_damping: 0.05,
             motor_max_torque: 0.5,
             dt: 0.002,
-            solver_iterations: 4,
+            solver_iterations: 16,
             max_approach_time: 0.2,
+            hold_force: 0.1,
+            palm_clearance: 0.02,
+            lift_height: 0.05,
+            squeeze_time: 0.04,
+            lift_time: 0.15,
+            hold_time: 0.3,
+            max_slip: 0.01,
         }
     }
 }
@@ -84,11 +109,19 @@ impl HandParams {
         check_range("contact_gap", self.contact_gap, 0.0, 0.01)?;
         check_range("probe_retract", self.probe_retract, 0.0005, 0.02)?;
         check_positive("motor_stiffness", self.motor_stiffness)?;
+        check_positive("press_stiffness", self.press_stiffness)?;
         check_range("motor_damping", self.motor_damping, 0.0, 10.0)?;
         check_positive("motor_max_torque", self.motor_max_torque)?;
         check_range("dt", self.dt, 1e-4, 0.005)?;
         check_range("solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
-        check_range("max_approach_time", self.max_approach_time, 0.01, 5.0)
+        check_range("max_approach_time", self.max_approach_time, 0.01, 5.0)?;
+        check_range("hold_force", self.hold_force, 0.0, 5.0)?;
+        check_range("palm_clearance", self.palm_clearance, 0.015, 0.025)?;
+        check_range("lift_height", self.lift_height, 0.0, 0.2)?;
+        check_range("squeeze_time", self.squeeze_time, 0.0, 1.0)?;
+        check_range("lift_time", self.lift_time, 0.01, 2.0)?;
+        check_range("hold_time", self.hold_time, 0.0, 5.0)?;
+        check_positive("max_slip", self.max_slip)
     }
 }
 

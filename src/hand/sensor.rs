@@ -1,0 +1,130 @@
+//! Fingertip sensors (intrinsic contact sensing, ALGORITHMS.md §2): contact point,
+//! inward normal and normal force from rapier's contact manifolds, plus sensor noise.
+
+use rapier3d::geometry::{ColliderHandle, ColliderSet, NarrowPhase};
+
+use super::contact::{FingerId, SensedContact};
+use super::params::HandParams;
+use crate::rng::{standard_normal, PreshapeRng};
+
+/// The exact reading of the fingertip collider `tip` against `object`, or `None` when the two
+/// do not touch.
+///
+/// Point: the contact points on the object's surface (impulse-weighted when impulses are
+/// present). Normal: the manifold normal oriented from the fingertip into the object. Force:
+/// the sum of the normal impulses the solver applied (its `solver_manifolds`, which differ
+/// from the geometric manifolds when contact clustering is on) divided by `dt`.
+pub fn read_contact(
+    narrow_phase: &NarrowPhase,
+    colliders: &ColliderSet,
+    finger: FingerId,
+    tip: ColliderHandle,
+    object: ColliderHandle,
+    dt: f64,
+) -> Option<SensedContact> {
+    let pair = narrow_phase.contact_pair(tip, object)?;
+    let tip_first = pair.collider1 == tip;
+    let obj_pose = *colliders.get(object)?.position();
+    let impulse: f64 =
+        pair.solver_manifolds().iter().flat_map(|m| m.points.iter()).map(|p| p.data.impulse as f64).sum();
+    let (mut wsum, mut p, mut n) = (0.0, [0.0; 3], [0.0; 3]);
+    let mut touching = impulse > 0.0;
+    for m in pair.manifolds() {
+        let normal = if tip_first { m.data.normal } else { -m.data.normal };
+        for c in &m.points {
+            if c.dist <= 0.0 {
+                touching = true;
+            }
+            let local = if tip_first { c.local_p2 } else { c.local_p1 };
+            let wp = obj_pose * local;
+            let w = if impulse > 0.0 { c.data.impulse as f64 } else if c.dist <= 1e-5 { 1.0 } else { 0.0 };
+            if w > 0.0 {
+                wsum += w;
+                for k in 0..3 {
+                    p[k] += w * wp[k] as f64;
+                    n[k] += w * normal[k] as f64;
+                }
+            }
+        }
+    }
+    if !touching || wsum <= 0.0 {
+        return None;
+    }
+    let nn = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+    if nn <= 0.0 {
+        return None;
+    }
+    Some(SensedContact {
+        finger,
+        position: p.map(|x| x / wsum),
+        normal: n.map(|x| x / nn),
+        force: impulse.max(0.0) / dt,
+    })
+}
+
+/// The reading with sensor noise added (ALGORITHMS.md §2): isotropic Gaussian on the point
+/// (σ = `noise_position` per axis), a Gaussian tilt of the normal (σ = `noise_normal_deg` per
+/// tangent axis), and a relative Gaussian error on the force. Always draws six deviates, so
+/// the stream stays aligned whatever the reading; returns the exact reading when noise is off.
+pub fn add_noise(c: SensedContact, params: &HandParams, rng: &mut PreshapeRng) -> SensedContact {
+    if !params.sensor_noise {
+        return c;
+    }
+    let g: [f64; 6] = std::array::from_fn(|_| standard_normal(rng));
+    let n = c.normal;
+    // Tangent basis of the normal.
+    let a = if n[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+    let t1 = normalize(cross(n, a));
+    let t2 = cross(n, t1);
+    let s = params.noise_normal_deg.to_radians();
+    let noisy_n = normalize([0, 1, 2].map(|k| n[k] + s * (g[3] * t1[k] + g[4] * t2[k])));
+    SensedContact {
+        finger: c.finger,
+        position: [0, 1, 2].map(|k| c.position[k] + params.noise_position * g[k]),
+        normal: noisy_n,
+        force: (c.force * (1.0 + params.noise_force * g[5])).max(0.0),
+    }
+}
+
+/// Cross product.
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+/// Unit vector (the zero vector stays zero).
+pub(crate) fn normalize(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if n > 0.0 {
+        v.map(|x| x / n)
+    } else {
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Stage};
+
+    #[test]
+    fn noise_has_the_stated_spread_and_can_be_switched_off() {
+        let c = SensedContact { finger: 1, position: [0.0; 3], normal: [1.0, 0.0, 0.0], force: 1.0 };
+        let p = HandParams::default();
+        let mut rng = stream(5, 0, Stage::Sensor);
+        let n = 4000;
+        let (mut sp, mut sa, mut sf) = (0.0, 0.0, 0.0);
+        for _ in 0..n {
+            let d = add_noise(c, &p, &mut rng);
+            sp += d.position[0] * d.position[0];
+            sa += d.normal[0].clamp(-1.0, 1.0).acos().powi(2);
+            sf += (d.force - 1.0).powi(2);
+        }
+        let sp = (sp / n as f64).sqrt();
+        let sa = (sa / n as f64 / 2.0).sqrt().to_degrees(); // two tangent axes
+        let sf = (sf / n as f64).sqrt();
+        assert!((sp - 0.001).abs() < 1e-4, "{sp}");
+        assert!((sa - 3.0).abs() < 0.3, "{sa}");
+        assert!((sf - 0.05).abs() < 0.005, "{sf}");
+        assert_eq!(add_noise(c, &p.clone().noiseless(), &mut rng), c);
+    }
+}

@@ -1,0 +1,435 @@
+//! The grasp world: a rapier world with the table, one free object and the hand.
+//!
+//! The hand is loaded from its URDF with rapier3d-urdf as **one multibody** (reduced
+//! coordinates) whose root, the palm, is a position-based kinematic body placed by the
+//! "arm". Multibody rather than impulse joints, by measurement and stability: a finger
+//! chain in reduced coordinates holds its joint angles exactly (no joint drift under a
+//! 3 N squeeze, so simulated link poses equal FK), its position motors are solved
+//! implicitly with the articulated inertia (stiff gains stay stable at dt = 2 ms with
+//! 8–25 g links), and the steps a guarded approach needs (see `physical_hand`) are few,
+//! so the ~2× higher per-step cost is repaid. Finger links have `gravity_scale` 0: the
+//! hand's controller compensates gravity, as the real hand's does, so a touch force of
+//! 0.2 N is not swamped by the fingers' own weight.
+//!
+//! Friction (ALGORITHMS.md §4 lift test): the fingertips (and phalanges) have friction
+//! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table
+//! 0.5 with `Min`, and the object [`OBJECT_FRICTION`] (higher than any allowed μ_sim) with
+//! the default rule, so the effective fingertip–object friction is exactly μ_sim and the
+//! table–object friction exactly 0.5. The Coulomb friction model is used (multibodies
+//! always use it).
+
+use std::path::Path;
+
+use rapier3d::dynamics::{
+    FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
+};
+use rapier3d::dynamics::CoefficientCombineRule;
+use rapier3d::geometry::{ColliderBuilder, ColliderHandle};
+use rapier3d::math::{Pose, Rotation, Vector};
+use rapier3d::pipeline::PhysicsWorld;
+use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+
+use super::object::ObjectSpec;
+use super::table::table_collider;
+use crate::hand::kinematics::FingerJoints;
+use crate::hand::model::{finger_joints, finger_links, PALM_LINK};
+use crate::hand::sensor::{add_noise, read_contact};
+use crate::hand::{FingerId, HandError, HandModel, HandParams, SensedContact, NUM_FINGERS};
+use crate::rng::PreshapeRng;
+
+/// Friction coefficient of the objects, above every allowed μ_sim (see the module doc).
+pub const OBJECT_FRICTION: f64 = 2.0;
+
+/// Where the arm holds the palm: the palm frame's origin (world, m) and its rotation about z (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PalmPose {
+    /// World x of the palm axis (m).
+    pub x: f64,
+    /// World y of the palm axis (m).
+    pub y: f64,
+    /// Height of the palm frame (the finger bases) above the table (m).
+    pub z: f64,
+    /// Rotation of the palm's +x (toward the thumb) from the world +x (rad).
+    pub azimuth: f64,
+}
+
+impl PalmPose {
+    /// A palm-frame point in world coordinates.
+    pub fn to_world(&self, p: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.azimuth.sin_cos();
+        [self.x + c * p[0] - s * p[1], self.y + s * p[0] + c * p[1], self.z + p[2]]
+    }
+
+    /// A world point in palm coordinates.
+    pub fn to_palm(&self, w: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.azimuth.sin_cos();
+        let (dx, dy) = (w[0] - self.x, w[1] - self.y);
+        [c * dx + s * dy, -s * dx + c * dy, w[2] - self.z]
+    }
+
+    /// A world direction in palm coordinates.
+    pub fn dir_to_palm(&self, v: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.azimuth.sin_cos();
+        [c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]]
+    }
+
+    /// The rapier pose.
+    pub fn pose(&self) -> Pose {
+        Pose::from_parts(
+            Vector::new(self.x as f32, self.y as f32, self.z as f32),
+            Rotation::from_rotation_z(self.azimuth as f32),
+        )
+    }
+}
+
+/// The current pre-shape: grasp centre, contact height and the fingers taking part.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct GraspFrame {
+    pub center: [f64; 2],
+    pub active: [bool; NUM_FINGERS],
+}
+
+/// The physical world of one grasp: table, object and hand, stepped by rapier.
+pub struct GraspWorld {
+    /// The rapier world (public for inspection, rendering and benchmarks).
+    pub physics: PhysicsWorld,
+    pub(crate) model: HandModel,
+    pub(crate) params: HandParams,
+    pub(crate) rng: PreshapeRng,
+    palm: RigidBodyHandle,
+    object: RigidBodyHandle,
+    pub(crate) object_collider: ColliderHandle,
+    tips: [ColliderHandle; NUM_FINGERS],
+    link_bodies: [[RigidBodyHandle; 3]; NUM_FINGERS],
+    joints: [[MultibodyJointHandle; 3]; NUM_FINGERS],
+    targets: [FingerJoints; NUM_FINGERS],
+    palm_pose: PalmPose,
+    object_start: [f64; 3],
+    object_top: f64,
+    pub(crate) grasp: Option<GraspFrame>,
+    steps: u64,
+}
+
+impl GraspWorld {
+    /// Builds the world: the table (top at z = 0), `object` as a free dynamic body, and the
+    /// hand of `model` with its palm above the object and all fingers parked. `sensor_rng`
+    /// is the stream the fingertip-sensor noise draws from.
+    pub fn new(
+        object: &ObjectSpec,
+        model: &HandModel,
+        params: &HandParams,
+        sensor_rng: PreshapeRng,
+    ) -> Result<Self, HandError> {
+        params.validate().map_err(HandError::Params)?;
+        let mass = object.mass();
+        if !(object.height > 0.0 && mass.is_finite() && mass > 0.0) {
+            return Err(HandError::Object(format!("height {} m and mass {mass} kg must be positive", object.height)));
+        }
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(0.0, 0.0, -9.81);
+        let ip = &mut physics.integration_parameters;
+        ip.dt = params.dt as f32;
+        ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
+        ip.num_solver_iterations = params.solver_iterations;
+        ip.contact_recycling = false; // sensors read fresh manifolds every step
+        ip.friction_model = FrictionModel::Coulomb;
+
+        physics.insert_collider(table_collider(), None);
+        let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(object.body_pose()).can_sleep(false));
+        let (shape, local) = object.local_shape();
+        let object_collider = physics.insert_collider(
+            ColliderBuilder::new(shape).position(local).mass(mass as f32).friction(OBJECT_FRICTION as f32),
+            Some(body),
+        );
+
+        let object_top = object.height;
+        let palm_pose = PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
+        let mu = params.fingertip_friction as f32;
+        let options = UrdfLoaderOptions {
+            collider_blueprint: ColliderBuilder::default()
+                .density(0.0)
+                .friction(mu)
+                .friction_combine_rule(CoefficientCombineRule::Min),
+            rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false).gravity_scale(0.0),
+            shift: palm_pose.pose(),
+            ..UrdfLoaderOptions::default()
+        };
+        let mut urdf = UrdfRobot::from_robot(&model.robot, options, Path::new("."));
+        let link_pos = |name: &str, urdf: &UrdfRobot| -> Result<usize, HandError> {
+            let idx = model.link_index(name);
+            urdf.links.iter().position(|l| Some(l.urdf_link_index) == idx).ok_or_else(|| HandError::Model {
+                file: model.source.clone(),
+                element: format!("<link name=\"{name}\">"),
+                reason: "has no rigid body after loading".into(),
+            })
+        };
+        let palm_idx = link_pos(PALM_LINK, &urdf)?;
+        urdf.links[palm_idx].body.set_body_type(RigidBodyType::KinematicPositionBased, false);
+        let mut finger_link_idx = [[0usize; 4]; NUM_FINGERS];
+        for (i, row) in finger_link_idx.iter_mut().enumerate() {
+            for (k, name) in finger_links(i).iter().enumerate() {
+                row[k] = link_pos(name, &urdf)?;
+            }
+        }
+        let joint_names: Vec<String> =
+            urdf.joints.iter().map(|j| model.robot.joints[j.urdf_joint_index].name.clone()).collect();
+        let handles = urdf.insert_using_multibody_joints(
+            &mut physics.bodies,
+            &mut physics.colliders,
+            &mut physics.multibody_joints,
+            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+        );
+        let missing = |what: String| HandError::Model {
+            file: model.source.clone(),
+            element: what,
+            reason: "was not created by the URDF loader".into(),
+        };
+        let mut joints = [[None; 3]; NUM_FINGERS];
+        for (i, row) in joints.iter_mut().enumerate() {
+            let names = finger_joints(i);
+            for k in 0..3 {
+                let pos = joint_names.iter().position(|n| *n == names[k]);
+                row[k] = pos.and_then(|p| handles.joints[p].joint);
+                if row[k].is_none() {
+                    return Err(missing(format!("<joint name=\"{}\">", names[k])));
+                }
+            }
+        }
+        let joints = joints.map(|row| row.map(|h| h.unwrap_or_else(|| unreachable!())));
+        let mut tips = Vec::with_capacity(NUM_FINGERS);
+        let mut link_bodies = [[handles.links[palm_idx].body; 3]; NUM_FINGERS];
+        for i in 0..NUM_FINGERS {
+            let tip = &handles.links[finger_link_idx[i][3]];
+            tips.push(tip.colliders.first().map(|c| c.handle).ok_or_else(|| missing(format!("collider of {}", finger_links(i)[3])))?);
+            for k in 0..3 {
+                link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
+            }
+        }
+        let object_start = body_translation(&physics, body);
+        let mut world = Self {
+            physics,
+            model: model.clone(),
+            params: params.clone(),
+            rng: sensor_rng,
+            palm: handles.links[palm_idx].body,
+            object: body,
+            object_collider,
+            tips: [tips[0], tips[1], tips[2]],
+            link_bodies,
+            joints,
+            targets: [[0.0; 3]; NUM_FINGERS],
+            palm_pose,
+            object_start,
+            object_top,
+            grasp: None,
+            steps: 0,
+        };
+        for i in 0..NUM_FINGERS {
+            for k in 0..3 {
+                world.configure_motor(i, k);
+            }
+        }
+        let parked = world.model.fingers.map(|f| f.parked());
+        world.teleport(palm_pose, parked);
+        Ok(world)
+    }
+
+    fn configure_motor(&mut self, i: FingerId, k: usize) {
+        let p = &self.params;
+        let (stiff, damp, max) = (p.motor_stiffness as f32, p.motor_damping as f32, p.motor_max_torque as f32);
+        if let Some((mb, id)) = self.physics.multibody_joints.get_mut(self.joints[i][k]) {
+            if let Some(link) = mb.link_mut(id) {
+                link.joint
+                    .data
+                    .set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                    .set_motor_position(JointAxis::AngX, 0.0, stiff, damp)
+                    .set_motor_max_force(JointAxis::AngX, max);
+            }
+        }
+    }
+
+    /// The hand model.
+    pub fn model(&self) -> &HandModel {
+        &self.model
+    }
+
+    /// The hand parameters.
+    pub fn params(&self) -> &HandParams {
+        &self.params
+    }
+
+    /// Height of the object's top face above the table (m).
+    pub fn object_top(&self) -> f64 {
+        self.object_top
+    }
+
+    /// Where the arm holds the palm now.
+    pub fn palm_pose(&self) -> PalmPose {
+        self.palm_pose
+    }
+
+    /// Number of physics steps taken since the world was built.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Advances the simulation by one step of `HandParams::dt`.
+    pub fn step(&mut self) {
+        self.physics.step();
+        self.steps += 1;
+    }
+
+    /// Commands joint position targets for finger `i` (the motors drive it there, bounded).
+    pub fn command(&mut self, i: FingerId, q: FingerJoints) {
+        self.command_with_stiffness(i, q, self.params.motor_stiffness);
+    }
+
+    /// Commands joint targets with a motor stiffness of its own (N·m/rad): the compliant
+    /// pressing of a touching fingertip uses `HandParams::press_stiffness`.
+    pub fn command_with_stiffness(&mut self, i: FingerId, q: FingerJoints, stiffness: f64) {
+        self.targets[i] = q;
+        let p = &self.params;
+        let (stiff, damp) = (stiffness as f32, p.motor_damping as f32);
+        for k in 0..3 {
+            if let Some((mb, id)) = self.physics.multibody_joints.get_mut(self.joints[i][k]) {
+                if let Some(link) = mb.link_mut(id) {
+                    link.joint.data.set_motor_position(JointAxis::AngX, q[k] as f32, stiff, damp);
+                }
+            }
+        }
+        // Bodies are built with can_sleep(false); waking is then a no-op kept for safety.
+        self.physics.wake_up(self.link_bodies[i][2], true);
+    }
+
+    /// The commanded joint targets of finger `i`.
+    pub fn target(&self, i: FingerId) -> FingerJoints {
+        self.targets[i]
+    }
+
+    /// The simulated joint angles of finger `i`.
+    pub fn joint_angles(&self, i: FingerId) -> FingerJoints {
+        let mut q = [0.0; 3];
+        for (k, qk) in q.iter_mut().enumerate() {
+            if let Some((mb, id)) = self.physics.multibody_joints.get(self.joints[i][k]) {
+                if let Some(link) = mb.link(id) {
+                    *qk = link.joint().coords()[3] as f64;
+                }
+            }
+        }
+        q
+    }
+
+    /// World positions of the simulated bodies of finger `i`: proximal-link origin (joints 1–2),
+    /// distal-link origin (joint 3) and fingertip centre.
+    pub fn link_origins(&self, i: FingerId) -> [[f64; 3]; 3] {
+        self.link_bodies[i].map(|h| body_translation(&self.physics, h))
+    }
+
+    /// World position of the fingertip centre of finger `i` (simulated).
+    pub fn tip_position(&self, i: FingerId) -> [f64; 3] {
+        self.link_origins(i)[2]
+    }
+
+    /// The object's body-frame origin (world, m).
+    pub fn object_position(&self) -> [f64; 3] {
+        body_translation(&self.physics, self.object)
+    }
+
+    /// Horizontal distance the object has moved since it was placed (m).
+    pub fn object_shift(&self) -> f64 {
+        let p = self.object_position();
+        (p[0] - self.object_start[0]).hypot(p[1] - self.object_start[1])
+    }
+
+    /// The exact fingertip reading of finger `i` (no noise), or `None` when not touching.
+    pub fn exact_contact(&self, i: FingerId) -> Option<SensedContact> {
+        read_contact(
+            &self.physics.narrow_phase,
+            &self.physics.colliders,
+            i,
+            self.tips[i],
+            self.object_collider,
+            self.params.dt,
+        )
+    }
+
+    /// The fingertip reading of finger `i` with sensor noise (when enabled), drawn from the sensor stream.
+    pub fn sensed_contact(&mut self, i: FingerId) -> Option<SensedContact> {
+        let c = self.exact_contact(i)?;
+        Some(add_noise(c, &self.params, &mut self.rng))
+    }
+
+    /// Places the palm and sets every finger's joints at once (zero velocities), with the
+    /// motor targets equal to the new joints: free-space motion of the arm and fingers that is
+    /// not simulated step by step. Callers check that the new pose is collision-free.
+    pub fn teleport(&mut self, palm: PalmPose, q: [FingerJoints; NUM_FINGERS]) {
+        self.palm_pose = palm;
+        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+            rb.set_position(palm.pose(), true);
+            rb.set_next_kinematic_position(palm.pose());
+        }
+        for (i, qi) in q.iter().enumerate() {
+            self.set_joints(i, *qi);
+        }
+        self.sync_multibody();
+        for (i, qi) in q.iter().enumerate() {
+            self.command(i, *qi);
+        }
+    }
+
+    /// Sets the joints of finger `i` directly (free-space motion; see [`Self::teleport`]).
+    pub fn teleport_finger(&mut self, i: FingerId, q: FingerJoints) {
+        self.set_joints(i, q);
+        self.sync_multibody();
+        self.command(i, q);
+    }
+
+    fn set_joints(&mut self, i: FingerId, q: FingerJoints) {
+        for (k, qk) in q.iter().enumerate() {
+            if let Some((mb, id)) = self.physics.multibody_joints.get_mut(self.joints[i][k]) {
+                let Some(link) = mb.link_mut(id) else { continue };
+                let cur = link.joint.coords()[3];
+                link.joint.apply_displacement(&[*qk as f32 - cur]);
+                let dof = link.assembly_id();
+                let mut v = mb.generalized_velocity_mut();
+                if dof < v.len() {
+                    v[dof] = 0.0;
+                }
+            }
+        }
+    }
+
+    fn sync_multibody(&mut self) {
+        let GraspWorld { physics, joints, .. } = self;
+        if let Some((mb, _)) = physics.multibody_joints.get_mut(joints[0][0]) {
+            mb.forward_kinematics(&physics.bodies, true);
+            mb.update_rigid_bodies(&mut physics.bodies, false);
+        }
+    }
+
+    /// Moves the palm to `palm` at the end of the next step (position-based kinematic motion).
+    pub fn move_palm(&mut self, palm: PalmPose) {
+        self.palm_pose = palm;
+        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+            rb.set_next_kinematic_position(palm.pose());
+        }
+    }
+
+    /// The object's rigid body.
+    pub fn object_body(&self) -> RigidBodyHandle {
+        self.object
+    }
+
+    /// The fingertip collider of finger `i`.
+    pub fn tip_collider(&self, i: FingerId) -> ColliderHandle {
+        self.tips[i]
+    }
+}
+
+/// The world translation of a body as f64.
+fn body_translation(physics: &PhysicsWorld, h: RigidBodyHandle) -> [f64; 3] {
+    physics.bodies.get(h).map_or([f64::NAN; 3], |b| {
+        let t = b.translation();
+        [t.x as f64, t.y as f64, t.z as f64]
+    })
+}
