@@ -100,14 +100,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
   </joint>
-  <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; +-92 deg
-       (from the proximal link lying outward to lying inward). -->
+  <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; -115 to +92 deg.
+       Beyond -90 deg the proximal link rises slightly outward past the palm's edge: needed for
+       shallow contacts far out (55 mm radius, 34 mm below the palm) with the elbow outward. -->
   <joint name="f0_flex1" type="revolute">
     <parent link="f0_knuckle"/>
     <child link="f0_proximal"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.6" upper="1.6" effort="0.5" velocity="6"/>
+    <limit lower="-2.0" upper="1.6" effort="0.5" velocity="6"/>
   </joint>
   <!-- Joint 3 (flexion 2): parallel to joint 2, 50 mm down the proximal link; -3 to 149 deg. -->
   <joint name="f0_flex2" type="revolute">
@@ -179,14 +180,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
   </joint>
-  <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; +-92 deg
-       (from the proximal link lying outward to lying inward). -->
+  <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; -115 to +92 deg.
+       Beyond -90 deg the proximal link rises slightly outward past the palm's edge: needed for
+       shallow contacts far out (55 mm radius, 34 mm below the palm) with the elbow outward. -->
   <joint name="f1_flex1" type="revolute">
     <parent link="f1_knuckle"/>
     <child link="f1_proximal"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.6" upper="1.6" effort="0.5" velocity="6"/>
+    <limit lower="-2.0" upper="1.6" effort="0.5" velocity="6"/>
   </joint>
   <!-- Joint 3 (flexion 2): parallel to joint 2, 50 mm down the proximal link; -3 to 149 deg. -->
   <joint name="f1_flex2" type="revolute">
@@ -258,14 +260,15 @@
     <axis xyz="0 0 1"/>
     <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
   </joint>
-  <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; +-92 deg
-       (from the proximal link lying outward to lying inward). -->
+  <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; -115 to +92 deg.
+       Beyond -90 deg the proximal link rises slightly outward past the palm's edge: needed for
+       shallow contacts far out (55 mm radius, 34 mm below the palm) with the elbow outward. -->
   <joint name="f2_flex1" type="revolute">
     <parent link="f2_knuckle"/>
     <child link="f2_proximal"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.6" upper="1.6" effort="0.5" velocity="6"/>
+    <limit lower="-2.0" upper="1.6" effort="0.5" velocity="6"/>
   </joint>
   <!-- Joint 3 (flexion 2): parallel to joint 2, 50 mm down the proximal link; -3 to 149 deg. -->
   <joint name="f2_flex2" type="revolute">
