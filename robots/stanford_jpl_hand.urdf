@@ -18,7 +18,10 @@
 
   Workspace rationale (what the grasp controller relies on): the arm holds the palm 15-25 mm above
   the top of a 38-62 mm prism, so contacts at mid-height lie 34-56 mm below the palm. The bases sit
-  on a 30 mm circle at azimuths 0 (thumb), 120 and 240 degrees (the three-finger grasp azimuths).
+  on a 15 mm circle at azimuths 0 (thumb), 120 and 240 degrees (the three-finger grasp azimuths).
+  The circle is small on purpose: a fingertip touching the smallest object (19 mm radius + 8 mm tip)
+  is then still >= 12 mm from its base horizontally, far from the abduction singularity (a fingertip
+  straight below its base, where a small move would swing joint 1 through a large angle).
   With link lengths 50 + 40 mm (the real hand's phalanges are of this order) a fingertip centre
   reaches every point 10-90 mm from its flexion axis, i.e. horizontal radii 5-55 mm from the palm
   axis at contact height at the azimuths the controller uses (thumb 0 +-60 deg, finger 1 90-180
@@ -45,7 +48,7 @@
     </collision>
   </link>
 
-  <!-- ===== Finger 0: thumb. Base on the 30 mm circle at azimuth 0 deg; the knuckle
+  <!-- ===== Finger 0: thumb. Base on the 15 mm circle at azimuth 0 deg; the knuckle
        frame is turned by 180 deg so that its +x points at the palm axis. ===== -->
   <link name="f0_knuckle">
     <!-- 5 g knuckle housing (a 7 mm sphere's inertia); no collider: it sits inside the palm. -->
@@ -96,7 +99,7 @@
   <joint name="f0_abduction" type="revolute">
     <parent link="palm"/>
     <child link="f0_knuckle"/>
-    <origin xyz="0.030000 0.000000 0" rpy="0 0 3.141592654"/>
+    <origin xyz="0.015000 0.000000 0" rpy="0 0 3.141592654"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
   </joint>
@@ -125,7 +128,7 @@
     <origin xyz="0 0 -0.040" rpy="0 0 0"/>
   </joint>
 
-  <!-- ===== Finger 1: finger 1 (+y side). Base on the 30 mm circle at azimuth 120 deg; the knuckle
+  <!-- ===== Finger 1: finger 1 (+y side). Base on the 15 mm circle at azimuth 120 deg; the knuckle
        frame is turned by -60 deg so that its +x points at the palm axis. ===== -->
   <link name="f1_knuckle">
     <!-- 5 g knuckle housing (a 7 mm sphere's inertia); no collider: it sits inside the palm. -->
@@ -176,7 +179,7 @@
   <joint name="f1_abduction" type="revolute">
     <parent link="palm"/>
     <child link="f1_knuckle"/>
-    <origin xyz="-0.015000 0.025981 0" rpy="0 0 -1.047197551"/>
+    <origin xyz="-0.007500 0.012990 0" rpy="0 0 -1.047197551"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
   </joint>
@@ -205,7 +208,7 @@
     <origin xyz="0 0 -0.040" rpy="0 0 0"/>
   </joint>
 
-  <!-- ===== Finger 2: finger 2 (-y side). Base on the 30 mm circle at azimuth 240 deg; the knuckle
+  <!-- ===== Finger 2: finger 2 (-y side). Base on the 15 mm circle at azimuth 240 deg; the knuckle
        frame is turned by 60 deg so that its +x points at the palm axis. ===== -->
   <link name="f2_knuckle">
     <!-- 5 g knuckle housing (a 7 mm sphere's inertia); no collider: it sits inside the palm. -->
@@ -256,7 +259,7 @@
   <joint name="f2_abduction" type="revolute">
     <parent link="palm"/>
     <child link="f2_knuckle"/>
-    <origin xyz="-0.015000 -0.025981 0" rpy="0 0 1.047197551"/>
+    <origin xyz="-0.007500 -0.012990 0" rpy="0 0 1.047197551"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
   </joint>

@@ -291,7 +291,7 @@ mod tests {
         assert_eq!(m.robot.joints.iter().filter(|j| j.joint_type == JointType::Revolute).count(), 9);
         assert!((m.tip_radius - 0.008).abs() < 1e-12);
         assert!((m.fingers[0].proximal - 0.05).abs() < 1e-12);
-        assert!((m.fingers[1].base[1] - 0.03 * (120f64).to_radians().sin()).abs() < 1e-6);
+        assert!((m.fingers[1].base[1] - 0.015 * (120f64).to_radians().sin()).abs() < 1e-6);
     }
 
     #[test]

@@ -1,0 +1,221 @@
+//! The grasp world: simulated poses vs FK, guarded approaches, closing, determinism, lift.
+
+use preshape::hand::{Approach, Fingertips, HandModel, HandParams, Placement, SensedContact};
+use preshape::rng::{stream, Stage};
+use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+
+fn square(side: f64, azimuth: f64, center: [f64; 2]) -> ObjectSpec {
+    let h = side / 2.0;
+    ObjectSpec {
+        category: Category::Cube,
+        section: CrossSection::Polygon(vec![[-h, -h], [h, -h], [h, h], [-h, h]]),
+        height: 0.05,
+        center,
+        azimuth,
+        albedo: 0.5,
+        density: 600.0,
+    }
+}
+
+fn cylinder(r: f64, center: [f64; 2]) -> ObjectSpec {
+    ObjectSpec {
+        category: Category::Cylinder,
+        section: CrossSection::Circle(r),
+        height: 0.05,
+        center,
+        azimuth: 0.0,
+        albedo: 0.5,
+        density: 600.0,
+    }
+}
+
+fn world(o: &ObjectSpec, noise: bool, seed: u64) -> GraspWorld {
+    let mut p = HandParams::default();
+    p.sensor_noise = noise;
+    GraspWorld::new(o, &HandModel::default_model(), &p, stream(seed, 0, Stage::Sensor)).unwrap()
+}
+
+fn angle_deg(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    d.clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+fn touch(a: Approach) -> SensedContact {
+    match a {
+        Approach::Touch(c) => c,
+        Approach::Miss { travel } => panic!("missed after {travel} m"),
+    }
+}
+
+fn to_world(w: &GraspWorld, p: [f64; 3]) -> [f64; 3] {
+    w.palm_pose().to_world(p)
+}
+
+#[test]
+fn simulated_link_poses_agree_with_fk_after_the_motors_settle() {
+    let o = square(0.05, 0.0, [0.0, 0.0]);
+    let mut w = world(&o, false, 1);
+    // Targets inside the workspace, away from the object (radius 45 mm, 40 mm below the palm).
+    let cmds: [[f64; 3]; 3] = [[0.045, 0.01, -0.04], [-0.02, 0.045, -0.035], [-0.03, -0.04, -0.045]];
+    let qs: Vec<_> = (0..3).map(|i| w.model().fingers[i].ik(cmds[i], 0.0).unwrap()).collect();
+    for (i, q) in qs.iter().enumerate() {
+        w.command(i, *q);
+    }
+    for _ in 0..150 {
+        w.step();
+    }
+    for (i, q) in qs.iter().enumerate() {
+        let fk = w.model().fingers[i].chain_points(q);
+        let sim = w.link_origins(i);
+        for k in 0..3 {
+            let e = dist(to_world(&w, fk[k]), sim[k]);
+            assert!(e < 1e-3, "finger {i} point {k}: sim {:?} fk {:?} ({e} m)", sim[k], to_world(&w, fk[k]));
+        }
+        // The joints themselves reached the commanded angles.
+        let qa = w.joint_angles(i);
+        for k in 0..3 {
+            assert!((qa[k] - q[k]).abs() < 0.01, "finger {i} joint {k}: {} vs {}", qa[k], q[k]);
+        }
+    }
+}
+
+/// Approaches one finger onto the face whose outward normal has azimuth `face_az`; checks the
+/// sensed point and normal against the face's geometry.
+fn approach_face(o: &ObjectSpec, finger: usize, face_az: f64, expect_point: [f64; 3]) -> SensedContact {
+    let mut w = world(o, false, 1);
+    let z = o.height / 2.0;
+    w.preshape(o.center, z, 0.05, &[Placement { finger, azimuth: face_az }]).unwrap();
+    let c = touch(w.approach(finger).unwrap());
+    let inward = [-face_az.cos(), -face_az.sin(), 0.0];
+    let ang = angle_deg(c.normal, inward);
+    assert!(ang < 5.0, "finger {finger} face {face_az}: normal {:?} is {ang}° off", c.normal);
+    let e = dist(c.position, expect_point);
+    assert!(e < 1e-3, "finger {finger} face {face_az}: point {:?} vs {expect_point:?} ({e} m)", c.position);
+    assert!(c.force > w.params().touch_force);
+    assert!(w.object_shift() < 5e-4, "touch pushed the object by {} m", w.object_shift());
+    c
+}
+
+#[test]
+fn guarded_approach_onto_each_cube_face_senses_point_and_normal() {
+    let phi = 0.3;
+    let o = square(0.05, phi, [0.004, -0.003]);
+    for k in 0..4 {
+        let az = phi + k as f64 * std::f64::consts::FRAC_PI_2;
+        let p = [o.center[0] + 0.025 * az.cos(), o.center[1] + 0.025 * az.sin(), o.height / 2.0];
+        approach_face(&o, 0, az, p);
+    }
+    // The side-by-side fingers alone (the palm orients to their nominal azimuths).
+    for finger in [1, 2] {
+        let az = phi + std::f64::consts::PI;
+        let p = [o.center[0] + 0.025 * az.cos(), o.center[1] + 0.025 * az.sin(), o.height / 2.0];
+        approach_face(&o, finger, az, p);
+    }
+}
+
+#[test]
+fn guarded_approach_onto_a_cylinder_senses_point_and_normal() {
+    let o = cylinder(0.026, [-0.005, 0.006]);
+    for az in [0.0, 1.1, 2.5, -2.0] {
+        let p = [o.center[0] + 0.026 * f64::cos(az), o.center[1] + 0.026 * f64::sin(az), o.height / 2.0];
+        approach_face(&o, 0, az, p);
+    }
+}
+
+#[test]
+fn a_miss_reports_the_travel() {
+    let o = square(0.05, 0.0, [0.0, 0.0]);
+    let mut w = world(&o, false, 1);
+    // Aim past the object: the grasp centre is 70 mm to the side, so the path misses it.
+    w.preshape([0.0, 0.07], 0.025, 0.04, &[Placement { finger: 0, azimuth: 0.0 }]).unwrap();
+    match w.approach(0).unwrap() {
+        Approach::Miss { travel } => assert!(travel > 0.02, "{travel}"),
+        a => panic!("expected a miss, got {a:?}"),
+    }
+    assert!(matches!(w.approach(2), Err(preshape::hand::MotionError::NotPreshaped(2))));
+}
+
+fn close_three(seed: u64, noise: bool) -> (Vec<SensedContact>, f64) {
+    let o = square(0.05, 0.2, [0.003, 0.002]);
+    let mut w = world(&o, noise, seed);
+    let th = 0.2;
+    let pl: Vec<Placement> = (0..3).map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * std::f64::consts::PI / 3.0 }).collect();
+    w.preshape(o.center, o.height / 2.0, 0.05, &pl).unwrap();
+    let cs: Vec<SensedContact> = (0..3).map(|i| touch(w.approach(i).unwrap())).collect();
+    for _ in 0..100 {
+        w.step();
+    }
+    (cs, w.object_shift())
+}
+
+#[test]
+fn closing_three_fingers_on_a_resting_cube_barely_moves_it() {
+    let (cs, shift) = close_three(1, false);
+    assert_eq!(cs.len(), 3);
+    assert!(shift < 2e-3, "the cube moved {shift} m");
+}
+
+#[test]
+fn the_same_seed_gives_bit_identical_contacts_and_another_seed_differs() {
+    let (a, sa) = close_three(7, true);
+    let (b, sb) = close_three(7, true);
+    assert_eq!(a, b);
+    assert_eq!(sa.to_bits(), sb.to_bits());
+    let (c, _) = close_three(8, true);
+    assert_ne!(a, c);
+    // Different seeds give different objects.
+    let params = preshape::world::ObjectParams::default();
+    let o1 = ObjectSpec::sample(&params, &mut stream(1, 0, Stage::Object));
+    let o2 = ObjectSpec::sample(&params, &mut stream(2, 0, Stage::Object));
+    assert_ne!(o1, o2);
+}
+
+#[test]
+fn probe_moves_the_contact_tangentially() {
+    let o = square(0.05, 0.0, [0.0, 0.0]);
+    let mut w = world(&o, false, 1);
+    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    let c0 = touch(w.approach(0).unwrap());
+    touch(w.approach(1).unwrap());
+    let c1 = touch(w.probe(0, [0.0, 0.008, 0.0]).unwrap());
+    assert!((c1.position[1] - c0.position[1] - 0.008).abs() < 1e-3, "{:?} -> {:?}", c0.position, c1.position);
+    assert!((c1.position[0] - 0.025).abs() < 1e-3);
+    assert!(w.sense(0).is_some());
+}
+
+fn lift(mu: f64, grip: f64) -> preshape::world::LiftOutcome {
+    let o = square(0.05, 0.0, [0.0, 0.0]);
+    let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
+    let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
+    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    touch(w.approach(0).unwrap());
+    touch(w.approach(1).unwrap());
+    w.lift_test(grip)
+}
+
+#[test]
+fn lift_test_holds_with_friction_and_drops_without() {
+    // Antipodal grasp (μ0 = 0): holds with μ_sim = 0.5 and a 2 N grip (capacity 2 N > 0.74 N weight).
+    let held = lift(0.5, 2.0);
+    assert!(held.held, "{held:?}");
+    assert!((held.rise - 0.05).abs() < 0.01, "{held:?}");
+    // Nearly frictionless fingertips (capacity 2·0.05·2 N = 0.2 N < 0.74 N): the object slips out.
+    let dropped = lift(0.05, 2.0);
+    assert!(!dropped.held, "{dropped:?}");
+}
+
+#[test]
+fn explore_probe() {
+    let o = square(0.05, 0.0, [0.0, 0.0]);
+    let mut w = world(&o, false, 1);
+    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    let c0 = touch(w.approach(0).unwrap());
+    touch(w.approach(1).unwrap());
+    eprintln!("c0 {c0:?} tip {:?} q {:?}", w.tip_position(0), w.joint_angles(0));
+    let a = w.probe(0, [0.0, 0.008, 0.0]).unwrap();
+    eprintln!("{a:?} tip {:?} q {:?} target {:?}", w.tip_position(0), w.joint_angles(0), w.target(0));
+}
