@@ -2,25 +2,139 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_range, ParamError};
+use crate::params::{check_positive, check_range, ParamError};
 
-/// Parameters of the simulated hand and its fingertip sensors.
+/// Parameters of the simulated hand, its motors and its fingertip sensors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HandParams {
-    /// Coulomb friction coefficient of the fingertips (μ_sim).
+    /// Coulomb friction coefficient of the fingertips (μ_sim): the effective fingertip–object friction.
     pub fingertip_friction: f64,
+    /// Whether the fingertip sensors add noise (off for exact tests).
+    pub sensor_noise: bool,
+    /// Standard deviation of the sensed contact point, per axis (m); ALGORITHMS.md §2: ~1 mm.
+    pub noise_position: f64,
+    /// Standard deviation of the sensed normal's direction (degrees); ALGORITHMS.md §2: ~3°.
+    pub noise_normal_deg: f64,
+    /// Relative standard deviation of the sensed normal force; ALGORITHMS.md §2: ~5 %.
+    pub noise_force: f64,
+    /// Normal force that ends a guarded approach (N), f_touch.
+    pub touch_force: f64,
+    /// Longest fingertip travel of one guarded approach before it reports a miss (m).
+    pub travel_limit: f64,
+    /// Fingertip speed of the final, physically simulated part of an approach (m/s).
+    pub approach_speed: f64,
+    /// Gap to the object at which the approach hands over from free-space motion to simulation (m).
+    pub contact_gap: f64,
+    /// Distance a probe lifts the fingertip off the surface before moving tangentially (m).
+    pub probe_retract: f64,
+    /// Position-motor stiffness of every joint (N·m/rad, `MotorModel::ForceBased`).
+    pub motor_stiffness: f64,
+    /// Lower motor stiffness with which a touching fingertip presses (N·m/rad): force control
+    /// through a compliant position target, so sub-0.1 mm contact offsets do not change the force much.
+    pub press_stiffness: f64,
+    /// Position-motor damping of every joint (N·m·s/rad).
+    pub motor_damping: f64,
+    /// Bound on each joint motor's torque (N·m).
+    pub motor_max_torque: f64,
+    /// Simulation time step (s).
+    pub dt: f64,
+    /// Constraint-solver iterations per step.
+    pub solver_iterations: usize,
+    /// Longest simulated time of one approach before it gives up (s), a safety bound.
+    pub max_approach_time: f64,
+    /// Normal force a touching fingertip keeps pressing with after its approach (N).
+    pub hold_force: f64,
+    /// Height of the palm's finger bases above the object's top (m); the workspace needs 15–25 mm.
+    pub palm_clearance: f64,
+    /// Lift test: how far the arm raises the palm (m).
+    pub lift_height: f64,
+    /// Lift test: time to build up the grip force before lifting (s).
+    pub squeeze_time: f64,
+    /// Lift test: duration of the raise (s).
+    pub lift_time: f64,
+    /// Lift test: how long the raised grasp is held (s).
+    pub hold_time: f64,
+    /// Lift test: the largest slip of the object relative to the hand that still counts as held (m).
+    pub max_slip: f64,
 }
 
 impl Default for HandParams {
     fn default() -> Self {
-        Self { fingertip_friction: 0.5 }
+        Self {
+            fingertip_friction: 0.5,
+            sensor_noise: true,
+            noise_position: 0.001,
+            noise_normal_deg: 3.0,
+            noise_force: 0.05,
+            touch_force: 0.2,
+            travel_limit: 0.06,
+            approach_speed: 0.05,
+            contact_gap: 0.00025,
+            probe_retract: 0.003,
+            motor_stiffness: 5.0,
+            press_stiffness: 1.0,
+            motor_damping: 0.05,
+            motor_max_torque: 0.5,
+            dt: 0.002,
+            solver_iterations: 16,
+            max_approach_time: 0.2,
+            hold_force: 0.1,
+            palm_clearance: 0.02,
+            lift_height: 0.05,
+            squeeze_time: 0.04,
+            lift_time: 0.15,
+            hold_time: 0.3,
+            max_slip: 0.01,
+        }
     }
 }
 
 impl HandParams {
+    /// The same parameters with sensor noise switched off (exact tests).
+    pub fn noiseless(mut self) -> Self {
+        self.sensor_noise = false;
+        self
+    }
+
     /// Checks every range; keys are relative to `hand`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("fingertip_friction", self.fingertip_friction, 0.0, 2.0)
+        check_range("fingertip_friction", self.fingertip_friction, 0.0, 2.0)?;
+        check_range("noise_position", self.noise_position, 0.0, 0.01)?;
+        check_range("noise_normal_deg", self.noise_normal_deg, 0.0, 30.0)?;
+        check_range("noise_force", self.noise_force, 0.0, 0.5)?;
+        check_range("touch_force", self.touch_force, 0.01, 5.0)?;
+        check_range("travel_limit", self.travel_limit, 0.005, 0.1)?;
+        check_range("approach_speed", self.approach_speed, 0.001, 0.5)?;
+        check_range("contact_gap", self.contact_gap, 0.0, 0.01)?;
+        check_range("probe_retract", self.probe_retract, 0.0005, 0.02)?;
+        check_positive("motor_stiffness", self.motor_stiffness)?;
+        check_positive("press_stiffness", self.press_stiffness)?;
+        check_range("motor_damping", self.motor_damping, 0.0, 10.0)?;
+        check_positive("motor_max_torque", self.motor_max_torque)?;
+        check_range("dt", self.dt, 1e-4, 0.005)?;
+        check_range("solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
+        check_range("max_approach_time", self.max_approach_time, 0.01, 5.0)?;
+        check_range("hold_force", self.hold_force, 0.0, 5.0)?;
+        check_range("palm_clearance", self.palm_clearance, 0.015, 0.025)?;
+        check_range("lift_height", self.lift_height, 0.0, 0.2)?;
+        check_range("squeeze_time", self.squeeze_time, 0.0, 1.0)?;
+        check_range("lift_time", self.lift_time, 0.01, 2.0)?;
+        check_range("hold_time", self.hold_time, 0.0, 5.0)?;
+        check_positive("max_slip", self.max_slip)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_bad_values_name_their_key() {
+        assert!(HandParams::default().validate().is_ok());
+        let p = HandParams { dt: 0.1, ..HandParams::default() };
+        assert_eq!(p.validate().unwrap_err().key, "dt");
+        let p = HandParams { touch_force: -1.0, ..HandParams::default() };
+        assert_eq!(p.validate().unwrap_err().key, "touch_force");
     }
 }
