@@ -143,7 +143,8 @@ fn close_three(seed: u64, noise: bool) -> (Vec<SensedContact>, f64) {
     let o = square(0.05, 0.2, [0.003, 0.002]);
     let mut w = world(&o, noise, seed);
     let th = 0.2;
-    let pl: Vec<Placement> = (0..3).map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * std::f64::consts::PI / 3.0 }).collect();
+    let pl: Vec<Placement> =
+        (0..3).map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * std::f64::consts::PI / 3.0 }).collect();
     w.preshape(o.center, o.height / 2.0, 0.05, &pl).unwrap();
     let cs: Vec<SensedContact> = (0..3).map(|i| touch(w.approach(i).unwrap())).collect();
     for _ in 0..100 {
@@ -178,7 +179,13 @@ fn the_same_seed_gives_bit_identical_contacts_and_another_seed_differs() {
 fn probe_moves_the_contact_tangentially() {
     let o = square(0.05, 0.0, [0.0, 0.0]);
     let mut w = world(&o, false, 1);
-    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    w.preshape(
+        [0.0, 0.0],
+        0.025,
+        0.05,
+        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
+    )
+    .unwrap();
     let c0 = touch(w.approach(0).unwrap());
     touch(w.approach(1).unwrap());
     let c1 = touch(w.probe(0, [0.0, 0.008, 0.0]).unwrap());
@@ -191,7 +198,13 @@ fn lift(mu: f64, grip: f64) -> preshape::world::LiftOutcome {
     let o = square(0.05, 0.0, [0.0, 0.0]);
     let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
     let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
-    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    w.preshape(
+        [0.0, 0.0],
+        0.025,
+        0.05,
+        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
+    )
+    .unwrap();
     touch(w.approach(0).unwrap());
     touch(w.approach(1).unwrap());
     w.lift_test(grip)
@@ -212,7 +225,13 @@ fn lift_test_holds_with_friction_and_drops_without() {
 fn explore_probe() {
     let o = square(0.05, 0.0, [0.0, 0.0]);
     let mut w = world(&o, false, 1);
-    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    w.preshape(
+        [0.0, 0.0],
+        0.025,
+        0.05,
+        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
+    )
+    .unwrap();
     let c0 = touch(w.approach(0).unwrap());
     touch(w.approach(1).unwrap());
     eprintln!("c0 {c0:?} tip {:?} q {:?}", w.tip_position(0), w.joint_angles(0));

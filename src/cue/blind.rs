@@ -4,7 +4,7 @@ use std::f64::consts::TAU;
 
 use rand::RngExt;
 
-use super::preshape::{GraspObservation, Preshape, View};
+use super::preshape::{Decision, GraspObservation, Preshape, View};
 use super::Cue;
 use crate::learn::FingerClass;
 use crate::rng::PreshapeRng;
@@ -17,9 +17,18 @@ pub struct Blind {
 }
 
 impl Cue for Blind {
-    fn recommend(&mut self, _view: &View<'_>, rng: &mut PreshapeRng) -> Preshape {
-        Preshape { class: self.class, azimuth: rng.random::<f64>() * TAU, cued: false, feature_id: None }
+    type Context = ();
+
+    fn recommend(&self, _view: &View<'_>, rng: &mut PreshapeRng) -> Decision<()> {
+        Decision::fixed(Preshape {
+            class: self.class,
+            azimuth: rng.random::<f64>() * TAU,
+            cued: false,
+            feature_id: None,
+        })
     }
 
-    fn observe(&mut self, _view: &View<'_>, _preshape: &Preshape, _outcome: &GraspObservation, _rng: &mut PreshapeRng) {}
+    fn observe(&mut self, _: &View<'_>, _: &Decision<()>, _: &GraspObservation, _: &mut PreshapeRng) -> f64 {
+        0.0
+    }
 }

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 
 use rand::RngExt;
 
-use super::preshape::{GraspObservation, Preshape, View};
+use super::preshape::{Decision, GraspObservation, Preshape, View};
 use super::Cue;
 use crate::learn::FingerClass;
 use crate::rng::PreshapeRng;
@@ -20,7 +20,9 @@ use crate::world::Category;
 pub struct Oracle;
 
 impl Cue for Oracle {
-    fn recommend(&mut self, view: &View<'_>, rng: &mut PreshapeRng) -> Preshape {
+    type Context = ();
+
+    fn recommend(&self, view: &View<'_>, rng: &mut PreshapeRng) -> Decision<()> {
         let t = view.truth;
         // The thumb's azimuth: towards the midpoint direction of face 0, i.e. along its outward normal.
         let face0 = t.face_normals.first().map(|n| n[1].atan2(n[0]));
@@ -29,8 +31,10 @@ impl Cue for Oracle {
             (Category::Cube, Some(a)) => (FingerClass::Two, a),
             _ => (FingerClass::Two, rng.random::<f64>() * TAU),
         };
-        Preshape { class, azimuth: azimuth.rem_euclid(TAU), cued: false, feature_id: None }
+        Decision::fixed(Preshape { class, azimuth: azimuth.rem_euclid(TAU), cued: false, feature_id: None })
     }
 
-    fn observe(&mut self, _view: &View<'_>, _preshape: &Preshape, _outcome: &GraspObservation, _rng: &mut PreshapeRng) {}
+    fn observe(&mut self, _: &View<'_>, _: &Decision<()>, _: &GraspObservation, _: &mut PreshapeRng) -> f64 {
+        0.0
+    }
 }

@@ -39,3 +39,23 @@ pub struct GraspObservation {
     /// Probes used.
     pub probes: u32,
 }
+
+/// A cue's decision: the pre-shape, the cue's own context for learning, and its cost.
+#[derive(Debug, Clone)]
+pub struct Decision<C> {
+    /// The pre-shape to execute.
+    pub preshape: Preshape,
+    /// What the cue needs again in `observe`.
+    pub context: C,
+    /// Time spent measuring the image (ms).
+    pub vision_ms: f64,
+    /// Time spent choosing (ms).
+    pub learn_ms: f64,
+}
+
+impl Decision<()> {
+    /// A decision of a source that neither looks nor learns.
+    pub fn fixed(preshape: Preshape) -> Self {
+        Self { preshape, context: (), vision_ms: 0.0, learn_ms: 0.0 }
+    }
+}

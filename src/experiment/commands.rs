@@ -3,7 +3,18 @@
 
 use std::path::Path;
 
+use image::GrayImage;
+
+use super::episode::{finger_set, Phase, Pipeline};
+use super::figures::{features_sheet, grasp_picture};
+use super::online::{learner_summary, run_online, ONLINE};
+use super::output::{write_json_atomic, write_png_atomic};
+use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
+use crate::cue::{Decision, Preshape, VisualCue};
+use crate::learn::FingerClass;
+use crate::rng::Stage;
 use crate::scene::Scene;
+use crate::vision::Measurements;
 use crate::world::Category;
 
 /// Why a command failed: bad input (exit code 2) or a failed run (exit code 1).
@@ -17,6 +28,16 @@ pub enum CommandError {
     Run(String),
 }
 
+/// A bad-input error from anything printable.
+pub fn bad_input(e: impl std::fmt::Display) -> CommandError {
+    CommandError::BadInput(e.to_string())
+}
+
+/// A run error from anything printable.
+pub fn run_err(e: impl std::fmt::Display) -> CommandError {
+    CommandError::Run(e.to_string())
+}
+
 /// Options shared by every command.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
@@ -26,73 +47,251 @@ pub struct RunOptions {
     pub scene_file: Option<String>,
 }
 
-fn not_yet(name: &str) -> Result<(), CommandError> {
-    Err(CommandError::Run(format!("`{name}` is not available in this build yet")))
+fn pipeline(scene: &Scene, seed: u64) -> Result<Pipeline<'_>, CommandError> {
+    Pipeline::new(scene, seed).map_err(bad_input)
 }
 
-/// `preshape grasp`.
+fn ensure_parent(path: &Path) -> Result<(), CommandError> {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => {
+            std::fs::create_dir_all(d).map_err(|e| run_err(format!("{}: {e}", d.display())))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// `preshape grasp`: one grasp of one object; prints the outcome.
 #[allow(clippy::too_many_arguments)]
 pub fn grasp(
-    _scene: &Scene,
+    scene: &Scene,
     _opts: &RunOptions,
-    _object: Category,
-    _fingers: u8,
-    _azimuth_deg: Option<f64>,
-    _seed: u64,
-    _json: bool,
-    _render: Option<&Path>,
+    object: Category,
+    fingers: u8,
+    azimuth_deg: Option<f64>,
+    seed: u64,
+    json: bool,
+    render: Option<&Path>,
 ) -> Result<(), CommandError> {
-    not_yet("grasp")
+    if azimuth_deg.is_some_and(|a| !a.is_finite()) {
+        return Err(bad_input("--azimuth must be a finite number of degrees"));
+    }
+    let p = pipeline(scene, seed)?;
+    let trial = p.trial(Phase::Train.key(0), Some(object));
+    let class = if fingers == 3 { FingerClass::Three } else { FingerClass::Two };
+    let random_az = {
+        use rand::RngExt;
+        p.rng(trial.key, Stage::Cue).random::<f64>() * std::f64::consts::TAU
+    };
+    let azimuth = azimuth_deg.map_or(random_az, f64::to_radians).rem_euclid(std::f64::consts::TAU);
+    let decision = Decision::fixed(Preshape { class, azimuth, cued: false, feature_id: None });
+    let g = p.grasp(&trial, &decision.preshape).map_err(run_err)?;
+    let rec = p.record("grasp", 0, &trial, &decision, &g, 0.0);
+    let o = &g.outcome;
+    let contacts: Vec<serde_json::Value> = o
+        .contacts
+        .iter()
+        .map(|c| serde_json::json!({"finger": c.finger, "position": c.position, "normal": c.normal, "force": c.force}))
+        .collect();
+    let value = serde_json::json!({
+        "object": trial.object.category,
+        "fingers": fingers,
+        "controller": finger_set(class).name(),
+        "seed": seed,
+        "initial_azimuth_deg": rec.initial_azimuth_deg,
+        "final_azimuth_deg": rec.final_azimuth_deg,
+        "probes": o.probes,
+        "mu0": rec.mu0,
+        "mu0_infinite": rec.mu0_infinite,
+        "epsilon": o.epsilon,
+        "epsilon_res": o.epsilon_res,
+        "converged": o.converged,
+        "status": rec.status,
+        "held": rec.held,
+        "lift": g.lift.map(|l| serde_json::json!({"held": l.held, "rise_mm": l.rise * 1e3, "slip_mm": l.slip * 1e3})),
+        "object_shift_mm": rec.object_shift_mm,
+        "contacts": contacts,
+        "object_spec": trial.object,
+        "trace": o.trace,
+        "timing_ms": rec.timing_ms,
+    });
+    if let Some(path) = render {
+        ensure_parent(path)?;
+        let pic = grasp_picture(&trial.image, p.renderer.camera(), &trial.object, &o.contacts, o.final_azimuth);
+        write_png_atomic(path, &pic).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&value).map_err(run_err)?);
+    } else {
+        let mu0 = rec.mu0.map_or("inf".to_string(), |m| format!("{m:.3}"));
+        println!(
+            "{} with {} fingers: {} after {} probes, mu0 = {mu0}, theta_H = {}, held = {}",
+            trial.object.category,
+            fingers,
+            rec.status,
+            o.probes,
+            rec.final_azimuth_deg.map_or("-".into(), |a| format!("{a:.1} deg")),
+            rec.held.map_or("-".into(), |h| h.to_string()),
+        );
+    }
+    Ok(())
+}
+
+fn print_summary(summary: &Summary, out: &Path) {
+    println!(
+        "{:<16} {:>5} {:>9} {:>10} {:>11} {:>10} {:>9}",
+        "condition", "n", "good", "mu0 med", "probes avg", "long", "held"
+    );
+    for (name, f) in &summary.conditions {
+        println!(
+            "{:<16} {:>5} {:>9.3} {:>10} {:>11.2} {:>10.3} {:>9}",
+            name,
+            f.n,
+            f.good_rate,
+            f.mu0_median.map_or("inf".into(), |m| format!("{m:.3}")),
+            f.probes_mean,
+            f.long_rate,
+            f.held_rate.map_or("-".into(), |h| format!("{h:.3}")),
+        );
+    }
+    let t = &summary.timing;
+    println!(
+        "{:.1} s wall, {:.1} grasps/s; per episode: render {:.1} ms, vision {:.1} ms, learn {:.1} ms, physics {:.1} ms",
+        t.wall_s, t.episodes_per_s, t.render_ms, t.vision_ms, t.learn_ms, t.physics_ms
+    );
+    println!("results in {}", out.display());
 }
 
 /// `preshape haptic`.
-pub fn haptic(_scene: &Scene, _opts: &RunOptions, _episodes: u64, _seed: u64, _out: &Path) -> Result<(), CommandError> {
-    not_yet("haptic")
+pub fn haptic(scene: &Scene, opts: &RunOptions, episodes: u64, seed: u64, out: &Path) -> Result<(), CommandError> {
+    let p = pipeline(scene, seed)?;
+    let summary = super::haptic::run_haptic(&p, opts, episodes, out)?;
+    print_summary(&summary, out);
+    Ok(())
+}
+
+/// Draws the strongest learned features of both classes on example images into `out/features.png`.
+pub fn write_features_png(
+    p: &Pipeline<'_>,
+    cue: &VisualCue,
+    images: &[GrayImage],
+    out: &Path,
+) -> Result<(), CommandError> {
+    let examples: Vec<(GrayImage, Measurements)> =
+        images.iter().filter_map(|im| Measurements::new(im, &p.scene.vision).ok().map(|m| (im.clone(), m))).collect();
+    let summaries = cue.learner.summaries();
+    let mut chosen = Vec::new();
+    for class in FingerClass::ALL {
+        let mut top: Vec<_> = summaries.iter().filter(|s| s.class == class && s.ksd > 0.0).collect();
+        top.sort_by(|a, b| b.times_chosen.cmp(&a.times_chosen).then(b.ksd.total_cmp(&a.ksd)));
+        chosen.extend(top.into_iter().take(4).map(|s| &s.structure));
+    }
+    let sheet = features_sheet(&chosen, &examples, 4);
+    write_png_atomic(&out.join("features.png"), &sheet).map_err(run_err)
 }
 
 /// `preshape learn`.
 pub fn learn(
-    _scene: &Scene,
-    _opts: &RunOptions,
-    _episodes: u64,
-    _seed: u64,
-    _out: &Path,
-    _resume: bool,
+    scene: &Scene,
+    opts: &RunOptions,
+    episodes: u64,
+    seed: u64,
+    out: &Path,
+    resume: bool,
 ) -> Result<(), CommandError> {
-    not_yet("learn")
+    let p = pipeline(scene, seed)?;
+    let t0 = std::time::Instant::now();
+    let run = run_online(&p, opts, episodes, out, resume)?;
+    let recs = &run.records;
+    let all = ConditionGroup { name: ONLINE.into(), records: recs.iter().collect() };
+    let n = recs.len();
+    let first = ConditionGroup { name: format!("{ONLINE}_first100"), records: recs.iter().take(100).collect() };
+    let last = ConditionGroup {
+        name: format!("{ONLINE}_last100"),
+        records: recs.iter().skip(n.saturating_sub(100)).collect(),
+    };
+    let hist = [ConditionGroup { name: ONLINE.into(), records: recs.iter().collect() }];
+    let curve = [ConditionGroup { name: ONLINE.into(), records: recs.iter().collect() }];
+    let timing = timing_summary(recs, t0.elapsed().as_secs_f64());
+    let summary =
+        write_reports(out, &[all, first, last], &hist, &curve, &scene.metrics, timing, Some(learner_summary(&run.cue)))
+            .map_err(run_err)?;
+    write_features_png(&p, &run.cue, &run.examples, out)?;
+    print_summary(&summary, out);
+    Ok(())
 }
 
 /// `preshape compare`.
 pub fn compare(
-    _scene: &Scene,
-    _opts: &RunOptions,
-    _train: u64,
-    _test: u64,
-    _seed: u64,
-    _out: &Path,
+    scene: &Scene,
+    opts: &RunOptions,
+    train: u64,
+    test: u64,
+    seed: u64,
+    out: &Path,
 ) -> Result<(), CommandError> {
-    not_yet("compare")
+    let p = pipeline(scene, seed)?;
+    let summary = super::compare::run_compare(&p, opts, train, test, out)?;
+    print_summary(&summary, out);
+    Ok(())
 }
 
-/// `preshape render`.
+/// `preshape render`: one image, or `count` images as a contact sheet.
 pub fn render(
-    _scene: &Scene,
+    scene: &Scene,
     _opts: &RunOptions,
-    _object: Option<Category>,
-    _seed: u64,
-    _count: u32,
-    _out: &Path,
+    object: Option<Category>,
+    seed: u64,
+    count: u32,
+    out: &Path,
 ) -> Result<(), CommandError> {
-    not_yet("render")
+    if count == 0 {
+        return Err(bad_input("--count must be at least 1"));
+    }
+    let p = pipeline(scene, seed)?;
+    let images: Vec<GrayImage> = (0..count as u64).map(|i| p.trial(Phase::Train.key(i), object).image).collect();
+    let img = if count == 1 {
+        images.into_iter().next().expect("one image")
+    } else {
+        crate::render::contact_sheet(&images, (count as f64).sqrt().ceil() as u32)
+    };
+    ensure_parent(out)?;
+    write_png_atomic(out, &img).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
+    println!("wrote {} ({}x{})", out.display(), img.width(), img.height());
+    Ok(())
 }
 
-/// `preshape features`.
+/// `preshape features`: salient points of an image, counted and optionally drawn.
 pub fn features(
-    _scene: &Scene,
+    scene: &Scene,
     _opts: &RunOptions,
-    _image: &Path,
-    _out: Option<&Path>,
-    _json: bool,
+    image: &Path,
+    out: Option<&Path>,
+    json: bool,
 ) -> Result<(), CommandError> {
-    not_yet("features")
+    let img = image::open(image).map_err(|e| bad_input(format!("{}: {e}", image.display())))?.to_luma8();
+    let m = Measurements::new(&img, &scene.vision).map_err(|e| bad_input(format!("{}: {e}", image.display())))?;
+    use crate::vision::SalientKind;
+    let counts = [SalientKind::Edgel, SalientKind::Blob, SalientKind::Corner].map(|k| m.count(k));
+    if let Some(path) = out {
+        ensure_parent(path)?;
+        let pic = crate::vision::draw::draw_salient(&img, &m, 4);
+        write_png_atomic(path, &pic).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
+    }
+    if json {
+        let v = serde_json::json!({
+            "image": image.display().to_string(),
+            "width": img.width(), "height": img.height(),
+            "edgels": counts[0], "blobs": counts[1], "corners": counts[2],
+            "points": m.salient_points(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v).map_err(run_err)?);
+    } else {
+        println!("{}: {} edgels, {} blobs, {} corners", image.display(), counts[0], counts[1], counts[2]);
+    }
+    Ok(())
+}
+
+/// Writes `value` as JSON into `path` atomically (for commands that save state).
+pub fn save_json(path: &Path, value: &impl serde::Serialize) -> Result<(), CommandError> {
+    write_json_atomic(path, value).map_err(run_err)
 }

@@ -1,9 +1,15 @@
 //! Experiments: episodes, conditions, metrics and reports (the only module that touches files).
 pub mod commands;
+pub mod compare;
 pub mod curve;
+pub mod episode;
+pub mod figures;
+pub mod haptic;
 pub mod histogram;
 pub mod metrics;
+pub mod online;
 pub mod output;
+pub mod parallel;
 pub mod params;
 pub mod plot;
 pub mod progress;
@@ -12,5 +18,5 @@ pub mod report;
 
 pub use commands::{CommandError, RunOptions};
 pub use metrics::{summarize, summarize_conditions, Figures};
-pub use params::MetricsParams;
+pub use params::{ArmParams, MetricsParams};
 pub use record::{EpisodeRecord, StageTiming};

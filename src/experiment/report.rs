@@ -77,11 +77,13 @@ pub struct ConditionGroup<'a> {
     pub records: Vec<&'a EpisodeRecord>,
 }
 
-/// Writes `summary.json`, `histograms.csv` and `histograms.png` for `groups`
-/// (in column order), and the learning curves of `curve_groups` when non-empty.
+/// Writes `summary.json` with the figures of `groups`, `histograms.csv` and
+/// `histograms.png` for `hist_groups` (in column order), and the learning
+/// curves of `curve_groups` when non-empty.
 pub fn write_reports(
     out: &Path,
     groups: &[ConditionGroup<'_>],
+    hist_groups: &[ConditionGroup<'_>],
     curve_groups: &[ConditionGroup<'_>],
     metrics: &MetricsParams,
     timing: TimingSummary,
@@ -93,11 +95,8 @@ pub fn write_reports(
         .collect();
     let summary = Summary { conditions, timing, learner };
     write_json_atomic(&out.join("summary.json"), &summary)?;
-    let hist_groups: Vec<(String, Vec<&EpisodeRecord>)> = groups
-        .iter()
-        .filter(|g| !g.name.ends_with("_first100") && !g.name.ends_with("_last100"))
-        .map(|g| (g.name.clone(), g.records.clone()))
-        .collect();
+    let hist_groups: Vec<(String, Vec<&EpisodeRecord>)> =
+        hist_groups.iter().map(|g| (g.name.clone(), g.records.clone())).collect();
     write_atomic(&out.join("histograms.csv"), histograms_csv(&hist_groups).as_bytes())?;
     let png = histograms_png(&hist_groups).map_err(std::io::Error::other)?;
     write_png_atomic(&out.join("histograms.png"), &png)?;

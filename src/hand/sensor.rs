@@ -37,7 +37,13 @@ pub fn read_contact(
             }
             let local = if tip_first { c.local_p2 } else { c.local_p1 };
             let wp = obj_pose * local;
-            let w = if impulse > 0.0 { c.data.impulse as f64 } else if c.dist <= 1e-5 { 1.0 } else { 0.0 };
+            let w = if impulse > 0.0 {
+                c.data.impulse as f64
+            } else if c.dist <= 1e-5 {
+                1.0
+            } else {
+                0.0
+            };
             if w > 0.0 {
                 wsum += w;
                 for k in 0..3 {

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::MetricsParams;
+use crate::experiment::{ArmParams, MetricsParams};
 use crate::hand::HandParams;
 use crate::haptics::ControllerParams;
 use crate::learn::LearnerParams;
@@ -24,6 +24,8 @@ pub struct Scene {
     pub objects: ObjectParams,
     /// The hand and its sensors.
     pub hand: HandParams,
+    /// How the arm presents the hand.
+    pub arm: ArmParams,
     /// The haptic controller.
     pub controller: ControllerParams,
     /// The overhead renderer.
@@ -41,6 +43,7 @@ impl Scene {
     pub fn validate(&self) -> Result<(), ParamError> {
         self.objects.validate().map_err(|e| e.within("objects"))?;
         self.hand.validate().map_err(|e| e.within("hand"))?;
+        self.arm.validate().map_err(|e| e.within("arm"))?;
         self.controller.validate().map_err(|e| e.within("controller"))?;
         self.render.validate().map_err(|e| e.within("render"))?;
         self.vision.validate().map_err(|e| e.within("vision"))?;

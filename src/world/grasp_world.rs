@@ -20,10 +20,10 @@
 
 use std::path::Path;
 
+use rapier3d::dynamics::CoefficientCombineRule;
 use rapier3d::dynamics::{
     FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
 };
-use rapier3d::dynamics::CoefficientCombineRule;
 use rapier3d::geometry::{ColliderBuilder, ColliderHandle};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::pipeline::PhysicsWorld;
@@ -143,7 +143,8 @@ impl GraspWorld {
         );
 
         let object_top = object.height;
-        let palm_pose = PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
+        let palm_pose =
+            PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
         let mu = params.fingertip_friction as f32;
         let options = UrdfLoaderOptions {
             collider_blueprint: ColliderBuilder::default()
@@ -200,7 +201,12 @@ impl GraspWorld {
         let mut link_bodies = [[handles.links[palm_idx].body; 3]; NUM_FINGERS];
         for i in 0..NUM_FINGERS {
             let tip = &handles.links[finger_link_idx[i][3]];
-            tips.push(tip.colliders.first().map(|c| c.handle).ok_or_else(|| missing(format!("collider of {}", finger_links(i)[3])))?);
+            tips.push(
+                tip.colliders
+                    .first()
+                    .map(|c| c.handle)
+                    .ok_or_else(|| missing(format!("collider of {}", finger_links(i)[3])))?,
+            );
             for k in 0..3 {
                 link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
             }

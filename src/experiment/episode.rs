@@ -1,0 +1,210 @@
+//! One episode, as data flows: object → image → pre-shape → grasp in physics → record.
+//!
+//! Every stage draws from its own stream of (run seed, episode key, stage), so
+//! conditions that share a key face the very same object, image and sensor noise.
+
+use std::time::Instant;
+
+use image::GrayImage;
+
+use crate::cue::{Decision, GraspObservation, Preshape, View};
+use crate::hand::{HandError, HandModel};
+use crate::haptics::{run_grasp, FingerSet, GraspPlan, HapticOutcome};
+use crate::learn::FingerClass;
+use crate::render::Renderer;
+use crate::rng::{stream, PreshapeRng, Stage};
+use crate::scene::Scene;
+use crate::world::{GraspWorld, GroundTruth, LiftOutcome, ObjectSpec};
+
+use super::record::{EpisodeRecord, StageTiming};
+
+/// Which phase an episode belongs to; phases use disjoint episode keys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Blind haptic runs and on-line learning (the training objects).
+    Train,
+    /// The test objects of `compare`.
+    Test,
+}
+
+impl Phase {
+    /// The stream key of episode `index` of this phase.
+    pub fn key(self, index: u64) -> u64 {
+        match self {
+            Phase::Train => index,
+            Phase::Test => (1 << 40) | index,
+        }
+    }
+}
+
+/// An object on the table and the camera's view of it.
+#[derive(Debug, Clone)]
+pub struct Trial {
+    /// Stream key of the episode.
+    pub key: u64,
+    /// The sampled object.
+    pub object: ObjectSpec,
+    /// Its ground truth (evaluation and oracle only).
+    pub truth: GroundTruth,
+    /// The overhead image.
+    pub image: GrayImage,
+    /// Time spent rendering (ms).
+    pub render_ms: f64,
+}
+
+impl Trial {
+    /// What a cue sees of this trial.
+    pub fn view(&self) -> View<'_> {
+        View { image: &self.image, truth: &self.truth }
+    }
+}
+
+/// The physical result of executing one pre-shape.
+#[derive(Debug, Clone)]
+pub struct GraspResult {
+    /// The controller's outcome.
+    pub outcome: HapticOutcome,
+    /// The lift test, when the controller reached a grasp configuration.
+    pub lift: Option<LiftOutcome>,
+    /// Horizontal displacement of the object during the grasp (m).
+    pub object_shift: f64,
+    /// Time spent in physics and control (ms).
+    pub physics_ms: f64,
+}
+
+impl GraspResult {
+    /// What the learner is told about the grasp.
+    pub fn observation(&self) -> GraspObservation {
+        GraspObservation {
+            final_azimuth: self.outcome.final_azimuth,
+            mu0: self.outcome.mu0,
+            probes: self.outcome.probes,
+        }
+    }
+}
+
+/// Everything an experiment needs to run episodes of one scene and seed.
+pub struct Pipeline<'a> {
+    /// The validated scene.
+    pub scene: &'a Scene,
+    /// The hand model.
+    pub hand: HandModel,
+    /// The overhead renderer.
+    pub renderer: Renderer,
+    /// The run seed.
+    pub seed: u64,
+}
+
+/// The controller's finger subset for a finger class (two fingers: thumb and finger 1).
+pub fn finger_set(class: FingerClass) -> FingerSet {
+    match class {
+        FingerClass::Two => FingerSet::Pair01,
+        FingerClass::Three => FingerSet::Triple,
+    }
+}
+
+/// The status's `kind` as serialised (`converged`, `max_probes`, …).
+fn status_name(status: &crate::haptics::HapticStatus) -> String {
+    serde_json::to_value(status)
+        .ok()
+        .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_string))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+impl<'a> Pipeline<'a> {
+    /// A pipeline for `scene` (validated) and `seed`, with the embedded hand model.
+    pub fn new(scene: &'a Scene, seed: u64) -> Result<Self, HandError> {
+        let renderer = Renderer::new(&scene.render).map_err(HandError::Params)?;
+        Ok(Self { scene, hand: HandModel::default_model(), renderer, seed })
+    }
+
+    /// The random stream of `stage` in the episode with `key`.
+    pub fn rng(&self, key: u64, stage: Stage) -> PreshapeRng {
+        stream(self.seed, key, stage)
+    }
+
+    /// Samples the episode's object (optionally of a fixed category) and renders it.
+    pub fn trial(&self, key: u64, category: Option<crate::world::Category>) -> Trial {
+        let mut rng = self.rng(key, Stage::Object);
+        let object = match category {
+            Some(c) => ObjectSpec::sample_category(&self.scene.objects, c, &mut rng),
+            None => ObjectSpec::sample(&self.scene.objects, &mut rng),
+        };
+        let t0 = Instant::now();
+        let image = self.renderer.render(&object, &mut self.rng(key, Stage::Render));
+        let render_ms = ms_since(t0);
+        let truth = object.ground_truth();
+        Trial { key, object, truth, image, render_ms }
+    }
+
+    /// The arm's plan for a pre-shape: the hand centred above the object (the
+    /// arm's positioning is not part of the experiment), fingertips at mid-height.
+    pub fn plan(&self, trial: &Trial, preshape: &Preshape) -> GraspPlan {
+        GraspPlan {
+            center: trial.object.center,
+            contact_height: trial.object.height / 2.0,
+            open_radius: self.scene.arm.open_radius,
+            fingers: finger_set(preshape.class),
+            azimuth: preshape.azimuth,
+        }
+    }
+
+    /// Executes `preshape` on the trial's object in a fresh physical world.
+    pub fn grasp(&self, trial: &Trial, preshape: &Preshape) -> Result<GraspResult, HandError> {
+        let t0 = Instant::now();
+        let mut world =
+            GraspWorld::new(&trial.object, &self.hand, &self.scene.hand, self.rng(trial.key, Stage::Sensor))?;
+        let outcome = run_grasp(&mut world, &self.plan(trial, preshape), &self.scene.controller);
+        let lift = (self.scene.arm.lift_test && outcome.contacts.len() == outcome.fingers.count())
+            .then(|| world.lift_test(self.scene.arm.grip_force));
+        let object_shift = world.object_shift();
+        Ok(GraspResult { outcome, lift, object_shift, physics_ms: ms_since(t0) })
+    }
+
+    /// The record of one executed decision.
+    pub fn record<C>(
+        &self,
+        condition: &str,
+        episode: u64,
+        trial: &Trial,
+        decision: &Decision<C>,
+        grasp: &GraspResult,
+        learn_ms: f64,
+    ) -> EpisodeRecord {
+        let o = &grasp.outcome;
+        let p = &decision.preshape;
+        let prediction_error_deg = match (p.cued, o.final_azimuth) {
+            (true, Some(f)) => Some(crate::learn::von_mises::circular_distance(f, p.azimuth).to_degrees()),
+            _ => None,
+        };
+        EpisodeRecord {
+            condition: condition.to_string(),
+            episode,
+            seed: self.seed,
+            object: trial.object.category,
+            fingers: p.class.fingers(),
+            initial_azimuth_deg: p.azimuth.to_degrees(),
+            final_azimuth_deg: o.final_azimuth.map(f64::to_degrees),
+            probes: o.probes,
+            mu0: o.mu0.filter(|m| m.is_finite()),
+            mu0_infinite: o.mu0.is_none_or(|m| !m.is_finite()),
+            converged: o.converged,
+            held: grasp.lift.map(|l| l.held),
+            object_shift_mm: grasp.object_shift * 1e3,
+            cued: p.cued,
+            feature_id: p.feature_id,
+            prediction_error_deg,
+            status: status_name(&o.status),
+            timing_ms: StageTiming {
+                render: trial.render_ms,
+                vision: decision.vision_ms,
+                learn: decision.learn_ms + learn_ms,
+                physics: grasp.physics_ms,
+            },
+        }
+    }
+}
