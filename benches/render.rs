@@ -1,6 +1,7 @@
 //! Milliseconds per default overhead image on one core (128×128 px, 2×2 supersampling).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use preshape::render::target::TracedObject;
 use preshape::render::{RenderParams, Renderer};
 use preshape::rng::{stream, Stage};
 use preshape::world::{Category, ObjectParams, ObjectSpec};
@@ -29,6 +30,14 @@ fn bench_render(c: &mut Criterion) {
     let soft_renderer = Renderer::new(&soft).expect("valid");
     group.bench_function(format!("cube_area_light_{}rays", soft.area_light_samples), |b| {
         b.iter(|| pool.install(|| soft_renderer.render(&objects[0], &mut stream(7, 0, Stage::Render))))
+    });
+    // The tracer alone, with the closed-form casts and with parry's GJK casts (the reference).
+    let parry_cube = TracedObject::with_parry_casts(&objects[0]);
+    group.bench_function("cube_trace_only_closed_form", |b| {
+        b.iter(|| pool.install(|| renderer.trace(&objects[0], &mut stream(7, 0, Stage::Render))))
+    });
+    group.bench_function("cube_trace_only_parry_casts", |b| {
+        b.iter(|| pool.install(|| renderer.trace_target(&parry_cube, &mut stream(7, 0, Stage::Render))))
     });
     group.finish();
 }
