@@ -2,10 +2,15 @@
 //! of, evaluated on the shapes' own data (a `ConvexPolyhedron`'s face planes, a
 //! `Cylinder`'s half-height and radius).
 //!
-//! Why not parry's `RayCast`: for these shapes parry casts rays by GJK, about
-//! 0.4–0.6 µs per ray here, while a default image needs ~15 000 object rays;
-//! the closed forms below take a few tens of ns and give the same hits (a test
-//! compares both on random rays and on whole images). Semantics follow parry's
+//! Why not parry's `RayCast` (a documented deviation from ALGORITHMS.md §5): for
+//! these shapes parry 0.31 casts rays by GJK in f32, 0.4–0.6 µs per ray here
+//! where a default image needs ~15 000 object rays, and on the `Cylinder` it
+//! lands up to millimetres off the surface near the cap rim (its silhouette
+//! IoU with the exact projection is ≈ 0.92, below the 0.97 the renderer must
+//! meet; cf. dimforge/parry#429 and PR #414 on GJK's "last chance" exit
+//! returning an unrefined time of impact). The closed forms take a few tens of ns, put every hit on the surface
+//! to f32 rounding, and agree with parry on polytopes (tests/render_geometry.rs
+//! compares both on random rays and whole images). Semantics follow parry's
 //! `solid = true`: a ray starting inside the shape hits at distance 0.
 
 /// A face plane n·x = d of a convex polytope, n the unit outward normal: `[nx, ny, nz, d]`.

@@ -2,11 +2,14 @@
 //! plane, Lambertian shading, shadow rays toward the light.
 //!
 //! Each camera sub-sample is one ray from the pinhole. A ray that hits the
-//! object (parry's exact cast) is shaded with the object's albedo and the hit
-//! normal; otherwise it meets the table top z = 0 analytically and is shaded
-//! with the textured table albedo, the direct term weighted by the shadow
-//! rays that reach the light. Rows are traced in parallel; no pixel depends on
-//! another or on any random state, so the result is independent of the thread count.
+//! object (exact cast on the parry shape, see [`super::target`]) is shaded with
+//! the object's albedo and the hit normal; otherwise it meets the table top
+//! z = 0 analytically and is shaded with the textured table albedo, the direct
+//! term weighted by the shadow rays that reach the light. Conservative bounds
+//! (the projected bounding cylinder for camera rays, its swept shadow for
+//! shadow rays) let most rays skip the exact test. Rows are traced in
+//! parallel; no pixel depends on another or on any random state, so the result
+//! is independent of the thread count.
 
 use image::{ImageBuffer, Luma};
 use rayon::prelude::*;
@@ -92,8 +95,8 @@ impl Tracer {
     /// One image row; with `texture == None` only the coverage is computed.
     ///
     /// The table texture is evaluated once per pixel, at the table point seen through the
-    /// pixel centre (its finest octave spans ~2 px, so per-ray evaluation changes nothing
-    /// visible and costs a third of the frame); shading and shadows are per ray.
+    /// pixel centre (its finest octave spans ~2 px, so evaluating it per ray would quadruple
+    /// the texture work for no visible change); shading and shadows are per ray.
     fn trace_row(
         &self,
         row: usize,
