@@ -132,6 +132,16 @@ enum Command {
         #[arg(long, value_name = "PNG")]
         out: PathBuf,
     },
+    /// Regenerate the reference pictures of renders/ (one view per category, a
+    /// 4x4 contact sheet, a converged grasp, salient points).
+    Gallery {
+        /// Output folder.
+        #[arg(long, default_value = "renders")]
+        out: PathBuf,
+        /// Run seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Salient points of an image, drawn and counted.
     Features {
         /// Input image (PNG, converted to grayscale).
@@ -182,6 +192,7 @@ fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
         Command::Render { object, seed, count, out } => {
             commands::render(&scene, &opts, object.map(Into::into), seed, count, &out)
         }
+        Command::Gallery { out, seed } => commands::gallery(&scene, &opts, seed, &out),
         Command::Features { image, out, json } => commands::features(&scene, &opts, &image, out.as_deref(), json),
     }
 }

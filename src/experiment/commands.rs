@@ -260,6 +260,35 @@ pub fn render(
     Ok(())
 }
 
+/// `preshape gallery`: the reference pictures of `renders/`.
+pub fn gallery(scene: &Scene, _opts: &RunOptions, seed: u64, out: &Path) -> Result<(), CommandError> {
+    let p = pipeline(scene, seed)?;
+    std::fs::create_dir_all(out).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
+    let save_gray = |name: &str, img: &GrayImage| {
+        write_png_atomic(&out.join(name), img).map_err(|e| run_err(format!("{}: {e}", out.join(name).display())))
+    };
+    for cat in Category::ALL {
+        save_gray(&format!("{cat}.png"), &p.trial(Phase::Train.key(0), Some(cat)).image)?;
+    }
+    let sheet: Vec<GrayImage> = (0..16).map(|i| p.trial(Phase::Train.key(i), None).image).collect();
+    save_gray("contact_sheet.png", &crate::render::contact_sheet(&sheet, 4))?;
+    for (cat, class) in [(Category::Cube, FingerClass::Two), (Category::Triangle, FingerClass::Three)] {
+        let trial = p.trial(Phase::Train.key(1), Some(cat));
+        let preshape = Preshape { class, azimuth: 0.3, cued: false, feature_id: None };
+        let g = p.grasp(&trial, &preshape).map_err(run_err)?;
+        let o = &g.outcome;
+        let pic = grasp_picture(&trial.image, p.renderer.camera(), &trial.object, &o.contacts, o.final_azimuth);
+        let name = format!("grasp_{cat}.png");
+        write_png_atomic(&out.join(&name), &pic).map_err(run_err)?;
+    }
+    let trial = p.trial(Phase::Train.key(2), Some(Category::Cube));
+    let m = Measurements::new(&trial.image, &scene.vision).map_err(run_err)?;
+    write_png_atomic(&out.join("salient.png"), &crate::vision::draw::draw_salient(&trial.image, &m, 4))
+        .map_err(run_err)?;
+    println!("wrote the gallery into {}", out.display());
+    Ok(())
+}
+
 /// `preshape features`: salient points of an image, counted and optionally drawn.
 pub fn features(
     scene: &Scene,
