@@ -15,13 +15,13 @@ fn link_follows_algorithm_3_6_and_inverts() {
     for _ in 0..200 {
         let prev = Placement {
             position: [rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)],
-            orientation: rng.random_range(0.0..6.28),
+            orientation: rng.random_range(0.0..std::f64::consts::TAU),
             scale: rng.random_range(0.5..10.0),
         };
         let l = Link {
             distance: rng.random_range(0.1..20.0),
-            direction: rng.random_range(0.0..6.28),
-            rotation: rng.random_range(0.0..6.28),
+            direction: rng.random_range(0.0..std::f64::consts::TAU),
+            rotation: rng.random_range(0.0..std::f64::consts::TAU),
             scale_ratio: rng.random_range(0.3..3.0),
         };
         let next = l.apply(&prev);
