@@ -132,6 +132,10 @@ fn compounds_prefer_their_own_category() {
             }
         }
         let (s, d) = (mean(&same), mean(&diff));
+        eprintln!(
+            "{src:?} compounds: mean {s:.3} on {src:?}, {d:.3} on {other:?} ({} features x 3 images)",
+            same.len() / 3
+        );
         assert!(s > d + 0.02, "{src:?} compounds: {s:.3} on {src:?} vs {d:.3} on {other:?}");
     }
 }

@@ -20,7 +20,9 @@ fn disc_blob_scale_is_radius_over_root_two() {
             .expect("a blob");
         let expect = r / 2f64.sqrt();
         let octaves = (best.scale / expect).log2().abs();
-        assert!(octaves <= 0.5, "r={r}: σ={:.2}, expected {expect:.2}", best.scale);
+        eprintln!("disc r={r}: σ={:.2} expected {expect:.2} ({octaves:.3} octaves)", best.scale);
+        // Required: within half an octave; the sub-level refinement achieves ~0.06.
+        assert!(octaves <= 0.15, "r={r}: σ={:.2}, expected {expect:.2}", best.scale);
         let d = (best.x - c[0]).hypot(best.y - c[1]);
         assert!(d < 1.0, "r={r}: blob at ({:.2}, {:.2})", best.x, best.y);
     }
