@@ -315,11 +315,10 @@ impl Pyramid {
         let d = derivatives_direct(&self.levels[k], resid);
         let [a, b, c, e, g] = d.planes;
         let off = (self.pad >> k) as f32;
-        let scale = |p: Plane, order: i32| {
-            let mut up = upsample(&p, k as u32, off, full.width, full.height);
+        let scale = |mut p: Plane, order: i32| {
             let m = f.powi(-order) as f32;
-            up.data.iter_mut().for_each(|v| *v *= m);
-            up
+            p.data.iter_mut().for_each(|v| *v *= m); // on the coarse grid: fewer samples
+            upsample(&p, k as u32, off, full.width, full.height)
         };
         Derivatives { sigma, planes: [scale(a, 1), scale(b, 1), scale(c, 2), scale(e, 2), scale(g, 2)] }
     }

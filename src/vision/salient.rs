@@ -232,8 +232,17 @@ fn scale_space_maxima(
 pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<SalientPoint> {
     let margin = p.border_margin.max(1.0).ceil() as usize;
     let n = ss.sigmas().len();
-    let blob: Vec<Vec<f32>> = (0..n).map(|l| ss.level(l).iter().map(s_blob).collect()).collect();
-    let corner: Vec<Vec<f32>> = (0..n).map(|l| ss.level(l).iter().map(s_corner).collect()).collect();
+    let (mut blob, mut corner) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for l in 0..n {
+        let lev = ss.level(l);
+        let (mut bl, mut co) = (Vec::with_capacity(lev.len()), Vec::with_capacity(lev.len()));
+        for r in lev {
+            bl.push(s_blob(r));
+            co.push(s_corner(r));
+        }
+        blob.push(bl);
+        corner.push(co);
+    }
     let mut b = scale_space_maxima(ss, &blob, p.blob_threshold, 0.5 * p.min_contrast, margin, SalientKind::Blob);
     let mut c =
         scale_space_maxima(ss, &corner, p.corner_threshold, 0.03 * p.min_contrast.powi(3), margin, SalientKind::Corner);
