@@ -54,7 +54,9 @@ pub struct Derivatives {
 
 /// Taps of the correlation kernel equal to convolution with the 1-D Gaussian derivative of
 /// `order` (0, 1, 2) at scale `sigma`: c[t] = g⁽ᵈ⁾(r − t), t = 0..=2r, r = ⌈4σ⌉.
+/// Scales below 0.25 px (or non-finite) are raised to 0.25 px.
 pub fn kernel_taps(sigma: f64, order: usize) -> Vec<f32> {
+    let sigma = if sigma.is_finite() { sigma.max(0.25) } else { 0.25 };
     let r = (4.0 * sigma).ceil().max(1.0) as i64;
     let s2 = sigma * sigma;
     let norm = 1.0 / ((std::f64::consts::TAU).sqrt() * sigma);
@@ -171,6 +173,7 @@ pub fn derivatives_direct(src: &Plane, sigma: f64) -> Derivatives {
 /// `order` (1 or 2), clamp-to-edge. Slow (cost ∝ σ²); the reference the steering is checked
 /// against.
 pub fn oriented_derivative_direct(src: &Plane, sigma: f64, order: usize, theta: f64) -> Plane {
+    let sigma = if sigma.is_finite() { sigma.max(0.25) } else { 0.25 };
     let r = (4.0 * sigma).ceil().max(1.0) as i64;
     let s2 = sigma * sigma;
     let norm = 1.0 / (std::f64::consts::TAU * s2);
