@@ -21,8 +21,10 @@ use crate::vision::Feature;
 /// The condition name of on-line learning episodes.
 pub const ONLINE: &str = "online";
 
-/// Episodes between two checkpoints of the learner.
-const CHECKPOINT_EVERY: u64 = 25;
+/// Least wall time between two checkpoints of the learner (s). Checkpoint
+/// timing does not affect results: a resumed run repeats, deterministically,
+/// every episode after the last checkpoint.
+const CHECKPOINT_SECONDS: f64 = 2.0;
 
 /// How many trailing images are kept as examples for `features.png`.
 const EXAMPLES: usize = 24;
@@ -74,11 +76,15 @@ pub fn run_online(
 ) -> Result<OnlineRun, CommandError> {
     std::fs::create_dir_all(out).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
     let log_path = out.join("episodes.jsonl");
-    let (mut cue, mut records, mut log) = if resume {
-        let text = std::fs::read_to_string(out.join("learner.json"))
-            .map_err(|e| bad_input(format!("--resume: {}: {e}", out.join("learner.json").display())))?;
-        let cp: Checkpoint = serde_json::from_str(&text)
-            .map_err(|e| bad_input(format!("--resume: {}: {e}", out.join("learner.json").display())))?;
+    let learner_path = out.join("learner.json");
+    let (mut cue, mut records, mut log) = if resume && !learner_path.exists() {
+        // Killed before the first checkpoint: nothing to keep.
+        (new_cue(p)?, Vec::new(), JsonlWriter::create(&log_path).map_err(run_err)?)
+    } else if resume {
+        let text = std::fs::read_to_string(&learner_path)
+            .map_err(|e| bad_input(format!("--resume: {}: {e}", learner_path.display())))?;
+        let cp: Checkpoint =
+            serde_json::from_str(&text).map_err(|e| bad_input(format!("--resume: {}: {e}", learner_path.display())))?;
         if cp.seed != p.seed {
             return Err(bad_input(format!(
                 "--resume: {} was made with --seed {}, not {}",
@@ -87,7 +93,7 @@ pub fn run_online(
                 p.seed
             )));
         }
-        let (mut logged, _) = read_jsonl::<EpisodeRecord>(&log_path).map_err(run_err)?;
+        let (mut logged, _) = read_jsonl::<EpisodeRecord>(&log_path).unwrap_or_default();
         logged.retain(|r| r.condition == ONLINE);
         if (logged.len() as u64) < cp.episodes_done {
             return Err(bad_input(format!("--resume: {} holds fewer episodes than learner.json", log_path.display())));
@@ -105,10 +111,9 @@ pub fn run_online(
         (new_cue(p)?, Vec::new(), JsonlWriter::create(&log_path).map_err(run_err)?)
     };
     let start = records.len() as u64;
-    let every = CHECKPOINT_EVERY;
+    let mut last_save = std::time::Instant::now();
     let pb = bar(episodes, "learn", opts.quiet);
     pb.set_position(start);
-    let mut examples = Vec::new();
     for i in start..episodes {
         let trial = p.trial(Phase::Train.key(i), None);
         let view = trial.view();
@@ -118,11 +123,9 @@ pub fn run_online(
         let record = p.record(ONLINE, i, &trial, &decision, &grasp, learn_ms);
         log.append(&record).map_err(run_err)?;
         records.push(record);
-        if (i + 1) % every == 0 || i + 1 == episodes {
+        if i + 1 == episodes || last_save.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS {
             save(p, out, &cue, i + 1)?;
-        }
-        if episodes - i <= EXAMPLES as u64 {
-            examples.push(trial.image);
+            last_save = std::time::Instant::now();
         }
         pb.inc(1);
     }
@@ -130,6 +133,10 @@ pub fn run_online(
     if start == episodes {
         save(p, out, &cue, episodes)?;
     }
+    // Re-rendered (deterministically) so a resumed run shows the same examples.
+    let examples = (episodes.saturating_sub(EXAMPLES as u64)..episodes)
+        .map(|i| p.trial(Phase::Train.key(i), None).image)
+        .collect();
     Ok(OnlineRun { cue, records, examples })
 }
 
