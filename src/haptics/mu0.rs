@@ -51,27 +51,21 @@ pub fn mu0(w: &GraspWrench, residual_tol: f64) -> Mu0 {
     let gt = w.friction_jacobian(&bases);
     let rho = DVector::from_column_slice(w.residual.as_slice());
     let n = 2 * k;
-    // Pad with zero rows so the thin SVD returns a complete V (n×n) for any k.
-    let rows = n.max(6);
-    let mut padded = DMatrix::zeros(rows, n);
-    padded.view_mut((0, 0), (6, n)).copy_from(&gt);
-    let svd = padded.svd(true, true);
-    let (Some(u), Some(v_t)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
+    // One-sided Jacobi SVD (accurate for repeated and vanishing singular values):
+    // G_t V = W with orthogonal columns w_j, σ_j = |w_j|.
+    let Some((w_cols, v)) = jacobi_svd(&gt) else {
         return infinite(k);
     };
-    let smax = svd.singular_values.iter().cloned().fold(0.0, f64::max);
+    let sigmas: Vec<f64> = (0..n).map(|j| w_cols.column(j).norm()).collect();
+    let smax = sigmas.iter().cloned().fold(0.0, f64::max);
     let cut = (smax * RANK_RTOL).max(1e-300);
-    let mut rho_pad = DVector::zeros(rows);
-    rho_pad.rows_mut(0, 6).copy_from(&rho);
-    // s_LS = −V Σ⁺ Uᵀ ρ over the non-null singular directions; the rest is the null basis.
+    // s_LS = −Σ_{σ_j > cut} v_j (w_jᵀρ)/σ_j²; the other v_j span null(G_t).
     let mut s_ls = DVector::zeros(n);
     let mut null_cols = Vec::new();
     for j in 0..n {
-        let sigma = svd.singular_values[j];
-        let vj = v_t.row(j).transpose();
-        if sigma > cut {
-            let coef = u.column(j).dot(&rho_pad) / sigma;
-            s_ls -= vj * coef;
+        let vj = v.column(j).into_owned();
+        if sigmas[j] > cut {
+            s_ls -= vj * (w_cols.column(j).dot(&rho) / (sigmas[j] * sigmas[j]));
         } else {
             null_cols.push(vj);
         }
@@ -107,6 +101,49 @@ pub fn mu0(w: &GraspWrench, residual_tol: f64) -> Mu0 {
         .collect();
     let value = (epsilon_res <= residual_tol).then(|| max_pair_norm(&s, k));
     Mu0 { value, epsilon_res, tangential, null_dim, exact }
+}
+
+/// One-sided (Hestenes) Jacobi SVD: returns (W, V) with A·V = W, V orthogonal
+/// and the columns of W mutually orthogonal (their norms are the singular values).
+/// `None` if the sweeps do not converge or the input is not finite.
+fn jacobi_svd(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let n = a.ncols();
+    let mut w = a.clone();
+    let mut v = DMatrix::<f64>::identity(n, n);
+    // Columns below this squared norm are numerically zero (their direction is rounding noise).
+    let negligible = 1e-28 * a.norm_squared();
+    for _sweep in 0..80 {
+        let mut rotated = false;
+        for p in 0..n {
+            for q in (p + 1)..n {
+                let alpha = w.column(p).norm_squared();
+                let beta = w.column(q).norm_squared();
+                let gamma = w.column(p).dot(&w.column(q));
+                if alpha <= negligible || beta <= negligible || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                for m in [&mut w, &mut v] {
+                    for r in 0..m.nrows() {
+                        let (xp, xq) = (m[(r, p)], m[(r, q)]);
+                        m[(r, p)] = c * xp - s * xq;
+                        m[(r, q)] = s * xp + c * xq;
+                    }
+                }
+            }
+        }
+        if !rotated {
+            return Some((w, v));
+        }
+    }
+    None
 }
 
 /// max_i ‖(s_{2i}, s_{2i+1})‖.
@@ -179,6 +216,26 @@ mod tests {
         let p: Vec<[f64; 3]> = ps.iter().map(|p| [p[0], p[1], 0.025]).collect();
         let n: Vec<[f64; 3]> = ns.iter().map(|n| [n[0], n[1], 0.0]).collect();
         mu0(&GraspWrench::new(&p, &n, LENGTH_FLOOR).unwrap(), RESIDUAL_TOL)
+    }
+
+    #[test]
+    fn jacobi_svd_reconstructs_and_orthogonalises() {
+        // A matrix with a triple singular value, where a generic SVD can go wrong.
+        let ps = [[0.0076, 0.0049, -0.0077], [-0.0153, 0.0118, -0.0175]];
+        let ns = [[0.0, 0.2525, -0.5128], [0.0482, -0.0588, 0.6217]];
+        let w = GraspWrench::new(&ps, &ns, LENGTH_FLOOR).unwrap();
+        let g = w.friction_jacobian(&w.tangent_bases());
+        let (wc, v) = jacobi_svd(&g).unwrap();
+        assert!((&g * &v - &wc).norm() < 1e-13);
+        assert!((v.transpose() * &v - DMatrix::<f64>::identity(4, 4)).norm() < 1e-13);
+        let wtw = wc.transpose() * &wc;
+        for i in 0..4 {
+            for j in 0..4 {
+                if i != j {
+                    assert!(wtw[(i, j)].abs() < 1e-13);
+                }
+            }
+        }
     }
 
     #[test]
@@ -290,12 +347,9 @@ mod tests {
             })
             .collect();
         let s = DVector::from_vec(s);
-        let mut padded = DMatrix::zeros(8, 8);
-        padded.view_mut((0, 0), (6, 8)).copy_from(&gt);
-        let svd = padded.svd(false, true);
-        let v_t = svd.v_t.unwrap();
+        let (wc, v) = jacobi_svd(&gt).unwrap();
         let nulls: Vec<DVector<f64>> =
-            (0..8).filter(|&j| svd.singular_values[j] < 1e-9).map(|j| v_t.row(j).transpose()).collect();
+            (0..8).filter(|&j| wc.column(j).norm() < 1e-9).map(|j| v.column(j).into_owned()).collect();
         assert_eq!(nulls.len(), 2);
         let mut worst_gain: f64 = 0.0;
         for step in [1e-2, 1e-3, 1e-4] {
