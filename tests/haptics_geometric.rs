@@ -1,0 +1,229 @@
+//! The haptic controller on the idealised geometric hand: the papers' structure
+//! (Piater ch. 6, Fig. 9) and the recorded end of every failure.
+//!
+//! Objects are drawn from `ObjectParams::default()`; the grasp centre is the
+//! object's centre plus a uniform ±4 mm placement error; the initial azimuth
+//! is uniform. good = μ0 < 0.35 (SYSTEM.md `metrics.good_mu0`).
+
+use preshape::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact};
+use preshape::haptics::{
+    run_grasp, ControllerParams, FingerSet, GeometricHand, GeometricHandParams, GraspPlan, HapticOutcome, HapticStatus,
+};
+use preshape::rng::{stream, Stage};
+use preshape::world::{Category, ObjectParams, ObjectSpec};
+use rand::RngExt;
+
+const GOOD: f64 = 0.35;
+
+/// One blind grasp of episode `ep`'s object with `set`.
+fn grasp(seed: u64, ep: u64, set: FingerSet) -> (Category, HapticOutcome) {
+    let spec = ObjectSpec::sample(&ObjectParams::default(), &mut stream(seed, ep, Stage::Object));
+    let mut rng = stream(seed, ep, Stage::Cue);
+    let azimuth = rng.random::<f64>() * std::f64::consts::TAU;
+    let err = [rng.random::<f64>() * 0.008 - 0.004, rng.random::<f64>() * 0.008 - 0.004];
+    let plan = GraspPlan {
+        center: [spec.center[0] + err[0], spec.center[1] + err[1]],
+        contact_height: spec.height / 2.0,
+        open_radius: 0.07,
+        fingers: set,
+        azimuth,
+    };
+    let mut hand = GeometricHand::new(&spec, GeometricHandParams::default()).unwrap();
+    (spec.category, run_grasp(&mut hand, &plan, &ControllerParams::default()))
+}
+
+fn good_rate(outs: &[(Category, HapticOutcome)], cat: Category) -> f64 {
+    let sel: Vec<_> = outs.iter().filter(|(c, _)| *c == cat).collect();
+    sel.iter().filter(|(_, o)| o.mu0.is_some_and(|m| m < GOOD)).count() as f64 / sel.len() as f64
+}
+
+#[test]
+fn two_fingers_suit_cubes_three_fingers_suit_triangles_cylinders_suit_both() {
+    for seed in [1u64, 2, 3] {
+        let two: Vec<_> = (0..240).map(|ep| grasp(seed, ep, FingerSet::Pair01)).collect();
+        let three: Vec<_> = (0..240).map(|ep| grasp(seed, ep, FingerSet::Triple)).collect();
+        for (c, o) in two.iter().chain(&three) {
+            assert!(o.status.completed(), "seed {seed} {c}: {:?}", o.status);
+            assert!(o.probes >= 1 && o.probes <= 30 && o.trace.len() as u32 <= o.probes);
+        }
+        let rates = [
+            good_rate(&two, Category::Cube),
+            good_rate(&two, Category::Triangle),
+            good_rate(&two, Category::Cylinder),
+            good_rate(&three, Category::Cube),
+            good_rate(&three, Category::Triangle),
+            good_rate(&three, Category::Cylinder),
+        ];
+        let msg = format!("seed {seed}: 2f cube/tri/cyl, 3f cube/tri/cyl good rates {rates:.2?}");
+        assert!(rates[0] >= 0.7 && rates[1] <= 0.3 && rates[2] >= 0.7, "{msg}");
+        assert!(rates[3] <= 0.3 && rates[4] >= 0.7 && rates[5] >= 0.7, "{msg}");
+    }
+}
+
+/// μ0 histogram (bins of 0.05 up to 1, then ≥ 1 and ∞ together) of cubes and triangles.
+fn histogram(outs: &[(Category, HapticOutcome)]) -> [usize; 21] {
+    let mut h = [0; 21];
+    for (_, o) in outs.iter().filter(|(c, _)| *c != Category::Cylinder) {
+        let m = o.mu0.unwrap_or(f64::INFINITY);
+        h[((m / 0.05) as usize).min(20)] += 1;
+    }
+    h
+}
+
+#[test]
+fn mu0_histograms_are_bimodal_near_0_2_and_0_6() {
+    for seed in [11u64, 12, 13] {
+        for set in [FingerSet::Pair01, FingerSet::Triple] {
+            let outs: Vec<_> = (0..120).map(|ep| grasp(seed, ep, set)).collect();
+            let h = histogram(&outs);
+            let total: usize = h.iter().sum();
+            let low: usize = h[0..5].iter().sum(); // [0, 0.25)
+            let gap: usize = h[5..9].iter().sum(); // [0.25, 0.45)
+            let high: usize = h[9..16].iter().sum(); // [0.45, 0.8)
+            let msg = format!("seed {seed} {set:?}: histogram {h:?}");
+            // Two populated modes, one at 0–0.25 and one at 0.45–0.8, with a valley between.
+            assert!(low as f64 >= 0.25 * total as f64 && high as f64 >= 0.25 * total as f64, "{msg}");
+            assert!((gap as f64) < 0.05 * total as f64, "{msg}");
+            let peak_low = *h[0..5].iter().max().unwrap();
+            let peak_high = *h[9..16].iter().max().unwrap();
+            let valley = *h[5..9].iter().max().unwrap();
+            assert!(valley * 4 < peak_low.min(peak_high), "{msg}");
+        }
+    }
+}
+
+#[test]
+fn initial_and_final_azimuths_are_recorded() {
+    let (_, o) = grasp(5, 0, FingerSet::Triple);
+    assert!((0.0..std::f64::consts::TAU).contains(&o.initial_azimuth));
+    let th = o.final_azimuth.expect("a completed grasp has θ_H");
+    assert!((0.0..std::f64::consts::TAU).contains(&th));
+    assert_eq!(o.contacts.len(), 3);
+    assert_eq!(o.trace[0].probe, 1);
+    assert_eq!(o.trace.last().unwrap().epsilon, o.epsilon.unwrap());
+}
+
+#[test]
+fn same_seed_same_outcome() {
+    let a: Vec<_> = (0..20).map(|ep| grasp(9, ep, FingerSet::Pair01).1).collect();
+    let b: Vec<_> = (0..20).map(|ep| grasp(9, ep, FingerSet::Pair01).1).collect();
+    assert_eq!(a, b);
+}
+
+/// A scripted hand for the failure paths.
+struct Scripted {
+    miss_approach: Option<FingerId>,
+    lose_after_probes: Option<u32>,
+    probe_error: bool,
+    bad_normal: bool,
+    probes: u32,
+    x: [f64; 3],
+}
+
+impl Scripted {
+    fn new() -> Self {
+        Self {
+            miss_approach: None,
+            lose_after_probes: None,
+            probe_error: false,
+            bad_normal: false,
+            probes: 0,
+            x: [0.0; 3],
+        }
+    }
+
+    fn contact(&self, f: FingerId) -> SensedContact {
+        // Two contacts on parallel faces with a lateral offset that shrinks as the thumb moves.
+        let (pos, n) = if f == 0 {
+            ([-0.025, self.x[0], 0.025], [1.0, 0.0, 0.0])
+        } else {
+            ([0.025, 0.01, 0.025], [-1.0, 0.0, 0.0])
+        };
+        let n = if self.bad_normal { [0.0, 0.0, 0.0] } else { n };
+        SensedContact { finger: f, position: pos, normal: n, force: 0.2 }
+    }
+}
+
+impl Fingertips for Scripted {
+    fn preshape(&mut self, _c: [f64; 2], _z: f64, _r: f64, p: &[Placement]) -> Result<(), MotionError> {
+        if p.iter().any(|p| p.finger > 2) {
+            return Err(MotionError::NotPreshaped(9));
+        }
+        Ok(())
+    }
+    fn approach(&mut self, f: FingerId) -> Result<Approach, MotionError> {
+        if self.miss_approach == Some(f) || self.lose_after_probes.is_some_and(|n| self.probes >= n) {
+            return Ok(Approach::Miss { travel: 0.07 });
+        }
+        Ok(Approach::Touch(self.contact(f)))
+    }
+    fn probe(&mut self, f: FingerId, d: [f64; 3]) -> Result<Approach, MotionError> {
+        self.probes += 1;
+        if self.probe_error {
+            return Err(MotionError::Unreachable { finger: f, why: "scripted".into() });
+        }
+        if f == 0 {
+            self.x[0] += d[1];
+        }
+        self.approach(f)
+    }
+    fn sense(&mut self, f: FingerId) -> Option<SensedContact> {
+        if self.lose_after_probes.is_some_and(|n| self.probes >= n) {
+            None
+        } else {
+            Some(self.contact(f))
+        }
+    }
+}
+
+fn plan() -> GraspPlan {
+    GraspPlan { center: [0.0, 0.0], contact_height: 0.025, open_radius: 0.07, fingers: FingerSet::Pair01, azimuth: 0.0 }
+}
+
+#[test]
+fn every_failure_ends_with_a_recorded_status() {
+    let p = ControllerParams::default();
+    let mut h = Scripted { miss_approach: Some(1), ..Scripted::new() };
+    let o = run_grasp(&mut h, &plan(), &p);
+    assert_eq!(o.status, HapticStatus::ApproachMissed { finger: 1 });
+    assert!(!o.converged && o.mu0.is_none() && o.probes == 0);
+
+    let mut h = Scripted { lose_after_probes: Some(1), ..Scripted::new() };
+    let o = run_grasp(&mut h, &plan(), &p);
+    assert!(matches!(o.status, HapticStatus::ContactLost { .. }), "{:?}", o.status);
+
+    let mut h = Scripted { probe_error: true, ..Scripted::new() };
+    let o = run_grasp(&mut h, &plan(), &p);
+    assert!(matches!(o.status, HapticStatus::MotionFailed { finger: 0, .. }), "{:?}", o.status);
+
+    let mut h = Scripted { bad_normal: true, ..Scripted::new() };
+    let o = run_grasp(&mut h, &plan(), &p);
+    assert!(matches!(o.status, HapticStatus::BadContacts { .. }), "{:?}", o.status);
+
+    let o = run_grasp(&mut Scripted::new(), &GraspPlan { open_radius: f64::NAN, ..plan() }, &p);
+    assert!(matches!(o.status, HapticStatus::InvalidInput { .. }));
+    let o = run_grasp(&mut Scripted::new(), &plan(), &ControllerParams { d_min: -1.0, ..p.clone() });
+    assert!(matches!(o.status, HapticStatus::InvalidInput { .. }));
+
+    // The scripted hand converges: the thumb slides to cancel the 10 mm offset.
+    let o = run_grasp(&mut Scripted::new(), &plan(), &p);
+    assert!(o.converged, "{:?}", o.status);
+    assert!(o.mu0.unwrap() < 0.05, "{o:?}");
+}
+
+#[test]
+fn a_grasp_centre_off_the_object_is_a_recorded_miss() {
+    let spec = ObjectSpec::sample_category(&ObjectParams::default(), Category::Cube, &mut stream(3, 0, Stage::Object));
+    let mut hand = GeometricHand::new(&spec, GeometricHandParams::default()).unwrap();
+    let far = GraspPlan { center: [spec.center[0] + 0.2, spec.center[1]], contact_height: 0.02, ..plan() };
+    let o = run_grasp(&mut hand, &far, &ControllerParams::default());
+    assert!(matches!(o.status, HapticStatus::ApproachMissed { .. }), "{:?}", o.status);
+    // Above the object: every approach misses too.
+    let above = GraspPlan { center: spec.center, contact_height: spec.height + 0.01, ..plan() };
+    let o = run_grasp(&mut hand, &above, &ControllerParams::default());
+    assert!(matches!(o.status, HapticStatus::ApproachMissed { finger: 0 }), "{:?}", o.status);
+    // A pre-shape inside the object is refused by the hand and recorded.
+    let inside = GraspPlan { center: spec.center, open_radius: 0.005, ..plan() };
+    let o = run_grasp(&mut hand, &inside, &ControllerParams::default());
+    assert!(matches!(o.status, HapticStatus::PreshapeFailed { .. }), "{:?}", o.status);
+}
