@@ -21,7 +21,7 @@ fn configuration() -> impl Strategy<Value = Vec<([f64; 3], [f64; 3])>> {
 fn rigid() -> impl Strategy<Value = (Vector3<f64>, f64, Vector3<f64>)> {
     (
         prop::array::uniform3(-1.0f64..1.0).prop_filter("axis", |a| a.iter().map(|x| x * x).sum::<f64>() > 0.01),
-        -3.14f64..3.14,
+        -std::f64::consts::PI..std::f64::consts::PI,
         prop::array::uniform3(-0.5f64..0.5),
     )
         .prop_map(|(a, ang, t)| (Vector3::from(a), ang, Vector3::from(t)))

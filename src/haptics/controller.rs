@@ -193,7 +193,8 @@ impl Run {
             return HapticStatus::InvalidInput { reason: e.to_string() };
         }
         let finite = plan.center.iter().all(|x| x.is_finite()) && plan.contact_height.is_finite();
-        if !finite || !plan.azimuth.is_finite() || !(plan.open_radius.is_finite() && plan.open_radius > 0.0) {
+        let radius_ok = plan.open_radius.is_finite() && plan.open_radius > 0.0;
+        if !(finite && plan.azimuth.is_finite() && radius_ok) {
             return HapticStatus::InvalidInput { reason: format!("non-finite or non-positive plan: {plan:?}") };
         }
         let placements = plan.fingers.placements(plan.azimuth);

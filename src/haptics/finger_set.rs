@@ -125,7 +125,7 @@ mod tests {
 
     #[test]
     fn wrap_angle_is_in_range() {
-        for a in [-7.0, -1e-18, 0.0, 3.0, 6.283185307179586, 100.0] {
+        for a in [-7.0, -1e-18, 0.0, 3.0, std::f64::consts::TAU, 100.0] {
             let w = wrap_angle(a);
             assert!((0.0..std::f64::consts::TAU).contains(&w), "{a} → {w}");
         }

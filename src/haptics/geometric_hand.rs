@@ -6,7 +6,7 @@
 //! approach travels toward the vertical axis through the grasp centre and
 //! stops at the first contact with the analytic prism of an [`ObjectSpec`]
 //! (its world cross-section, extruded from z = 0 to its height). The object
-//! never moves, contacts are exact (no sensor noise), the touch force is the
+//! never moves, contacts are exact unless sensor noise is asked for, the touch force is the
 //! constant `touch_force`, and a probe retracts the tip `lift_off` back along
 //! its approach direction, displaces it by Δ, and approaches again.
 //!
@@ -24,7 +24,9 @@ use std::f64::consts::PI;
 
 use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact};
 use crate::params::{check_range, ParamError};
+use crate::rng::{standard_normal, PreshapeRng};
 use crate::world::{CrossSection, ObjectSpec};
+use rand::SeedableRng;
 
 /// Number of fingers of the Stanford/JPL hand.
 const FINGERS: usize = 3;
@@ -40,11 +42,25 @@ pub struct GeometricHandParams {
     pub touch_force: f64,
     /// Longest guarded approach (m); the approach also stops (a miss) at the centre axis.
     pub max_travel: f64,
+    /// Std of zero-mean Gaussian noise on every reported contact position, per axis (m); 0 = exact.
+    pub position_noise: f64,
+    /// Std of the angular noise on every reported normal (deg); 0 = exact.
+    pub normal_noise_deg: f64,
+    /// Seed of the sensor-noise stream (only used when a noise std is positive).
+    pub noise_seed: u64,
 }
 
 impl Default for GeometricHandParams {
     fn default() -> Self {
-        Self { tip_radius: 0.0, lift_off: 0.005, touch_force: 0.2, max_travel: 0.2 }
+        Self {
+            tip_radius: 0.0,
+            lift_off: 0.005,
+            touch_force: 0.2,
+            max_travel: 0.2,
+            position_noise: 0.0,
+            normal_noise_deg: 0.0,
+            noise_seed: 0,
+        }
     }
 }
 
@@ -54,7 +70,9 @@ impl GeometricHandParams {
         check_range("tip_radius", self.tip_radius, 0.0, 0.05)?;
         check_range("lift_off", self.lift_off, 0.0, 0.05)?;
         check_range("touch_force", self.touch_force, 0.0, 100.0)?;
-        check_range("max_travel", self.max_travel, 1e-3, 10.0)
+        check_range("max_travel", self.max_travel, 1e-3, 10.0)?;
+        check_range("position_noise", self.position_noise, 0.0, 0.01)?;
+        check_range("normal_noise_deg", self.normal_noise_deg, 0.0, 30.0)
     }
 }
 
@@ -86,6 +104,7 @@ pub struct GeometricHand {
     params: GeometricHandParams,
     center: [f64; 2],
     fingers: [Finger; FINGERS],
+    noise: PreshapeRng,
 }
 
 impl GeometricHand {
@@ -97,7 +116,8 @@ impl GeometricHand {
             CrossSection::Circle(r) => Section::Circle(spec.center, *r),
         };
         let idle = Finger { placed: false, tip: [0.0; 3], contact: None };
-        Ok(Self { section, height: spec.height, params, center: spec.center, fingers: [idle; FINGERS] })
+        let noise = PreshapeRng::seed_from_u64(params.noise_seed);
+        Ok(Self { section, height: spec.height, params, center: spec.center, fingers: [idle; FINGERS], noise })
     }
 
     /// The tip centre of `finger` (world, m), if it exists.
@@ -108,6 +128,28 @@ impl GeometricHand {
     /// The hand's settings.
     pub fn params(&self) -> &GeometricHandParams {
         &self.params
+    }
+
+    /// A sensor reading of the exact contact `c`: fresh Gaussian noise on the
+    /// position and a normal tilted by an isotropic perturbation of the given angular std.
+    fn noisy(&mut self, mut c: SensedContact) -> SensedContact {
+        let (sp, sn) = (self.params.position_noise, self.params.normal_noise_deg.to_radians());
+        if sp > 0.0 {
+            for x in &mut c.position {
+                *x += sp * standard_normal(&mut self.noise);
+            }
+        }
+        if sn > 0.0 {
+            let mut n = c.normal;
+            for x in &mut n {
+                *x += sn * standard_normal(&mut self.noise);
+            }
+            let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            if l > 1e-9 {
+                c.normal = n.map(|x| x / l);
+            }
+        }
+        c
     }
 
     fn finger_mut(&mut self, finger: FingerId) -> Result<&mut Finger, MotionError> {
@@ -269,7 +311,10 @@ impl Fingertips for GeometricHand {
             Approach::Touch(c) => Some(c),
             Approach::Miss { .. } => None,
         };
-        Ok(result)
+        Ok(match result {
+            Approach::Touch(c) => Approach::Touch(self.noisy(c)),
+            miss => miss,
+        })
     }
 
     fn probe(&mut self, finger: FingerId, delta: [f64; 3]) -> Result<Approach, MotionError> {
@@ -294,7 +339,8 @@ impl Fingertips for GeometricHand {
     }
 
     fn sense(&mut self, finger: FingerId) -> Option<SensedContact> {
-        self.fingers.get(finger).and_then(|f| f.contact)
+        let c = self.fingers.get(finger).and_then(|f| f.contact)?;
+        Some(self.noisy(c))
     }
 }
 
@@ -471,6 +517,26 @@ mod tests {
         let tip = hand.tip(0).unwrap();
         assert!(((tip[0] - 0.025).hypot(tip[1] - 0.025) - 0.008).abs() < 1e-9);
         assert!(c.normal[0] < -0.1 && c.normal[1] < -0.1);
+    }
+
+    #[test]
+    fn sensor_noise_is_seeded_and_sized() {
+        let params =
+            GeometricHandParams { position_noise: 0.001, normal_noise_deg: 3.0, noise_seed: 4, ..Default::default() };
+        let read = |params: &GeometricHandParams| {
+            let mut hand = GeometricHand::new(&square(0.05), params.clone()).unwrap();
+            hand.preshape([0.0, 0.0], 0.025, 0.08, &[place(0, 0.0)]).unwrap();
+            hand.approach(0).unwrap();
+            (0..400).map(|_| hand.sense(0).unwrap()).collect::<Vec<_>>()
+        };
+        let a = read(&params);
+        assert_eq!(a, read(&params));
+        let n = a.len() as f64;
+        let sd_y = (a.iter().map(|c| c.position[1].powi(2)).sum::<f64>() / n).sqrt();
+        assert!((sd_y - 0.001).abs() < 0.0002, "{sd_y}");
+        let ang = (a.iter().map(|c| (-c.normal[0]).clamp(-1.0, 1.0).acos().powi(2)).sum::<f64>() / n).sqrt();
+        // Two tangential components of std σ: RMS tilt σ·√2.
+        assert!((ang.to_degrees() - 3.0 * 2f64.sqrt()).abs() < 0.6, "{}", ang.to_degrees());
     }
 
     #[test]

@@ -62,10 +62,10 @@ pub fn mu0(w: &GraspWrench, residual_tol: f64) -> Mu0 {
     // s_LS = −Σ_{σ_j > cut} v_j (w_jᵀρ)/σ_j²; the other v_j span null(G_t).
     let mut s_ls = DVector::zeros(n);
     let mut null_cols = Vec::new();
-    for j in 0..n {
+    for (j, &sigma) in sigmas.iter().enumerate() {
         let vj = v.column(j).into_owned();
-        if sigmas[j] > cut {
-            s_ls -= vj * (w_cols.column(j).dot(&rho) / (sigmas[j] * sigmas[j]));
+        if sigma > cut {
+            s_ls -= vj * (w_cols.column(j).dot(&rho) / (sigma * sigma));
         } else {
             null_cols.push(vj);
         }

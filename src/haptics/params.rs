@@ -9,6 +9,10 @@ use crate::params::{check_positive, check_range, ParamError};
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerParams {
     /// Converged when ε = ρᵀρ falls below this (dimensionless, unit squeezes).
+    /// Default 0.03: just above the noise floor of ε for a perfect grasp under
+    /// the default sensor noise (1 mm, 3°: E[ε] ≈ 0.02), so that the physical
+    /// hand can converge on first contact; on the exact hand it corresponds to
+    /// an antipodal offset of ≈ 4 mm on a 50 mm cube (μ0 ≈ 0.03–0.08).
     pub epsilon_tol: f64,
     /// Step gain α (dimensionless). The step is Δ_i = −α·(L²/2)·g_i: the
     /// doc's −α g_i with α measured in units of L²/2, so that α = 1 is the
@@ -42,7 +46,7 @@ pub struct ControllerParams {
 impl Default for ControllerParams {
     fn default() -> Self {
         Self {
-            epsilon_tol: 1e-3,
+            epsilon_tol: 0.03,
             alpha: 1.0,
             d_min: 0.002,
             d_max: 0.015,

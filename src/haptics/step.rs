@@ -119,8 +119,8 @@ mod tests {
         assert!((s.delta.norm() - 0.006).abs() < 0.0005, "{s:?}");
         // Moving the chosen contact by Δ reduces the offset.
         let mut ps = [[-0.025, 0.0, 0.0], [0.025, 0.006, 0.0]];
-        for k in 0..3 {
-            ps[s.contact][k] += s.delta[k];
+        for (k, d) in s.delta.iter().enumerate() {
+            ps[s.contact][k] += d;
         }
         assert!((ps[1][1] - ps[0][1]).abs() < 0.001, "{ps:?}");
         assert!(s.predicted_decrease > 0.0);
