@@ -227,3 +227,30 @@ fn a_grasp_centre_off_the_object_is_a_recorded_miss() {
     let o = run_grasp(&mut hand, &inside, &ControllerParams::default());
     assert!(matches!(o.status, HapticStatus::PreshapeFailed { .. }), "{:?}", o.status);
 }
+
+/// On an antipodal pair of parallel faces μ0 = δ/w, and the contact line makes
+/// the angle atan(δ/w) with the face normal: θ_H and μ0 must agree exactly.
+#[test]
+fn two_finger_cube_orientation_agrees_with_mu0() {
+    let mut checked = 0;
+    for ep in 0..200u64 {
+        let (cat, o) = grasp(21, ep, FingerSet::Pair01);
+        if cat != Category::Cube || !o.converged {
+            continue;
+        }
+        let (Some(mu), Some(th)) = (o.mu0, o.final_azimuth) else { continue };
+        let n0 = o.contacts[0].normal;
+        let n1 = o.contacts[1].normal;
+        if (n0[0] + n1[0]).abs() > 1e-9 || (n0[1] + n1[1]).abs() > 1e-9 {
+            continue; // not on a pair of parallel faces
+        }
+        // The thumb's inward normal points from the thumb toward the other finger: θ_H ≈ its reverse.
+        let face = (-n0[1]).atan2(-n0[0]);
+        let d = (th - face).rem_euclid(std::f64::consts::TAU);
+        let d = d.min(std::f64::consts::TAU - d);
+        assert!((d - mu.atan()).abs() < 1e-6, "ep {ep}: angle {d} vs atan μ0 {}", mu.atan());
+        assert!(d.to_degrees() < 6.0, "ep {ep}: converged {:.1}° off the face normal", d.to_degrees());
+        checked += 1;
+    }
+    assert!(checked >= 40, "only {checked} antipodal cube grasps");
+}

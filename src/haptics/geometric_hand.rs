@@ -111,6 +111,14 @@ impl GeometricHand {
     /// A hand around the (static) object `spec`.
     pub fn new(spec: &ObjectSpec, params: GeometricHandParams) -> Result<Self, ParamError> {
         params.validate()?;
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let ok = match &spec.section {
+            CrossSection::Polygon(vs) => vs.len() >= 3 && vs.iter().all(|v| finite(v)),
+            CrossSection::Circle(r) => r.is_finite() && *r > 0.0,
+        };
+        if !ok || !finite(&spec.center) || !(spec.height.is_finite() && spec.height > 0.0) {
+            return Err(ParamError::new("object", "degenerate cross-section, centre or height"));
+        }
         let section = match &spec.section {
             CrossSection::Polygon(_) => Section::Polygon(spec.world_vertices()),
             CrossSection::Circle(r) => Section::Circle(spec.center, *r),
@@ -550,6 +558,9 @@ mod tests {
         // Above the object: a miss after travelling to the axis.
         hand.preshape([0.0, 0.0], 0.07, 0.08, &[place(0, 0.0)]).unwrap();
         assert!(matches!(hand.approach(0).unwrap(), Approach::Miss { .. }));
+        // A degenerate object is refused.
+        let flat = ObjectSpec { section: CrossSection::Polygon(vec![[0.0, 0.0]]), ..square(0.05) };
+        assert!(GeometricHand::new(&flat, GeometricHandParams::default()).is_err());
         // A pre-shape inside the object is refused.
         assert!(hand.preshape([0.0, 0.0], 0.025, 0.01, &[place(0, 0.0)]).is_err());
     }
