@@ -116,7 +116,8 @@ impl GeometricHand {
             CrossSection::Polygon(vs) => vs.len() >= 3 && vs.iter().all(|v| finite(v)),
             CrossSection::Circle(r) => r.is_finite() && *r > 0.0,
         };
-        if !ok || !finite(&spec.center) || !(spec.height.is_finite() && spec.height > 0.0) {
+        let height_ok = spec.height.is_finite() && spec.height > 0.0;
+        if !(ok && finite(&spec.center) && height_ok) {
             return Err(ParamError::new("object", "degenerate cross-section, centre or height"));
         }
         let section = match &spec.section {
