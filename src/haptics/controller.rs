@@ -29,6 +29,14 @@
 //! `curvature_patience` probes, continues with the flat-face model
 //! ([`ForceModel::Flat`], the true gradient inside a face: moment only),
 //! whose convergence ends the grasp. The stall count restarts at the switch.
+//!
+//! Undo (design choice, `undo_worse_probes`): in the flat-face phase a probe
+//! that raised ε — the linear model overshot, or the contact crossed an edge
+//! onto a face that is worse — is undone by probing the finger back to its
+//! previous contact (a counted probe), and that finger sits out the next
+//! choice. The pair counts once toward the stall rule. Without it about 10 %
+//! of three-finger triangle grasps end with two contacts on one face (μ0 = ∞);
+//! with it 3 % (geometric hand, `tests/haptics_report.rs`).
 
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +44,7 @@ use super::finger_set::{wrap_angle, FingerSet};
 use super::mu0::mu0;
 use super::orientation::hand_orientation;
 use super::params::ControllerParams;
-use super::step::{best_step, ForceModel};
+use super::step::{best_step_excluding, ForceModel};
 use super::wrench::GraspWrench;
 use crate::hand::{Approach, FingerId, Fingertips, SensedContact};
 
@@ -216,6 +224,7 @@ impl Run {
         let mut model = if params.curvature_patience == 0 { ForceModel::Flat } else { ForceModel::Curvature };
         let (mut best, mut stall) = (eps, 0u32);
         let (mut best_f, mut force_stall) = (self.force_error(params), 0u32);
+        let mut blocked: Option<usize> = None;
         loop {
             if eps < params.epsilon_tol {
                 return HapticStatus::ConvergedTolerance;
@@ -224,8 +233,8 @@ impl Run {
                 Ok(w) => w,
                 Err(s) => return s,
             };
-            let step =
-                best_step(&w, model, params).filter(|s| s.predicted_decrease >= params.convergence_fraction * eps);
+            let step = best_step_excluding(&w, model, params, blocked)
+                .filter(|s| s.predicted_decrease >= params.convergence_fraction * eps);
             let converged = step.is_none() || stall >= params.stall_probes;
             if model == ForceModel::Curvature && (converged || force_stall >= params.curvature_patience) {
                 // Migration across edges has stopped paying: the flat-face controller takes over afresh.
@@ -244,6 +253,7 @@ impl Run {
             }
             let finger = self.fingers.fingers()[step.contact];
             let delta = [step.delta.x, step.delta.y, step.delta.z];
+            let (prev_eps, prev_contact) = (eps, self.contacts[step.contact]);
             if let Err(s) = self.probe(hand, step.contact, delta, params) {
                 return s;
             }
@@ -265,6 +275,26 @@ impl Run {
                 (best_f, force_stall) = (eps_f, 0);
             } else {
                 force_stall += 1;
+            }
+            blocked = None;
+            let undo = params.undo_worse_probes && !curvature && eps > prev_eps && self.probes < params.max_probes;
+            if let (true, Some(old), Some(new)) = (undo, prev_contact, self.contacts[step.contact]) {
+                // The linear model failed (an overshoot, or an edge crossed): go back, try another finger.
+                let back = [old.position[0] - new.position[0], old.position[1] - new.position[1], 0.0];
+                if let Err(s) = self.probe(hand, step.contact, back, params) {
+                    return s;
+                }
+                if let Err(s) = self.resense(hand, step.contact, params) {
+                    return s;
+                }
+                eps = match self.record(Some(finger), back, 0.0, false, params) {
+                    Ok(e) => e,
+                    Err(s) => return s,
+                };
+                if eps < best {
+                    (best, stall) = (eps, 0);
+                }
+                blocked = Some(step.contact);
             }
         }
     }

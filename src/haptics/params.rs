@@ -37,6 +37,10 @@ pub struct ControllerParams {
     /// The curvature assumption is dropped (flat-face model from then on) after
     /// this many consecutive probes without a new lowest force error ρ_fᵀρ_f.
     pub curvature_patience: u32,
+    /// In the flat-face phase, a probe that raised ε is undone (the finger is
+    /// probed back to its previous contact, one more probe) and that finger
+    /// sits out the next choice.
+    pub undo_worse_probes: bool,
     /// Largest unresolved residual ε_res for which μ0 is finite.
     pub mu0_residual_tol: f64,
     /// When a finger loses contact (or a probe misses), re-approach it this many times before giving up.
@@ -57,6 +61,7 @@ impl Default for ControllerParams {
             convergence_fraction: 0.01,
             stall_probes: 3,
             curvature_patience: 3,
+            undo_worse_probes: true,
             mu0_residual_tol: super::mu0::RESIDUAL_TOL,
             reapproach_attempts: 1,
         }

@@ -89,8 +89,18 @@ pub fn propose(w: &GraspWrench, i: usize, model: ForceModel, params: &Controller
 
 /// The step with the largest predicted decrease over all contacts (first on ties).
 pub fn best_step(w: &GraspWrench, model: ForceModel, params: &ControllerParams) -> Option<StepProposal> {
+    best_step_excluding(w, model, params, None)
+}
+
+/// [`best_step`] over all contacts but `excluded`.
+pub fn best_step_excluding(
+    w: &GraspWrench,
+    model: ForceModel,
+    params: &ControllerParams,
+    excluded: Option<usize>,
+) -> Option<StepProposal> {
     let mut best: Option<StepProposal> = None;
-    for i in 0..w.len() {
+    for i in (0..w.len()).filter(|i| Some(*i) != excluded) {
         if let Some(p) = propose(w, i, model, params) {
             if best.is_none_or(|b| p.predicted_decrease > b.predicted_decrease) {
                 best = Some(p);
