@@ -254,3 +254,81 @@ fn two_finger_cube_orientation_agrees_with_mu0() {
     }
     assert!(checked >= 40, "only {checked} antipodal cube grasps");
 }
+
+fn median_mu0(seed: u64, cat: Category, set: FingerSet, params: &ControllerParams) -> (f64, f64) {
+    let mut mus: Vec<f64> = (0..150u64)
+        .map(|ep| {
+            let spec = ObjectSpec::sample_category(&ObjectParams::default(), cat, &mut stream(seed, ep, Stage::Object));
+            let mut rng = stream(seed, ep, Stage::Cue);
+            let azimuth = rng.random::<f64>() * std::f64::consts::TAU;
+            let plan = GraspPlan {
+                center: spec.center,
+                contact_height: spec.height / 2.0,
+                open_radius: 0.07,
+                fingers: set,
+                azimuth,
+            };
+            let mut hand = GeometricHand::new(&spec, GeometricHandParams::default()).unwrap();
+            run_grasp(&mut hand, &plan, params).mu0.unwrap_or(f64::INFINITY)
+        })
+        .collect();
+    let good = mus.iter().filter(|m| **m < GOOD).count() as f64 / mus.len() as f64;
+    mus.sort_by(f64::total_cmp);
+    (mus[mus.len() / 2], good)
+}
+
+/// The two-phase controller (a documented deviation) against ALGORITHMS.md §3
+/// taken literally (curvature model throughout, no undo): where no opposing
+/// face exists the literal controller keeps contacts circling and never
+/// balances the moment, so μ0 lands far above the closed forms (tan 30° for
+/// two fingers on a triangle, 0.5 for three on a square) that are the papers'
+/// poor-grasp mode near 0.6; the two-phase controller reaches them.
+#[test]
+fn two_phase_controller_reaches_the_papers_modes_where_the_literal_one_does_not() {
+    let ours = ControllerParams::default();
+    let literal = ControllerParams { two_phase: false, undo_worse_probes: false, ..ControllerParams::default() };
+    let (t2, _) = median_mu0(31, Category::Triangle, FingerSet::Pair01, &ours);
+    let (t2_lit, _) = median_mu0(31, Category::Triangle, FingerSet::Pair01, &literal);
+    assert!((t2 - 30f64.to_radians().tan()).abs() < 0.06, "two-phase 2-finger triangle median μ0 {t2}");
+    assert!(t2_lit > 0.8, "literal 2-finger triangle median μ0 {t2_lit}");
+    let (c3, _) = median_mu0(31, Category::Cube, FingerSet::Triple, &ours);
+    let (c3_lit, _) = median_mu0(31, Category::Cube, FingerSet::Triple, &literal);
+    assert!((0.5..0.7).contains(&c3), "two-phase 3-finger cube median μ0 {c3}");
+    assert!(c3_lit > c3 + 0.1, "literal 3-finger cube median μ0 {c3_lit} vs {c3}");
+    let (_, g3) = median_mu0(31, Category::Triangle, FingerSet::Triple, &ours);
+    let (_, g3_lit) = median_mu0(31, Category::Triangle, FingerSet::Triple, &literal);
+    println!("median μ0 2f-tri {t2:.3} (literal {t2_lit:.3}), 3f-cube {c3:.3} (literal {c3_lit:.3}); good 3f-tri {g3:.2} (literal {g3_lit:.2})");
+    assert!(g3 > g3_lit + 0.2, "3-finger triangle good rate {g3} vs literal {g3_lit}");
+}
+
+/// Undoing a flat-phase probe that raised ε lowers the rate of grasps that end
+/// unbalanceable (μ0 = ∞, e.g. two contacts on one face).
+#[test]
+fn undoing_worse_probes_avoids_unbalanceable_endings() {
+    let inf = |params: &ControllerParams| {
+        (0..300u64)
+            .filter(|&ep| {
+                let (cat, _) = grasp(41, ep, FingerSet::Triple);
+                cat != Category::Cylinder
+            })
+            .filter(|&ep| {
+                let spec = ObjectSpec::sample(&ObjectParams::default(), &mut stream(41, ep, Stage::Object));
+                let mut rng = stream(41, ep, Stage::Cue);
+                let azimuth = rng.random::<f64>() * std::f64::consts::TAU;
+                let plan = GraspPlan {
+                    center: spec.center,
+                    contact_height: spec.height / 2.0,
+                    open_radius: 0.07,
+                    fingers: FingerSet::Triple,
+                    azimuth,
+                };
+                let mut hand = GeometricHand::new(&spec, GeometricHandParams::default()).unwrap();
+                run_grasp(&mut hand, &plan, params).mu0.is_none()
+            })
+            .count()
+    };
+    let with = inf(&ControllerParams::default());
+    let without = inf(&ControllerParams { undo_worse_probes: false, ..ControllerParams::default() });
+    println!("μ0 = ∞ endings (3 fingers, cubes+triangles): {with} with undo, {without} without");
+    assert!(with * 2 < without, "μ0 = ∞ endings: {with} with undo, {without} without");
+}

@@ -236,7 +236,8 @@ impl Run {
             let step = best_step_excluding(&w, model, params, blocked)
                 .filter(|s| s.predicted_decrease >= params.convergence_fraction * eps);
             let converged = step.is_none() || stall >= params.stall_probes;
-            if model == ForceModel::Curvature && (converged || force_stall >= params.curvature_patience) {
+            let switch = params.two_phase && (converged || force_stall >= params.curvature_patience);
+            if model == ForceModel::Curvature && switch {
                 // Migration across edges has stopped paying: the flat-face controller takes over afresh.
                 model = ForceModel::Flat;
                 (best, stall) = (eps, 0);

@@ -34,6 +34,10 @@ pub struct ControllerParams {
     pub convergence_fraction: f64,
     /// Converged when ε has not improved on its best value for this many consecutive probes.
     pub stall_probes: u32,
+    /// Whether the controller may drop the curvature assumption (see the
+    /// controller's two phases); false runs ALGORITHMS.md §3 literally, with
+    /// the curvature model throughout.
+    pub two_phase: bool,
     /// The curvature assumption is dropped (flat-face model from then on) after
     /// this many consecutive probes without a new lowest force error ρ_fᵀρ_f.
     pub curvature_patience: u32,
@@ -60,6 +64,7 @@ impl Default for ControllerParams {
             curvature_min: 0.010,
             convergence_fraction: 0.01,
             stall_probes: 3,
+            two_phase: true,
             curvature_patience: 3,
             undo_worse_probes: true,
             mu0_residual_tol: super::mu0::RESIDUAL_TOL,
