@@ -332,3 +332,12 @@ fn undoing_worse_probes_avoids_unbalanceable_endings() {
     println!("μ0 = ∞ endings (3 fingers, cubes+triangles): {with} with undo, {without} without");
     assert!(with * 2 < without, "μ0 = ∞ endings: {with} with undo, {without} without");
 }
+
+#[test]
+fn outcomes_serialise_to_json() {
+    let (_, o) = grasp(5, 1, FingerSet::Pair01);
+    let v: serde_json::Value = serde_json::from_str(&serde_json::to_string(&o).unwrap()).unwrap();
+    assert_eq!(v["fingers"], "pair01");
+    assert!(v["status"]["kind"].as_str().unwrap().starts_with("converged") || v["status"]["kind"] == "probe_limit");
+    assert_eq!(v["trace"].as_array().unwrap().len(), o.trace.len());
+}

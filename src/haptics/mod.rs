@@ -1,4 +1,5 @@
-//! Haptic grasping (Coelho & Grupen): wrench residual, probing controller, μ0, lift test.
+//! Haptic grasping (Coelho & Grupen; ALGORITHMS.md §3–4): wrench residual, μ0, hand
+//! orientation θ_H, the four probing controllers, and an idealised geometric hand for tests.
 pub mod controller;
 pub mod finger_set;
 pub mod geometric_hand;
@@ -14,4 +15,5 @@ pub use geometric_hand::{GeometricHand, GeometricHandParams};
 pub use mu0::{mu0, Mu0};
 pub use orientation::hand_orientation;
 pub use params::ControllerParams;
+pub use step::ForceModel;
 pub use wrench::{GraspWrench, WrenchError};
