@@ -9,6 +9,10 @@ use crate::params::{check_positive, check_range, ParamError};
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerParams {
     /// Converged when ε = ρᵀρ falls below this (dimensionless, unit squeezes).
+    /// Default 0.03: just above the noise floor of ε for a perfect grasp under
+    /// the default sensor noise (1 mm, 3°: E[ε] ≈ 0.02), so that the physical
+    /// hand can converge on first contact; on the exact hand it corresponds to
+    /// an antipodal offset of ≈ 4 mm on a 50 mm cube (μ0 ≈ 0.03–0.08).
     pub epsilon_tol: f64,
     /// Step gain α (dimensionless). The step is Δ_i = −α·(L²/2)·g_i: the
     /// doc's −α g_i with α measured in units of L²/2, so that α = 1 is the
@@ -30,9 +34,17 @@ pub struct ControllerParams {
     pub convergence_fraction: f64,
     /// Converged when ε has not improved on its best value for this many consecutive probes.
     pub stall_probes: u32,
+    /// Whether the controller may drop the curvature assumption (see the
+    /// controller's two phases); false runs ALGORITHMS.md §3 literally, with
+    /// the curvature model throughout.
+    pub two_phase: bool,
     /// The curvature assumption is dropped (flat-face model from then on) after
     /// this many consecutive probes without a new lowest force error ρ_fᵀρ_f.
     pub curvature_patience: u32,
+    /// In the flat-face phase, a probe that raised ε is undone (the finger is
+    /// probed back to its previous contact, one more probe) and that finger
+    /// sits out the next choice.
+    pub undo_worse_probes: bool,
     /// Largest unresolved residual ε_res for which μ0 is finite.
     pub mu0_residual_tol: f64,
     /// When a finger loses contact (or a probe misses), re-approach it this many times before giving up.
@@ -42,7 +54,7 @@ pub struct ControllerParams {
 impl Default for ControllerParams {
     fn default() -> Self {
         Self {
-            epsilon_tol: 1e-3,
+            epsilon_tol: 0.03,
             alpha: 1.0,
             d_min: 0.002,
             d_max: 0.015,
@@ -52,7 +64,9 @@ impl Default for ControllerParams {
             curvature_min: 0.010,
             convergence_fraction: 0.01,
             stall_probes: 3,
+            two_phase: true,
             curvature_patience: 3,
+            undo_worse_probes: true,
             mu0_residual_tol: super::mu0::RESIDUAL_TOL,
             reapproach_attempts: 1,
         }
