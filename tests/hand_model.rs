@@ -60,7 +60,8 @@ fn fk_of_ik_is_exact_over_the_required_workspace() {
                 for k in 0..=steps {
                     let az = (a0 + (a1 - a0) * k as f64 / steps as f64).to_radians();
                     let t = [r_mm * 1e-3 * az.cos(), r_mm * 1e-3 * az.sin(), -depth_mm * 1e-3];
-                    let q = f.ik(t, 0.0).unwrap_or_else(|e| panic!("finger {i} r {r_mm} az {az} depth {depth_mm}: {e}"));
+                    let q =
+                        f.ik(t, 0.0).unwrap_or_else(|e| panic!("finger {i} r {r_mm} az {az} depth {depth_mm}: {e}"));
                     assert!(f.within_limits(&q));
                     let p = f.fk(&q);
                     let err = ((p[0] - t[0]).powi(2) + (p[1] - t[1]).powi(2) + (p[2] - t[2]).powi(2)).sqrt();
@@ -107,7 +108,8 @@ fn malformed_urdfs_give_typed_errors_naming_file_and_problem() {
     assert!(e.contains("cut.urdf") && e.contains("<link name=\"f2_tip\">") && e.contains("missing"), "{e}");
 
     // A wrong joint type changes the revolute count.
-    let text = DEFAULT_URDF.replace("<joint name=\"f0_flex2\" type=\"revolute\">", "<joint name=\"f0_flex2\" type=\"fixed\">");
+    let text =
+        DEFAULT_URDF.replace("<joint name=\"f0_flex2\" type=\"revolute\">", "<joint name=\"f0_flex2\" type=\"fixed\">");
     let e = HandModel::from_urdf_str(&text, "fixed.urdf").unwrap_err().to_string();
     assert!(e.contains("8 revolute joints"), "{e}");
 

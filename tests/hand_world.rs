@@ -73,7 +73,13 @@ fn simulated_link_poses_agree_with_fk_after_the_motors_settle() {
         let sim = w.link_origins(i);
         for k in 0..3 {
             let e = dist(to_world(&w, fk[k]), sim[k]);
-            assert!(e < 1e-3, "finger {i} point {k}: sim {:?} fk {:?} ({e} m)", sim[k], to_world(&w, fk[k]));
+            assert!(
+                e < 1e-3,
+                "finger {i} point {k}: sim {:?} fk {:?} ({e} m) q {:?} target {q:?}",
+                sim[k],
+                to_world(&w, fk[k]),
+                w.joint_angles(i)
+            );
         }
         // The joints themselves reached the commanded angles.
         let qa = w.joint_angles(i);
@@ -143,7 +149,8 @@ fn close_three(seed: u64, noise: bool) -> (Vec<SensedContact>, f64) {
     let o = square(0.05, 0.2, [0.003, 0.002]);
     let mut w = world(&o, noise, seed);
     let th = 0.2;
-    let pl: Vec<Placement> = (0..3).map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * std::f64::consts::PI / 3.0 }).collect();
+    let pl: Vec<Placement> =
+        (0..3).map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * std::f64::consts::PI / 3.0 }).collect();
     w.preshape(o.center, o.height / 2.0, 0.05, &pl).unwrap();
     let cs: Vec<SensedContact> = (0..3).map(|i| touch(w.approach(i).unwrap())).collect();
     for _ in 0..100 {
@@ -178,7 +185,13 @@ fn the_same_seed_gives_bit_identical_contacts_and_another_seed_differs() {
 fn probe_moves_the_contact_tangentially() {
     let o = square(0.05, 0.0, [0.0, 0.0]);
     let mut w = world(&o, false, 1);
-    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    w.preshape(
+        [0.0, 0.0],
+        0.025,
+        0.05,
+        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
+    )
+    .unwrap();
     let c0 = touch(w.approach(0).unwrap());
     touch(w.approach(1).unwrap());
     let c1 = touch(w.probe(0, [0.0, 0.008, 0.0]).unwrap());
@@ -191,7 +204,13 @@ fn lift(mu: f64, grip: f64) -> preshape::world::LiftOutcome {
     let o = square(0.05, 0.0, [0.0, 0.0]);
     let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
     let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
-    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
+    w.preshape(
+        [0.0, 0.0],
+        0.025,
+        0.05,
+        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
+    )
+    .unwrap();
     touch(w.approach(0).unwrap());
     touch(w.approach(1).unwrap());
     w.lift_test(grip)
@@ -206,16 +225,4 @@ fn lift_test_holds_with_friction_and_drops_without() {
     // Nearly frictionless fingertips (capacity 2·0.05·2 N = 0.2 N < 0.74 N): the object slips out.
     let dropped = lift(0.05, 2.0);
     assert!(!dropped.held, "{dropped:?}");
-}
-
-#[test]
-fn explore_probe() {
-    let o = square(0.05, 0.0, [0.0, 0.0]);
-    let mut w = world(&o, false, 1);
-    w.preshape([0.0, 0.0], 0.025, 0.05, &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }]).unwrap();
-    let c0 = touch(w.approach(0).unwrap());
-    touch(w.approach(1).unwrap());
-    eprintln!("c0 {c0:?} tip {:?} q {:?}", w.tip_position(0), w.joint_angles(0));
-    let a = w.probe(0, [0.0, 0.008, 0.0]).unwrap();
-    eprintln!("{a:?} tip {:?} q {:?} target {:?}", w.tip_position(0), w.joint_angles(0), w.target(0));
 }

@@ -7,6 +7,10 @@ use super::contact::{FingerId, SensedContact};
 use super::params::HandParams;
 use crate::rng::{standard_normal, PreshapeRng};
 
+/// Largest mismatch (m) between a contact point's distance from the fingertip centre and the
+/// fingertip radius for the point to count as a current contact of the sphere.
+const STALE_TOLERANCE: f32 = 0.0005;
+
 /// The exact reading of the fingertip collider `tip` against `object`, or `None` when the two
 /// do not touch.
 ///
@@ -25,19 +29,33 @@ pub fn read_contact(
     let pair = narrow_phase.contact_pair(tip, object)?;
     let tip_first = pair.collider1 == tip;
     let obj_pose = *colliders.get(object)?.position();
-    let impulse: f64 =
+    let tip_co = colliders.get(tip)?;
+    let tip_centre = tip_co.position().translation;
+    let tip_radius = tip_co.shape().as_ball().map_or(0.0, |b| b.radius);
+    let mut impulse: f64 =
         pair.solver_manifolds().iter().flat_map(|m| m.points.iter()).map(|p| p.data.impulse as f64).sum();
     let (mut wsum, mut p, mut n) = (0.0, [0.0; 3], [0.0; 3]);
-    let mut touching = impulse > 0.0;
+    let mut touching = false;
     for m in pair.manifolds() {
         let normal = if tip_first { m.data.normal } else { -m.data.normal };
         for c in &m.points {
-            if c.dist <= 0.0 {
+            if c.dist <= 0.0 || c.data.impulse > 0.0 {
                 touching = true;
             }
             let local = if tip_first { c.local_p2 } else { c.local_p1 };
             let wp = obj_pose * local;
-            let w = if impulse > 0.0 { c.data.impulse as f64 } else if c.dist <= 1e-5 { 1.0 } else { 0.0 };
+            // A manifold left over from before a fingertip was repositioned (it lags one
+            // step behind a direct joint change) is not a contact of the sphere where it is.
+            if ((wp - tip_centre).length() - tip_radius).abs() > STALE_TOLERANCE {
+                continue;
+            }
+            let w = if impulse > 0.0 {
+                c.data.impulse as f64
+            } else if c.dist <= 1e-5 {
+                1.0
+            } else {
+                0.0
+            };
             if w > 0.0 {
                 wsum += w;
                 for k in 0..3 {
@@ -50,16 +68,12 @@ pub fn read_contact(
     if !touching || wsum <= 0.0 {
         return None;
     }
+    impulse = impulse.max(0.0);
     let nn = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
     if nn <= 0.0 {
         return None;
     }
-    Some(SensedContact {
-        finger,
-        position: p.map(|x| x / wsum),
-        normal: n.map(|x| x / nn),
-        force: impulse.max(0.0) / dt,
-    })
+    Some(SensedContact { finger, position: p.map(|x| x / wsum), normal: n.map(|x| x / nn), force: impulse / dt })
 }
 
 /// The reading with sensor noise added (ALGORITHMS.md §2): isotropic Gaussian on the point

@@ -1,8 +1,11 @@
 //! The grasp world: a rapier world with the table, one free object and the hand.
 //!
 //! The hand is loaded from its URDF with rapier3d-urdf as **one multibody** (reduced
-//! coordinates) whose root, the palm, is a position-based kinematic body placed by the
-//! "arm". Multibody rather than impulse joints, by measurement and stability: a finger
+//! coordinates) whose root, the palm, is a dynamic body held by a stiff fixed joint to a
+//! position-based kinematic "arm" body, which the arm places at (x, y, z, azimuth). (A
+//! kinematic multibody root is re-posed by rapier each step without velocity, so friction
+//! would never carry a lifted object; through the joint the palm moves with real velocity.)
+//! Multibody rather than impulse joints, by measurement and stability: a finger
 //! chain in reduced coordinates holds its joint angles exactly (no joint drift under a
 //! 3 N squeeze, so simulated link poses equal FK), its position motors are solved
 //! implicitly with the articulated inertia (stiff gains stay stable at dt = 2 ms with
@@ -20,10 +23,10 @@
 
 use std::path::Path;
 
-use rapier3d::dynamics::{
-    FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
-};
 use rapier3d::dynamics::CoefficientCombineRule;
+use rapier3d::dynamics::{
+    FixedJointBuilder, FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
+};
 use rapier3d::geometry::{ColliderBuilder, ColliderHandle};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::pipeline::PhysicsWorld;
@@ -97,6 +100,7 @@ pub struct GraspWorld {
     pub(crate) params: HandParams,
     pub(crate) rng: PreshapeRng,
     palm: RigidBodyHandle,
+    arm: RigidBodyHandle,
     object: RigidBodyHandle,
     pub(crate) object_collider: ColliderHandle,
     tips: [ColliderHandle; NUM_FINGERS],
@@ -143,7 +147,8 @@ impl GraspWorld {
         );
 
         let object_top = object.height;
-        let palm_pose = PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
+        let palm_pose =
+            PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
         let mu = params.fingertip_friction as f32;
         let options = UrdfLoaderOptions {
             collider_blueprint: ColliderBuilder::default()
@@ -164,7 +169,6 @@ impl GraspWorld {
             })
         };
         let palm_idx = link_pos(PALM_LINK, &urdf)?;
-        urdf.links[palm_idx].body.set_body_type(RigidBodyType::KinematicPositionBased, false);
         let mut finger_link_idx = [[0usize; 4]; NUM_FINGERS];
         for (i, row) in finger_link_idx.iter_mut().enumerate() {
             for (k, name) in finger_links(i).iter().enumerate() {
@@ -200,18 +204,29 @@ impl GraspWorld {
         let mut link_bodies = [[handles.links[palm_idx].body; 3]; NUM_FINGERS];
         for i in 0..NUM_FINGERS {
             let tip = &handles.links[finger_link_idx[i][3]];
-            tips.push(tip.colliders.first().map(|c| c.handle).ok_or_else(|| missing(format!("collider of {}", finger_links(i)[3])))?);
+            tips.push(
+                tip.colliders
+                    .first()
+                    .map(|c| c.handle)
+                    .ok_or_else(|| missing(format!("collider of {}", finger_links(i)[3])))?,
+            );
             for k in 0..3 {
                 link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
             }
         }
+        // The arm: a kinematic body holding the (dynamic) palm through a fixed joint, so the
+        // palm's motion reaches the fingers and contacts as real velocities.
+        let palm = handles.links[palm_idx].body;
+        let arm = physics.insert_body(RigidBodyBuilder::kinematic_position_based().pose(palm_pose.pose()));
+        physics.insert_impulse_joint(arm, palm, FixedJointBuilder::new().contacts_enabled(false));
         let object_start = body_translation(&physics, body);
         let mut world = Self {
             physics,
             model: model.clone(),
             params: params.clone(),
             rng: sensor_rng,
-            palm: handles.links[palm_idx].body,
+            palm,
+            arm,
             object: body,
             object_collider,
             tips: [tips[0], tips[1], tips[2]],
@@ -227,6 +242,20 @@ impl GraspWorld {
         for i in 0..NUM_FINGERS {
             for k in 0..3 {
                 world.configure_motor(i, k);
+            }
+        }
+        // rapier gives every angular multibody dof a default damping of 0.1 N·m·s/rad, which
+        // with bounded motors caps the finger joints at 5 rad/s; the motors bring their own.
+        for i in 0..NUM_FINGERS {
+            for k in 0..3 {
+                if let Some((mb, id)) = world.physics.multibody_joints.get_mut(world.joints[i][k]) {
+                    let dof = mb.link(id).map(|l| l.assembly_id());
+                    if let Some(dof) = dof {
+                        if dof < mb.damping().len() {
+                            mb.damping_mut()[dof] = 0.0;
+                        }
+                    }
+                }
             }
         }
         let parked = world.model.fingers.map(|f| f.parked());
@@ -263,9 +292,19 @@ impl GraspWorld {
         self.object_top
     }
 
-    /// Where the arm holds the palm now.
+    /// Where the arm holds the palm now (the commanded pose).
     pub fn palm_pose(&self) -> PalmPose {
         self.palm_pose
+    }
+
+    /// The simulated pose of the palm body (it follows the arm through a stiff fixed joint).
+    pub fn palm_body_pose(&self) -> PalmPose {
+        self.physics.bodies.get(self.palm).map_or(self.palm_pose, |b| {
+            let p = b.position();
+            let (ax, ang) = p.rotation.to_axis_angle();
+            let az = if ax.z < 0.0 { -ang } else { ang } as f64;
+            PalmPose { x: p.translation.x as f64, y: p.translation.y as f64, z: p.translation.z as f64, azimuth: az }
+        })
     }
 
     /// Number of physics steps taken since the world was built.
@@ -364,12 +403,19 @@ impl GraspWorld {
     /// not simulated step by step. Callers check that the new pose is collision-free.
     pub fn teleport(&mut self, palm: PalmPose, q: [FingerJoints; NUM_FINGERS]) {
         self.palm_pose = palm;
-        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+        if let Some(rb) = self.physics.bodies.get_mut(self.arm) {
             rb.set_position(palm.pose(), true);
             rb.set_next_kinematic_position(palm.pose());
         }
+        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+            rb.set_position(palm.pose(), true);
+        }
         for (i, qi) in q.iter().enumerate() {
             self.set_joints(i, *qi);
+        }
+        // The whole hand comes to rest at its new pose.
+        if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[0][0]) {
+            mb.generalized_velocity_mut().fill(0.0);
         }
         self.sync_multibody();
         for (i, qi) in q.iter().enumerate() {
@@ -410,7 +456,7 @@ impl GraspWorld {
     /// Moves the palm to `palm` at the end of the next step (position-based kinematic motion).
     pub fn move_palm(&mut self, palm: PalmPose) {
         self.palm_pose = palm;
-        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+        if let Some(rb) = self.physics.bodies.get_mut(self.arm) {
             rb.set_next_kinematic_position(palm.pose());
         }
     }

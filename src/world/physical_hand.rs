@@ -195,7 +195,11 @@ impl GraspWorld {
         }
         let (obj1, palm1) = (self.object_position(), self.palm_pose());
         let rise = obj1[2] - obj0[2];
-        let rel = [obj1[0] - obj0[0] - (palm1.x - palm0.x), obj1[1] - obj0[1] - (palm1.y - palm0.y), rise - (palm1.z - palm0.z)];
+        let rel = [
+            obj1[0] - obj0[0] - (palm1.x - palm0.x),
+            obj1[1] - obj0[1] - (palm1.y - palm0.y),
+            rise - (palm1.z - palm0.z),
+        ];
         let slip = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
         LiftOutcome { held: rise > 0.5 * p.lift_height && slip < p.max_slip, rise, slip }
     }
@@ -232,7 +236,8 @@ impl Fingertips for GraspWorld {
             active[p.finger] = true;
         }
         let az = palm_azimuth(placements);
-        let palm = PalmPose { x: center[0], y: center[1], z: self.object_top() + self.params.palm_clearance, azimuth: az };
+        let palm =
+            PalmPose { x: center[0], y: center[1], z: self.object_top() + self.params.palm_clearance, azimuth: az };
         let mut q = self.model.fingers.map(|f| f.parked());
         for p in placements {
             let rel = wrap_angle(p.azimuth - az);
