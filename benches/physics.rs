@@ -1,1 +1,76 @@
-fn main() {}
+//! Physics benchmarks: one world step with the hand awake and in contact, one guarded
+//! approach (pre-shape + approach), and one probe. Prints the steps each primitive takes.
+
+use std::f64::consts::PI;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use preshape::hand::{Fingertips, HandModel, HandParams, Placement};
+use preshape::rng::{stream, Stage};
+use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+
+fn cube() -> ObjectSpec {
+    ObjectSpec {
+        category: Category::Cube,
+        section: CrossSection::Polygon(vec![[-0.025, -0.025], [0.025, -0.025], [0.025, 0.025], [-0.025, 0.025]]),
+        height: 0.05,
+        center: [0.002, -0.001],
+        azimuth: 0.2,
+        albedo: 0.5,
+        density: 600.0,
+    }
+}
+
+fn three(th: f64) -> Vec<Placement> {
+    (0..3).map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * PI / 3.0 }).collect()
+}
+
+fn world() -> GraspWorld {
+    GraspWorld::new(&cube(), &HandModel::default_model(), &HandParams::default(), stream(1, 0, Stage::Sensor)).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let o = cube();
+    let mut w = world();
+    w.preshape(o.center, 0.025, 0.05, &three(0.2)).unwrap();
+    for i in 0..3 {
+        w.approach(i).unwrap();
+    }
+    assert!((0..3).all(|i| w.exact_contact(i).is_some()), "all three fingertips in contact");
+    c.bench_function("world_step_hand_in_contact", |b| b.iter(|| w.step()));
+
+    let mut w = world();
+    let (mut n, mut steps) = (0u64, 0u64);
+    c.bench_function("preshape_and_guarded_approach", |b| {
+        b.iter(|| {
+            w.preshape(o.center, 0.025, 0.05, &three(0.2)).unwrap();
+            let s0 = w.steps();
+            let a = w.approach(0).unwrap();
+            steps += w.steps() - s0;
+            n += 1;
+            a
+        })
+    });
+    eprintln!("steps per guarded approach: {:.2}", steps as f64 / n as f64);
+
+    let mut w = world();
+    w.preshape(o.center, 0.025, 0.05, &three(0.2)).unwrap();
+    for i in 0..3 {
+        w.approach(i).unwrap();
+    }
+    let (mut n, mut steps, mut sign) = (0u64, 0u64, 1.0);
+    let t = [-(0.2f64).sin(), 0.2f64.cos(), 0.0]; // tangent of the thumb's face
+    c.bench_function("probe", |b| {
+        b.iter(|| {
+            sign = -sign;
+            let s0 = w.steps();
+            let a = w.probe(0, t.map(|x| x * 0.004 * sign)).unwrap();
+            steps += w.steps() - s0;
+            n += 1;
+            a
+        })
+    });
+    eprintln!("steps per probe: {:.2}", steps as f64 / n as f64);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -30,8 +30,7 @@ fn cylinder(r: f64, center: [f64; 2]) -> ObjectSpec {
 }
 
 fn world(o: &ObjectSpec, noise: bool, seed: u64) -> GraspWorld {
-    let mut p = HandParams::default();
-    p.sensor_noise = noise;
+    let p = HandParams { sensor_noise: noise, ..HandParams::default() };
     GraspWorld::new(o, &HandModel::default_model(), &p, stream(seed, 0, Stage::Sensor)).unwrap()
 }
 

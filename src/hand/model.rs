@@ -249,7 +249,7 @@ impl Checker<'_> {
         let proximal = along_minus_z(f2)?;
         let distal = along_minus_z(t)?;
         let lim = |j: &urdf_rs::Joint| -> Result<[f64; 2], HandError> {
-            if !(j.limit.lower < j.limit.upper) {
+            if j.limit.lower.partial_cmp(&j.limit.upper) != Some(std::cmp::Ordering::Less) {
                 return Err(self.err("joint", &j.name, "<limit> lower must be below upper"));
             }
             Ok([j.limit.lower, j.limit.upper])

@@ -159,7 +159,7 @@ impl GraspWorld {
             shift: palm_pose.pose(),
             ..UrdfLoaderOptions::default()
         };
-        let mut urdf = UrdfRobot::from_robot(&model.robot, options, Path::new("."));
+        let urdf = UrdfRobot::from_robot(&model.robot, options, Path::new("."));
         let link_pos = |name: &str, urdf: &UrdfRobot| -> Result<usize, HandError> {
             let idx = model.link_index(name);
             urdf.links.iter().position(|l| Some(l.urdf_link_index) == idx).ok_or_else(|| HandError::Model {
@@ -329,10 +329,10 @@ impl GraspWorld {
         self.targets[i] = q;
         let p = &self.params;
         let (stiff, damp) = (stiffness as f32, p.motor_damping as f32);
-        for k in 0..3 {
-            if let Some((mb, id)) = self.physics.multibody_joints.get_mut(self.joints[i][k]) {
+        for (h, qk) in self.joints[i].iter().zip(q) {
+            if let Some((mb, id)) = self.physics.multibody_joints.get_mut(*h) {
                 if let Some(link) = mb.link_mut(id) {
-                    link.joint.data.set_motor_position(JointAxis::AngX, q[k] as f32, stiff, damp);
+                    link.joint.data.set_motor_position(JointAxis::AngX, qk as f32, stiff, damp);
                 }
             }
         }
