@@ -225,3 +225,35 @@ fn lift_test_holds_with_friction_and_drops_without() {
     let dropped = lift(0.05, 2.0);
     assert!(!dropped.held, "{dropped:?}");
 }
+
+fn triangle_lift(mu: f64) -> preshape::world::LiftOutcome {
+    let r = 0.055 / 3f64.sqrt();
+    let vs = [90f64, 210.0, 330.0].map(|a| [r * a.to_radians().cos(), r * a.to_radians().sin()]);
+    let o = ObjectSpec {
+        category: Category::Triangle,
+        section: CrossSection::Polygon(vs.to_vec()),
+        height: 0.05,
+        center: [0.0, 0.0],
+        azimuth: 0.0,
+        albedo: 0.5,
+        density: 600.0,
+    };
+    let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
+    let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
+    // Two fingers on the midpoints of two faces: μ0 = tan 30° ≈ 0.577 (ALGORITHMS.md §4).
+    let (a, b) = (30f64.to_radians(), 150f64.to_radians());
+    w.preshape([0.0, 0.0], 0.025, 0.045, &[Placement { finger: 0, azimuth: a }, Placement { finger: 1, azimuth: b }])
+        .unwrap();
+    touch(w.approach(0).unwrap());
+    touch(w.approach(1).unwrap());
+    w.lift_test(2.0)
+}
+
+#[test]
+fn lift_test_agrees_with_mu0_on_a_two_finger_triangle_grasp() {
+    // μ0 = 0.577: holds with μ_sim = 1.0, slips out with μ_sim = 0.3.
+    let held = triangle_lift(1.0);
+    assert!(held.held, "{held:?}");
+    let dropped = triangle_lift(0.3);
+    assert!(!dropped.held, "{dropped:?}");
+}

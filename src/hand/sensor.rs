@@ -9,7 +9,7 @@ use crate::rng::{standard_normal, PreshapeRng};
 
 /// Largest mismatch (m) between a contact point's distance from the fingertip centre and the
 /// fingertip radius for the point to count as a current contact of the sphere.
-const STALE_TOLERANCE: f32 = 0.0005;
+const STALE_TOLERANCE: f32 = 0.0015;
 
 /// The exact reading of the fingertip collider `tip` against `object`, or `None` when the two
 /// do not touch.

@@ -84,14 +84,15 @@ impl GraspWorld {
     /// Commands finger `i` to press on its (exact) contact `c` with `force` along the inward
     /// `normal` (world): joint targets q_c + Jᵀ f / K, where q_c places the fingertip sphere
     /// exactly on the contact (IK of p − r n), so the bounded position motors exert that force
-    /// at equilibrium (compliantly, with `press_stiffness`) whatever transient the touch left in the measured joints.
-    fn press(&mut self, i: FingerId, c: &SensedContact, normal: [f64; 3], force: f64) {
+    /// at equilibrium with the given (compliant) motor stiffness, whatever transient the touch
+    /// left in the measured joints.
+    fn press(&mut self, i: FingerId, c: &SensedContact, normal: [f64; 3], force: f64, stiffness: f64) {
         let r = self.model.tip_radius;
         let centre = add(c.position, c.normal, -r);
         let q = self.ik_world(i, centre, self.target(i)[0]).unwrap_or_else(|_| self.joint_angles(i));
         let n = self.palm_pose().dir_to_palm(normalize(normal));
         let tau = self.model.fingers[i].torques_for_force(&q, n.map(|x| x * force));
-        let k = self.params.press_stiffness;
+        let k = stiffness;
         self.command_with_stiffness(i, [0, 1, 2].map(|j| q[j] + tau[j] / k), k);
     }
 
@@ -160,7 +161,7 @@ impl GraspWorld {
             self.step();
             if let Some(c) = self.exact_contact(i) {
                 if c.force > p.touch_force {
-                    self.press(i, &c, c.normal, p.hold_force);
+                    self.press(i, &c, c.normal, p.hold_force, p.press_stiffness);
                     return Ok(Approach::Touch(add_noise(c, &self.params, &mut self.rng)));
                 }
             }
@@ -173,19 +174,30 @@ impl GraspWorld {
     pub fn lift_test(&mut self, grip_force: f64) -> LiftOutcome {
         let p = self.params.clone();
         let active = self.grasp.map_or([false; NUM_FINGERS], |g| g.active);
+        // The contacts to squeeze (exact geometry for the motor targets, sensed normals for the direction).
+        let mut grip = Vec::new();
         for i in (0..NUM_FINGERS).filter(|&i| active[i]) {
             if let (Some(exact), Some(c)) = (self.exact_contact(i), self.sensed_contact(i)) {
-                self.press(i, &exact, c.normal, grip_force.max(0.0));
+                grip.push((i, exact, c.normal));
             }
         }
         let n = |t: f64| (t / p.dt).round() as usize;
-        for _ in 0..n(p.squeeze_time) {
+        // Ramp the grip force up over the squeeze time (a step to full force would fling the object).
+        let squeeze_steps = n(p.squeeze_time).max(1);
+        for k in 1..=squeeze_steps {
+            let f = grip_force.max(0.0) * k as f64 / squeeze_steps as f64;
+            for (i, exact, normal) in &grip {
+                self.press(*i, exact, *normal, f, p.press_stiffness);
+            }
             self.step();
         }
         let (obj0, palm0) = (self.object_position(), self.palm_pose());
         let lift_steps = n(p.lift_time).max(1);
         for k in 1..=lift_steps {
-            let z = palm0.z + p.lift_height * k as f64 / lift_steps as f64;
+            // A smooth (cosine) velocity profile: a sudden start would demand an inertial
+            // force far above what friction can give and shear the object out of the grip.
+            let s = k as f64 / lift_steps as f64;
+            let z = palm0.z + p.lift_height * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
             self.move_palm(PalmPose { z, ..palm0 });
             self.step();
         }
