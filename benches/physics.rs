@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use preshape::hand::{Fingertips, HandModel, HandParams, Placement};
 use preshape::rng::{stream, Stage};
 use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
@@ -52,22 +52,30 @@ fn bench(c: &mut Criterion) {
     });
     eprintln!("steps per guarded approach: {:.2}", steps as f64 / n as f64);
 
-    let mut w = world();
-    w.preshape(o.center, 0.025, 0.05, &three(0.2)).unwrap();
-    for i in 0..3 {
-        w.approach(i).unwrap();
-    }
-    let (mut n, mut steps, mut sign) = (0u64, 0u64, 1.0);
+    // A probe from a fresh three-finger grasp each time (so the object never drifts away
+    // over thousands of iterations): lift off, move 4 mm along the face, re-approach.
+    let in_contact = || {
+        let mut w = world();
+        w.preshape(o.center, 0.025, 0.05, &three(0.2)).unwrap();
+        for i in 0..3 {
+            w.approach(i).unwrap();
+        }
+        w
+    };
+    let (mut n, mut steps) = (0u64, 0u64);
     let t = [-(0.2f64).sin(), 0.2f64.cos(), 0.0]; // tangent of the thumb's face
     c.bench_function("probe", |b| {
-        b.iter(|| {
-            sign = -sign;
-            let s0 = w.steps();
-            let a = w.probe(0, t.map(|x| x * 0.004 * sign)).unwrap();
-            steps += w.steps() - s0;
-            n += 1;
-            a
-        })
+        b.iter_batched(
+            in_contact,
+            |mut w| {
+                let s0 = w.steps();
+                let a = w.probe(0, t.map(|x| x * 0.004)).unwrap();
+                steps += w.steps() - s0;
+                n += 1;
+                a
+            },
+            BatchSize::LargeInput,
+        )
     });
     eprintln!("steps per probe: {:.2}", steps as f64 / n as f64);
 }
