@@ -83,7 +83,7 @@ impl Default for HandParams {
             palm_clearance: 0.02,
             lift_height: 0.05,
             squeeze_time: 0.04,
-            lift_time: 0.25,
+            lift_time: 0.15,
             hold_time: 0.3,
             max_slip: 0.01,
         }
