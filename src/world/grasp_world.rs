@@ -5,14 +5,17 @@
 //! position-based kinematic "arm" body, which the arm places at (x, y, z, azimuth). (A
 //! kinematic multibody root is re-posed by rapier each step without velocity, so friction
 //! would never carry a lifted object; through the joint the palm moves with real velocity.)
-//! Multibody rather than impulse joints, by measurement and stability: a finger
-//! chain in reduced coordinates holds its joint angles exactly (no joint drift under a
-//! 3 N squeeze, so simulated link poses equal FK), its position motors are solved
-//! implicitly with the articulated inertia (stiff gains stay stable at dt = 2 ms with
-//! 8–25 g links), and the steps a guarded approach needs (see `physical_hand`) are few,
-//! so the ~2× higher per-step cost is repaid. Finger links have `gravity_scale` 0: the
-//! hand's controller compensates gravity, as the real hand's does, so a touch force of
-//! 0.2 N is not swamped by the fingers' own weight.
+//! Multibody rather than impulse joints, by measurement (one core, release, dt = 2 ms,
+//! 4 solver iterations, this world): impulse joints step in ~42 µs, this multibody in
+//! ~170–180 µs, but with impulse joints the same tests fail — settled link poses 3.4 mm
+//! off FK, a sensed contact point 2.2 mm off the face (the chain sags), and the lift test
+//! drops an antipodally gripped cube. Reduced coordinates hold the joint angles exactly and
+//! solve the motors with the articulated inertia, so the honest choice is the multibody;
+//! speed comes instead from few steps per primitive (see `physical_hand`: ~6 per approach,
+//! 7 per probe). rapier's default multibody damping (0.1 N·m·s/rad per angular dof, which
+//! with bounded motors caps the joints at 5 rad/s) is removed; the motors damp instead.
+//! The hand's links have `gravity_scale` 0: the hand's controller compensates gravity, as
+//! the real hand's does, so a touch force of 0.2 N is not swamped by the fingers' weight.
 //!
 //! Friction (ALGORITHMS.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table
@@ -244,8 +247,7 @@ impl GraspWorld {
                 world.configure_motor(i, k);
             }
         }
-        // rapier gives every angular multibody dof a default damping of 0.1 N·m·s/rad, which
-        // with bounded motors caps the finger joints at 5 rad/s; the motors bring their own.
+        // Remove rapier's default multibody damping on the finger dofs (see the module doc).
         for i in 0..NUM_FINGERS {
             for k in 0..3 {
                 if let Some((mb, id)) = world.physics.multibody_joints.get_mut(world.joints[i][k]) {
