@@ -257,3 +257,27 @@ fn lift_test_agrees_with_mu0_on_a_two_finger_triangle_grasp() {
     let dropped = triangle_lift(0.3);
     assert!(!dropped.held, "{dropped:?}");
 }
+
+#[test]
+fn every_sampled_object_is_touched_by_two_and_three_finger_preshapes() {
+    let params = preshape::world::ObjectParams::default();
+    for seed in 0..12u64 {
+        let o = ObjectSpec::sample(&params, &mut stream(seed, 0, Stage::Object));
+        let th = seed as f64 * 0.7;
+        let radius = o.circumradius() + 0.012;
+        let two = [Placement { finger: 0, azimuth: th }, Placement { finger: 1, azimuth: th + std::f64::consts::PI }];
+        let three: Vec<Placement> = (0..3)
+            .map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * std::f64::consts::PI / 3.0 })
+            .collect();
+        for pl in [&two[..], &three[..]] {
+            let mut w = world(&o, true, seed);
+            w.preshape(o.center, o.height / 2.0, radius, pl)
+                .unwrap_or_else(|e| panic!("seed {seed} {}: {e}", o.category));
+            for p in pl {
+                let c = touch(w.approach(p.finger).unwrap());
+                assert!((c.position[2] - o.height / 2.0).abs() < 0.004, "seed {seed}: contact height {c:?}");
+            }
+            assert!(w.object_shift() < 2e-3, "seed {seed} {}: shift {}", o.category, w.object_shift());
+        }
+    }
+}
