@@ -30,8 +30,7 @@ fn cylinder(r: f64, center: [f64; 2]) -> ObjectSpec {
 }
 
 fn world(o: &ObjectSpec, noise: bool, seed: u64) -> GraspWorld {
-    let mut p = HandParams::default();
-    p.sensor_noise = noise;
+    let p = HandParams { sensor_noise: noise, ..HandParams::default() };
     GraspWorld::new(o, &HandModel::default_model(), &p, stream(seed, 0, Stage::Sensor)).unwrap()
 }
 
@@ -73,7 +72,13 @@ fn simulated_link_poses_agree_with_fk_after_the_motors_settle() {
         let sim = w.link_origins(i);
         for k in 0..3 {
             let e = dist(to_world(&w, fk[k]), sim[k]);
-            assert!(e < 1e-3, "finger {i} point {k}: sim {:?} fk {:?} ({e} m)", sim[k], to_world(&w, fk[k]));
+            assert!(
+                e < 1e-3,
+                "finger {i} point {k}: sim {:?} fk {:?} ({e} m) q {:?} target {q:?}",
+                sim[k],
+                to_world(&w, fk[k]),
+                w.joint_angles(i)
+            );
         }
         // The joints themselves reached the commanded angles.
         let qa = w.joint_angles(i);
@@ -221,20 +226,58 @@ fn lift_test_holds_with_friction_and_drops_without() {
     assert!(!dropped.held, "{dropped:?}");
 }
 
-#[test]
-fn explore_probe() {
-    let o = square(0.05, 0.0, [0.0, 0.0]);
-    let mut w = world(&o, false, 1);
-    w.preshape(
-        [0.0, 0.0],
-        0.025,
-        0.05,
-        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
-    )
-    .unwrap();
-    let c0 = touch(w.approach(0).unwrap());
+fn triangle_lift(mu: f64) -> preshape::world::LiftOutcome {
+    let r = 0.055 / 3f64.sqrt();
+    let vs = [90f64, 210.0, 330.0].map(|a| [r * a.to_radians().cos(), r * a.to_radians().sin()]);
+    let o = ObjectSpec {
+        category: Category::Triangle,
+        section: CrossSection::Polygon(vs.to_vec()),
+        height: 0.05,
+        center: [0.0, 0.0],
+        azimuth: 0.0,
+        albedo: 0.5,
+        density: 600.0,
+    };
+    let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
+    let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
+    // Two fingers on the midpoints of two faces: μ0 = tan 30° ≈ 0.577 (ALGORITHMS.md §4).
+    let (a, b) = (30f64.to_radians(), 150f64.to_radians());
+    w.preshape([0.0, 0.0], 0.025, 0.045, &[Placement { finger: 0, azimuth: a }, Placement { finger: 1, azimuth: b }])
+        .unwrap();
+    touch(w.approach(0).unwrap());
     touch(w.approach(1).unwrap());
-    eprintln!("c0 {c0:?} tip {:?} q {:?}", w.tip_position(0), w.joint_angles(0));
-    let a = w.probe(0, [0.0, 0.008, 0.0]).unwrap();
-    eprintln!("{a:?} tip {:?} q {:?} target {:?}", w.tip_position(0), w.joint_angles(0), w.target(0));
+    w.lift_test(2.0)
+}
+
+#[test]
+fn lift_test_agrees_with_mu0_on_a_two_finger_triangle_grasp() {
+    // μ0 = 0.577: holds with μ_sim = 1.0, slips out with μ_sim = 0.3.
+    let held = triangle_lift(1.0);
+    assert!(held.held, "{held:?}");
+    let dropped = triangle_lift(0.3);
+    assert!(!dropped.held, "{dropped:?}");
+}
+
+#[test]
+fn every_sampled_object_is_touched_by_two_and_three_finger_preshapes() {
+    let params = preshape::world::ObjectParams::default();
+    for seed in 0..12u64 {
+        let o = ObjectSpec::sample(&params, &mut stream(seed, 0, Stage::Object));
+        let th = seed as f64 * 0.7;
+        let radius = o.circumradius() + 0.012;
+        let two = [Placement { finger: 0, azimuth: th }, Placement { finger: 1, azimuth: th + std::f64::consts::PI }];
+        let three: Vec<Placement> = (0..3)
+            .map(|i| Placement { finger: i, azimuth: th + i as f64 * 2.0 * std::f64::consts::PI / 3.0 })
+            .collect();
+        for pl in [&two[..], &three[..]] {
+            let mut w = world(&o, true, seed);
+            w.preshape(o.center, o.height / 2.0, radius, pl)
+                .unwrap_or_else(|e| panic!("seed {seed} {}: {e}", o.category));
+            for p in pl {
+                let c = touch(w.approach(p.finger).unwrap());
+                assert!((c.position[2] - o.height / 2.0).abs() < 0.004, "seed {seed}: contact height {c:?}");
+            }
+            assert!(w.object_shift() < 2e-3, "seed {seed} {}: shift {}", o.category, w.object_shift());
+        }
+    }
 }

@@ -1,15 +1,21 @@
 //! The grasp world: a rapier world with the table, one free object and the hand.
 //!
 //! The hand is loaded from its URDF with rapier3d-urdf as **one multibody** (reduced
-//! coordinates) whose root, the palm, is a position-based kinematic body placed by the
-//! "arm". Multibody rather than impulse joints, by measurement and stability: a finger
-//! chain in reduced coordinates holds its joint angles exactly (no joint drift under a
-//! 3 N squeeze, so simulated link poses equal FK), its position motors are solved
-//! implicitly with the articulated inertia (stiff gains stay stable at dt = 2 ms with
-//! 8–25 g links), and the steps a guarded approach needs (see `physical_hand`) are few,
-//! so the ~2× higher per-step cost is repaid. Finger links have `gravity_scale` 0: the
-//! hand's controller compensates gravity, as the real hand's does, so a touch force of
-//! 0.2 N is not swamped by the fingers' own weight.
+//! coordinates) whose root, the palm, is a dynamic body held by a stiff fixed joint to a
+//! position-based kinematic "arm" body, which the arm places at (x, y, z, azimuth). (A
+//! kinematic multibody root is re-posed by rapier each step without velocity, so friction
+//! would never carry a lifted object; through the joint the palm moves with real velocity.)
+//! Multibody rather than impulse joints, by measurement (one core, release, dt = 2 ms,
+//! 4 solver iterations, this world): impulse joints step in ~42 µs, this multibody in
+//! ~170–180 µs, but with impulse joints the same tests fail — settled link poses 3.4 mm
+//! off FK, a sensed contact point 2.2 mm off the face (the chain sags), and the lift test
+//! drops an antipodally gripped cube. Reduced coordinates hold the joint angles exactly and
+//! solve the motors with the articulated inertia, so the honest choice is the multibody;
+//! speed comes instead from few steps per primitive (see `physical_hand`: ~6 per approach,
+//! 7 per probe). rapier's default multibody damping (0.1 N·m·s/rad per angular dof, which
+//! with bounded motors caps the joints at 5 rad/s) is removed; the motors damp instead.
+//! The hand's links have `gravity_scale` 0: the hand's controller compensates gravity, as
+//! the real hand's does, so a touch force of 0.2 N is not swamped by the fingers' weight.
 //!
 //! Friction (ALGORITHMS.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table
@@ -22,7 +28,7 @@ use std::path::Path;
 
 use rapier3d::dynamics::CoefficientCombineRule;
 use rapier3d::dynamics::{
-    FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
+    FixedJointBuilder, FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
 };
 use rapier3d::geometry::{ColliderBuilder, ColliderHandle};
 use rapier3d::math::{Pose, Rotation, Vector};
@@ -97,6 +103,7 @@ pub struct GraspWorld {
     pub(crate) params: HandParams,
     pub(crate) rng: PreshapeRng,
     palm: RigidBodyHandle,
+    arm: RigidBodyHandle,
     object: RigidBodyHandle,
     pub(crate) object_collider: ColliderHandle,
     tips: [ColliderHandle; NUM_FINGERS],
@@ -155,7 +162,7 @@ impl GraspWorld {
             shift: palm_pose.pose(),
             ..UrdfLoaderOptions::default()
         };
-        let mut urdf = UrdfRobot::from_robot(&model.robot, options, Path::new("."));
+        let urdf = UrdfRobot::from_robot(&model.robot, options, Path::new("."));
         let link_pos = |name: &str, urdf: &UrdfRobot| -> Result<usize, HandError> {
             let idx = model.link_index(name);
             urdf.links.iter().position(|l| Some(l.urdf_link_index) == idx).ok_or_else(|| HandError::Model {
@@ -165,7 +172,6 @@ impl GraspWorld {
             })
         };
         let palm_idx = link_pos(PALM_LINK, &urdf)?;
-        urdf.links[palm_idx].body.set_body_type(RigidBodyType::KinematicPositionBased, false);
         let mut finger_link_idx = [[0usize; 4]; NUM_FINGERS];
         for (i, row) in finger_link_idx.iter_mut().enumerate() {
             for (k, name) in finger_links(i).iter().enumerate() {
@@ -211,13 +217,19 @@ impl GraspWorld {
                 link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
             }
         }
+        // The arm: a kinematic body holding the (dynamic) palm through a fixed joint, so the
+        // palm's motion reaches the fingers and contacts as real velocities.
+        let palm = handles.links[palm_idx].body;
+        let arm = physics.insert_body(RigidBodyBuilder::kinematic_position_based().pose(palm_pose.pose()));
+        physics.insert_impulse_joint(arm, palm, FixedJointBuilder::new().contacts_enabled(false));
         let object_start = body_translation(&physics, body);
         let mut world = Self {
             physics,
             model: model.clone(),
             params: params.clone(),
             rng: sensor_rng,
-            palm: handles.links[palm_idx].body,
+            palm,
+            arm,
             object: body,
             object_collider,
             tips: [tips[0], tips[1], tips[2]],
@@ -233,6 +245,19 @@ impl GraspWorld {
         for i in 0..NUM_FINGERS {
             for k in 0..3 {
                 world.configure_motor(i, k);
+            }
+        }
+        // Remove rapier's default multibody damping on the finger dofs (see the module doc).
+        for i in 0..NUM_FINGERS {
+            for k in 0..3 {
+                if let Some((mb, id)) = world.physics.multibody_joints.get_mut(world.joints[i][k]) {
+                    let dof = mb.link(id).map(|l| l.assembly_id());
+                    if let Some(dof) = dof {
+                        if dof < mb.damping().len() {
+                            mb.damping_mut()[dof] = 0.0;
+                        }
+                    }
+                }
             }
         }
         let parked = world.model.fingers.map(|f| f.parked());
@@ -269,9 +294,19 @@ impl GraspWorld {
         self.object_top
     }
 
-    /// Where the arm holds the palm now.
+    /// Where the arm holds the palm now (the commanded pose).
     pub fn palm_pose(&self) -> PalmPose {
         self.palm_pose
+    }
+
+    /// The simulated pose of the palm body (it follows the arm through a stiff fixed joint).
+    pub fn palm_body_pose(&self) -> PalmPose {
+        self.physics.bodies.get(self.palm).map_or(self.palm_pose, |b| {
+            let p = b.position();
+            let (ax, ang) = p.rotation.to_axis_angle();
+            let az = if ax.z < 0.0 { -ang } else { ang } as f64;
+            PalmPose { x: p.translation.x as f64, y: p.translation.y as f64, z: p.translation.z as f64, azimuth: az }
+        })
     }
 
     /// Number of physics steps taken since the world was built.
@@ -296,10 +331,10 @@ impl GraspWorld {
         self.targets[i] = q;
         let p = &self.params;
         let (stiff, damp) = (stiffness as f32, p.motor_damping as f32);
-        for k in 0..3 {
-            if let Some((mb, id)) = self.physics.multibody_joints.get_mut(self.joints[i][k]) {
+        for (h, qk) in self.joints[i].iter().zip(q) {
+            if let Some((mb, id)) = self.physics.multibody_joints.get_mut(*h) {
                 if let Some(link) = mb.link_mut(id) {
-                    link.joint.data.set_motor_position(JointAxis::AngX, q[k] as f32, stiff, damp);
+                    link.joint.data.set_motor_position(JointAxis::AngX, qk as f32, stiff, damp);
                 }
             }
         }
@@ -370,12 +405,19 @@ impl GraspWorld {
     /// not simulated step by step. Callers check that the new pose is collision-free.
     pub fn teleport(&mut self, palm: PalmPose, q: [FingerJoints; NUM_FINGERS]) {
         self.palm_pose = palm;
-        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+        if let Some(rb) = self.physics.bodies.get_mut(self.arm) {
             rb.set_position(palm.pose(), true);
             rb.set_next_kinematic_position(palm.pose());
         }
+        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+            rb.set_position(palm.pose(), true);
+        }
         for (i, qi) in q.iter().enumerate() {
             self.set_joints(i, *qi);
+        }
+        // The whole hand comes to rest at its new pose.
+        if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[0][0]) {
+            mb.generalized_velocity_mut().fill(0.0);
         }
         self.sync_multibody();
         for (i, qi) in q.iter().enumerate() {
@@ -416,7 +458,7 @@ impl GraspWorld {
     /// Moves the palm to `palm` at the end of the next step (position-based kinematic motion).
     pub fn move_palm(&mut self, palm: PalmPose) {
         self.palm_pose = palm;
-        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
+        if let Some(rb) = self.physics.bodies.get_mut(self.arm) {
             rb.set_next_kinematic_position(palm.pose());
         }
     }
