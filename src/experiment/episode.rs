@@ -159,9 +159,10 @@ impl<'a> Pipeline<'a> {
         let mut world =
             GraspWorld::new(&trial.object, &self.hand, &self.scene.hand, self.rng(trial.key, Stage::Sensor))?;
         let outcome = run_grasp(&mut world, &self.plan(trial, preshape), &self.scene.controller);
+        // Measured before the lift test, which moves the object on purpose.
+        let object_shift = world.object_shift();
         let lift = (self.scene.arm.lift_test && outcome.contacts.len() == outcome.fingers.count())
             .then(|| world.lift_test(self.scene.arm.grip_force));
-        let object_shift = world.object_shift();
         Ok(GraspResult { outcome, lift, object_shift, physics_ms: ms_since(t0) })
     }
 
