@@ -1,7 +1,5 @@
 //! Expected grasp quality of a feature's recommendations, Ê[μ0(f)] (Piater Eq. 6.8).
 
-use super::von_mises::density;
-
 /// Ê[μ0] = Σ_i μ0_i p(Δθ_i) / Σ_i p(Δθ_i) over `(μ0_i, Δθ_i)` pairs.
 ///
 /// The density evaluated is that of the component k* the feature recommends from,
@@ -14,11 +12,10 @@ pub fn expected_mu0(pairs: &[(f64, f64)], kappa: f64) -> Option<f64> {
     if pairs.is_empty() {
         return None;
     }
-    // Densities relative to the mode (the constant normaliser cancels) avoid underflow at large κ.
-    let peak = density(0.0, 0.0, kappa);
+    // Densities relative to the mode, exp(κ(cos Δθ − 1)): the normaliser cancels, no underflow.
     let (mut num, mut den) = (0.0, 0.0);
     for &(mu0, err) in pairs {
-        let p = density(err, 0.0, kappa) / peak;
+        let p = (kappa * (err.cos() - 1.0)).exp();
         num += mu0 * p;
         den += p;
     }

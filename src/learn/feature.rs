@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::expected::expected_mu0;
 use super::ksd::{threshold, Threshold};
-use super::mixture::{fit, refine, FitOptions, Mixture};
+use super::mixture::{fit_data, mode_model, refine_data, CircularData, FitOptions, Mixture};
 use super::params::LearnerParams;
 use super::von_mises::{circular_distance, wrap};
 use crate::rng::PreshapeRng;
@@ -28,6 +28,8 @@ pub struct Occurrence {
     pub error: Option<f64>,
     /// Offset θ_H − θ_f that the mixture models; None when the grasp failed.
     pub offset: Option<f64>,
+    /// cos and sin of the offset (cached for the fits; 0 without an offset).
+    pub offset_cs: (f64, f64),
     /// The grasp's μ0 (μ0 = ∞ and failures stored as `mu0_poor`).
     pub mu0: f64,
 }
@@ -100,8 +102,11 @@ impl<F> LearnedFeature<F> {
     /// Occurrences without a recorded prediction (the feature had no model yet) carry no label;
     /// while *no* occurrence is labelled the model is provisional: α below every response, KSD 0
     /// (never chosen) but a mixture over all occurrences, so that the feature starts recording
-    /// predictions. Full K selection runs when N_f is small or has grown by `reselect_growth`
-    /// since the last selection; otherwise EM is warm-started from the current mixture.
+    /// predictions. Cost control (a documented simplification): a feature whose KSD lower bound
+    /// is not positive — it cannot be chosen — gets the O(N) [`mode_model`] (its offset mode over a
+    /// uniform background: enough to keep recording predictions); a usable feature gets full K = 1..K_max ICL selection when
+    /// N_f is small, new, or has changed by the factor `reselect_growth` since the last
+    /// selection, and otherwise `warm_iterations` of EM warm-started from its current mixture.
     pub fn refit(&mut self, t_delta_theta: f64, p: &LearnerParams, rng: &mut PreshapeRng) {
         let pairs: Vec<(f64, bool)> =
             self.occurrences.iter().filter_map(|o| o.error.map(|e| (o.response, e < t_delta_theta))).collect();
@@ -117,7 +122,12 @@ impl<F> LearnedFeature<F> {
         } else {
             self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min) - 1e-9
         };
-        let data: Vec<f64> = self.occurrences.iter().filter(|o| o.response > alpha).filter_map(|o| o.offset).collect();
+        let mut data = CircularData::with_capacity(self.occurrences.len());
+        for o in self.occurrences.iter().filter(|o| o.response > alpha) {
+            if let Some(off) = o.offset {
+                data.push(off, o.offset_cs.0, o.offset_cs.1);
+            }
+        }
         let opt = FitOptions {
             k_max: p.k_max,
             restarts: p.restarts,
@@ -126,31 +136,43 @@ impl<F> LearnedFeature<F> {
             ..FitOptions::default()
         };
         let n = data.len() as f64;
+        let characteristic = self.threshold.lower_bound(p.ksd_confidence) > 0.0;
         let reselect = data.len() < p.reselect_below
             || n >= p.reselect_growth * self.n_at_selection
             || n < self.n_at_selection / p.reselect_growth;
-        self.mixture = match (&self.mixture, reselect) {
-            (Some(m), false) if !data.is_empty() => Some(refine(&data, None, m, &opt)),
-            _ => {
-                self.n_at_selection = n;
-                fit(&data, None, &opt, rng)
+        self.mixture = if data.is_empty() {
+            None
+        } else if !characteristic {
+            // Lazy model: the offset mode over a uniform background, until the feature is usable.
+            self.n_at_selection = 0.0;
+            mode_model(&data, p.mode_half_window_deg.to_radians(), p.kappa_max)
+        } else {
+            match (&self.mixture, reselect) {
+                (Some(m), false) => Some(refine_data(&data, m, &FitOptions { max_iter: p.warm_iterations, ..opt })),
+                _ => {
+                    self.n_at_selection = n;
+                    fit_data(&data, &opt, rng)
+                }
             }
         };
-        self.expected_mu0 = self.offset(p.min_component_points).and_then(|(_, kappa)| {
-            let pairs: Vec<(f64, f64)> = self
-                .occurrences
-                .iter()
-                .filter(|o| o.response > self.threshold.alpha)
-                .filter_map(|o| o.error.map(|e| (o.mu0, e)))
-                .collect();
-            expected_mu0(&pairs, kappa)
-        });
+        // Ê[μ0] matters only for a feature that can be chosen (None otherwise: saves time).
+        self.expected_mu0 =
+            if !characteristic { None } else { self.offset(p.min_component_points) }.and_then(|(_, kappa)| {
+                let pairs: Vec<(f64, f64)> = self
+                    .occurrences
+                    .iter()
+                    .filter(|o| o.response > self.threshold.alpha)
+                    .filter_map(|o| o.error.map(|e| (o.mu0, e)))
+                    .collect();
+                expected_mu0(&pairs, kappa)
+            });
     }
 
     /// Records this feature's measurement of a finished grasp (Algorithm 6.2 step 5).
     pub fn record(&mut self, seq: u64, measured: (f64, f64), prediction: Option<f64>, outcome: (Option<f64>, f64)) {
         let (response, orientation) = measured;
         let (theta_final, mu0) = outcome;
+        let offset = theta_final.map(|t| wrap(t - orientation));
         let error = prediction.map(|h| theta_final.map_or(std::f64::consts::PI, |t| circular_distance(t, h)));
         self.occurrences.push_back(Occurrence {
             seq,
@@ -158,7 +180,8 @@ impl<F> LearnedFeature<F> {
             orientation,
             prediction,
             error,
-            offset: theta_final.map(|t| wrap(t - orientation)),
+            offset,
+            offset_cs: offset.map_or((0.0, 0.0), |o| (o.cos(), o.sin())),
             mu0,
         });
     }

@@ -35,6 +35,21 @@ impl Threshold {
     }
 }
 
+/// Order-preserving map of f64 to u64 (total order).
+fn order_bits(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 {
+        !b
+    } else {
+        b | (1 << 63)
+    }
+}
+
+/// Inverse of [`order_bits`].
+fn from_order_bits(k: u64) -> f64 {
+    f64::from_bits(if k >> 63 == 1 { k & !(1 << 63) } else { !k })
+}
+
 /// Computes (α_f, KSD_f) from `(response, correct)` pairs.
 ///
 /// α_f is placed midway between the two distinct responses that the best cut separates.
@@ -56,28 +71,31 @@ pub fn threshold(pairs: &[(f64, bool)]) -> Threshold {
         let low = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         return Threshold { alpha: low - 1e-9 * (1.0 + low.abs()), ksd: 1.0, n_correct, n_false };
     }
-    let mut sorted: Vec<(f64, bool)> = pairs.to_vec();
-    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Sort u64 keys: the order-preserving bits of f_f with the label in the lowest bit
+    // (responses are thus compared to within one ulp; much faster than sorting pairs).
+    let mut keys: Vec<u64> = pairs.iter().map(|&(v, c)| (order_bits(v) & !1) | c as u64).collect();
+    keys.sort_unstable();
     let (fc, ff) = (1.0 / n_correct as f64, 1.0 / n_false as f64);
     let (mut cdf_c, mut cdf_f) = (0.0, 0.0);
     let mut best = Threshold { alpha: top, ksd: 0.0, n_correct, n_false };
     let mut i = 0;
-    while i < sorted.len() {
-        let v = sorted[i].0;
-        while i < sorted.len() && sorted[i].0 == v {
-            if sorted[i].1 {
+    while i < keys.len() {
+        let v = keys[i] >> 1;
+        while i < keys.len() && keys[i] >> 1 == v {
+            if keys[i] & 1 == 1 {
                 cdf_c += fc;
             } else {
                 cdf_f += ff;
             }
             i += 1;
         }
-        if i == sorted.len() {
+        if i == keys.len() {
             break;
         }
         let d = cdf_f - cdf_c;
         if d > best.ksd + 1e-12 {
-            best = Threshold { alpha: 0.5 * (v + sorted[i].0), ksd: d, n_correct, n_false };
+            let (lo, hi) = (from_order_bits(v << 1), from_order_bits(keys[i] & !1));
+            best = Threshold { alpha: 0.5 * (lo + hi), ksd: d, n_correct, n_false };
         }
     }
     best

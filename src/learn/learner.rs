@@ -188,6 +188,15 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
     }
 
+    /// Algorithm 6.2 step 7: refit every feature of `class` (Algorithm 6.1) at the current t_Δθ.
+    pub fn refit_class(&mut self, class: FingerClass, rng: &mut PreshapeRng) {
+        let t = self.t_delta_theta();
+        let p = &self.params;
+        for f in self.classes[class.index()].features.iter_mut() {
+            f.refit(t, p, rng);
+        }
+    }
+
     /// Algorithm 6.2 steps 1–4: measure F_2 and F_3, take f*_c = argmax KSD among present
     /// features, choose c = argmin Ê[μ0(f*_c)], and θ_h = θ_f* + μ_k*.
     ///

@@ -77,13 +77,62 @@ impl Mixture {
     }
 }
 
-/// Precomputed cos/sin of the data, shared by every EM run.
-struct Data<'a> {
+/// Angles with their cos/sin and weights, shared by every EM run of a fit.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CircularData {
+    angles: Vec<f64>,
     cos: Vec<f64>,
     sin: Vec<f64>,
-    w: &'a [f64],
+    w: Vec<f64>,
     total: f64,
 }
+
+impl CircularData {
+    /// Data from angles (rad) and optional non-negative weights (None: unit weights).
+    pub fn new(angles: &[f64], weights: Option<&[f64]>) -> Self {
+        let (sin, cos) = angles.iter().map(|a| a.sin_cos()).unzip();
+        let w: Vec<f64> = weights.map_or_else(|| vec![1.0; angles.len()], |w| w.to_vec());
+        let total = w.iter().sum();
+        Self { angles: angles.to_vec(), cos, sin, w, total }
+    }
+
+    /// An empty unit-weight data set with room for `n` points.
+    pub fn with_capacity(n: usize) -> Self {
+        Self {
+            angles: Vec::with_capacity(n),
+            cos: Vec::with_capacity(n),
+            sin: Vec::with_capacity(n),
+            w: Vec::with_capacity(n),
+            total: 0.0,
+        }
+    }
+
+    /// Appends a unit-weight point whose cos/sin the caller already has.
+    pub fn push(&mut self, angle: f64, cos: f64, sin: f64) {
+        self.angles.push(angle);
+        self.cos.push(cos);
+        self.sin.push(sin);
+        self.w.push(1.0);
+        self.total += 1.0;
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.angles.len()
+    }
+
+    /// No points.
+    pub fn is_empty(&self) -> bool {
+        self.angles.is_empty()
+    }
+
+    /// Total weight N.
+    pub fn total(&self) -> f64 {
+        self.total
+    }
+}
+
+use CircularData as Data;
 
 /// Per-component log normaliser and the cartesian mean direction.
 #[derive(Clone, Copy)]
@@ -232,31 +281,28 @@ fn finish(mut comps: Vec<Component>, ll: f64, entropy: f64, total: f64) -> Mixtu
 
 /// Fits K = `k` components by EM with `restarts` seeded restarts (best likelihood kept).
 pub fn fit_k(angles: &[f64], weights: Option<&[f64]>, k: usize, opt: &FitOptions, rng: &mut impl RngExt) -> Mixture {
-    let ones;
-    let w = match weights {
-        Some(w) => w,
-        None => {
-            ones = vec![1.0; angles.len()];
-            &ones
-        }
-    };
-    let data = Data {
-        cos: angles.iter().map(|a| a.cos()).collect(),
-        sin: angles.iter().map(|a| a.sin()).collect(),
-        w,
-        total: w.iter().sum(),
-    };
+    fit_k_data(&Data::new(angles, weights), k, opt, rng)
+}
+
+/// [`fit_k`] on prepared data.
+pub fn fit_k_data(data: &Data, k: usize, opt: &FitOptions, rng: &mut impl RngExt) -> Mixture {
     let k = k.max(1);
-    if k == 1 {
-        let (mu, r) = circular_mean(angles, Some(w));
-        let c = Component { weight: 1.0, mu, kappa: a_inverse(r).min(opt.kappa_max) };
-        let (comps, ll, ent) = em(&data, vec![c], &FitOptions { max_iter: 0, ..*opt });
-        return finish(comps, ll, ent, data.total);
+    if k == 1 || data.len() < 2 {
+        // Closed form: μ = mean direction, κ = A⁻¹(R̄), ln L = N(κ(R̄ − 1) − ln(2π I0e(κ))).
+        let (mut c, mut s) = (0.0, 0.0);
+        for i in 0..data.len() {
+            c += data.w[i] * data.cos[i];
+            s += data.w[i] * data.sin[i];
+        }
+        let r = if data.total > 0.0 { ((c * c + s * s).sqrt() / data.total).min(1.0) } else { 0.0 };
+        let kappa = a_inverse(r).min(opt.kappa_max);
+        let ll = data.total * (kappa * (r - 1.0) - TAU.ln() - pxfm::f_i0e(kappa).ln());
+        return finish(vec![Component { weight: 1.0, mu: s.atan2(c), kappa }], ll, 0.0, data.total);
     }
     let mut best: Option<(Vec<Component>, f64, f64)> = None;
     for _ in 0..opt.restarts.max(1) {
-        let init = seed(angles, k, opt, rng);
-        let run = em(&data, init, opt);
+        let init = seed(&data.angles, k, opt, rng);
+        let run = em(data, init, opt);
         if best.as_ref().is_none_or(|b| run.1 > b.1) {
             best = Some(run);
         }
@@ -267,22 +313,69 @@ pub fn fit_k(angles: &[f64], weights: Option<&[f64]>, k: usize, opt: &FitOptions
 
 /// Refines an existing mixture by EM on new data (warm start, same K, no model selection).
 pub fn refine(angles: &[f64], weights: Option<&[f64]>, start: &Mixture, opt: &FitOptions) -> Mixture {
-    let ones;
-    let w = match weights {
-        Some(w) => w,
-        None => {
-            ones = vec![1.0; angles.len()];
-            &ones
-        }
-    };
-    let data = Data {
-        cos: angles.iter().map(|a| a.cos()).collect(),
-        sin: angles.iter().map(|a| a.sin()).collect(),
-        w,
-        total: w.iter().sum(),
-    };
-    let (comps, ll, ent) = em(&data, start.components.clone(), opt);
+    refine_data(&Data::new(angles, weights), start, opt)
+}
+
+/// [`refine`] on prepared data.
+pub fn refine_data(data: &Data, start: &Mixture, opt: &FitOptions) -> Mixture {
+    let (comps, ll, ent) = em(data, start.components.clone(), opt);
     finish(comps, ll, ent, data.total)
+}
+
+/// A cheap mode-seeking model, O(N): the densest 30° arc of a 36-bin circular histogram,
+/// refined by two mean shifts over the points within ±`half_window` of it, becomes one
+/// concentrated component (weight = its share of the points, κ = A⁻¹ of their R̄); the rest
+/// is a uniform (κ = 0) component. Used for features that cannot be chosen yet, so that they
+/// keep recording sensible predictions (the offset mode, as k* of a full fit would give)
+/// without paying for EM. The likelihood is exact for this two-component mixture; `icl` is its BIC.
+pub fn mode_model(data: &Data, half_window: f64, kappa_max: f64) -> Option<Mixture> {
+    if data.is_empty() || data.total <= 0.0 {
+        return None;
+    }
+    const B: usize = 36;
+    let mut hist = [0.0; B];
+    for i in 0..data.len() {
+        let b = (((data.angles[i] + std::f64::consts::PI) / TAU * B as f64).floor() as isize).rem_euclid(B as isize);
+        hist[b as usize] += data.w[i];
+    }
+    let peak = (0..B)
+        .max_by(|&x, &y| {
+            let s = |j: usize| hist[(j + B - 1) % B] + hist[j] + hist[(j + 1) % B];
+            s(x).total_cmp(&s(y)).then(y.cmp(&x))
+        })
+        .unwrap_or(0);
+    let mut mu = -std::f64::consts::PI + (peak as f64 + 0.5) * TAU / B as f64;
+    let cos_w = half_window.cos();
+    let (mut inside, mut r) = (0.0, 1.0);
+    for _ in 0..2 {
+        let (mc, ms) = (mu.cos(), mu.sin());
+        let (mut c, mut s, mut n) = (0.0, 0.0, 0.0);
+        for i in 0..data.len() {
+            if data.cos[i] * mc + data.sin[i] * ms >= cos_w {
+                c += data.w[i] * data.cos[i];
+                s += data.w[i] * data.sin[i];
+                n += data.w[i];
+            }
+        }
+        if n <= 0.0 {
+            break;
+        }
+        mu = s.atan2(c);
+        inside = n;
+        r = ((c * c + s * s).sqrt() / n).min(1.0);
+    }
+    let share = (inside / data.total).clamp(1e-12, 1.0);
+    let mut comps = vec![Component { weight: share, mu, kappa: a_inverse(r).min(kappa_max) }];
+    if share < 1.0 {
+        comps.push(Component { weight: 1.0 - share, mu: 0.0, kappa: 0.0 });
+    }
+    let p = prepare(&comps);
+    let mut resp = vec![0.0; comps.len()];
+    let ll: f64 = (0..data.len()).map(|i| data.w[i] * e_point(&p, data.cos[i], data.sin[i], &mut resp)).sum();
+    let k = comps.len();
+    let mut m = finish(comps, ll, 0.0, data.total);
+    m.icl = -2.0 * ll + (3 * k - 1) as f64 * data.total.max(1.0).ln();
+    Some(m)
 }
 
 /// Fits K = 1..K_max and returns the fit with the lowest ICL; None for empty data.
@@ -291,17 +384,18 @@ pub fn refine(angles: &[f64], weights: Option<&[f64]>, start: &Mixture, opt: &Fi
 /// degenerate data (all angles equal: R̄ = 1, κ capped at `kappa_max`) give one defined
 /// component, never NaN.
 pub fn fit(angles: &[f64], weights: Option<&[f64]>, opt: &FitOptions, rng: &mut impl RngExt) -> Option<Mixture> {
-    if angles.is_empty() {
+    fit_data(&Data::new(angles, weights), opt, rng)
+}
+
+/// [`fit`] on prepared data.
+pub fn fit_data(data: &Data, opt: &FitOptions, rng: &mut impl RngExt) -> Option<Mixture> {
+    if data.is_empty() || data.total <= 0.0 {
         return None;
     }
-    let total: f64 = weights.map_or(angles.len() as f64, |w| w.iter().sum());
-    if total <= 0.0 {
-        return None;
-    }
-    let k_cap = ((total / opt.min_points_per_component).floor() as usize).clamp(1, opt.k_max.max(1));
+    let k_cap = ((data.total / opt.min_points_per_component).floor() as usize).clamp(1, opt.k_max.max(1));
     let mut best: Option<Mixture> = None;
     for k in 1..=k_cap {
-        let m = fit_k(angles, weights, k, opt, rng);
+        let m = fit_k_data(data, k, opt, rng);
         if best.as_ref().is_none_or(|b| m.icl < b.icl) {
             best = Some(m);
         }
@@ -314,6 +408,7 @@ mod tests {
     use super::*;
     use crate::learn::von_mises::{circular_distance, sample};
     use crate::rng::{stream, Stage};
+    use rand::RngExt;
 
     #[test]
     fn degenerate_data_is_defined() {
@@ -359,6 +454,17 @@ mod tests {
             }
             assert!(hits >= 45, "K={}: {hits}/50", truth.len());
         }
+    }
+
+    #[test]
+    fn mode_model_finds_the_cluster_over_clutter() {
+        let mut rng = stream(3, 0, Stage::Learn);
+        let mut xs: Vec<f64> = (0..60).map(|_| sample(-1.2, 100.0, &mut rng)).collect();
+        xs.extend((0..140).map(|_| wrap(rng.random::<f64>() * TAU)));
+        let m = mode_model(&CircularData::new(&xs, None), 20f64.to_radians(), 1000.0).unwrap();
+        let k = m.most_concentrated(3.0).unwrap();
+        assert!(circular_distance(k.mu, -1.2) < 2f64.to_radians(), "{m:?}");
+        assert!(m.log_likelihood.is_finite());
     }
 
     #[test]

@@ -46,6 +46,10 @@ pub struct LearnerParams {
     pub explore_tau: f64,
     /// A warm-started refit does full model selection again once N_f grows by this factor.
     pub reselect_growth: f64,
+    /// Half width (degrees) of the arc the cheap mode model of a not-yet-usable feature averages.
+    pub mode_half_window_deg: f64,
+    /// EM iterations of a warm-started refit.
+    pub warm_iterations: usize,
     /// Below this N_f every refit does full model selection.
     pub reselect_below: usize,
 }
@@ -72,6 +76,8 @@ impl Default for LearnerParams {
             explore_tau: 150.0,
             reselect_growth: 1.25,
             reselect_below: 60,
+            warm_iterations: 20,
+            mode_half_window_deg: 20.0,
         }
     }
 }
@@ -97,6 +103,8 @@ impl LearnerParams {
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
         check_positive("explore_tau", self.explore_tau)?;
         check_range("reselect_growth", self.reselect_growth, 1.0, 100.0)?;
+        check_range("mode_half_window_deg", self.mode_half_window_deg, 1.0, 180.0)?;
+        check_range("warm_iterations", self.warm_iterations as f64, 1.0, 10_000.0)?;
         check_non_negative("reselect_below", self.reselect_below as f64)?;
         Ok(())
     }

@@ -116,7 +116,7 @@ pub fn a_inverse(r: f64) -> f64 {
         }
         let d = a_derivative(k, a);
         let mut next = k - f / d;
-        if !(next >= lo && next <= hi) || !next.is_finite() {
+        if !(lo..=hi).contains(&next) {
             next = 0.5 * (lo + hi);
         }
         let step = (next - k).abs();
