@@ -143,7 +143,7 @@ fn step(learner: &mut VisualLearner<Proto>, seed: u64, trial: u64) -> (Recommend
 #[test]
 fn learns_angles_and_finger_classes() {
     let trials = 400;
-    for seed in [1u64, 2, 3] {
+    for seed in 1u64..=10 {
         let mut learner = VisualLearner::new(LearnerParams::default()).unwrap();
         let (mut good_angle, mut good_class, mut counted) = (0, [0, 0], [0, 0]);
         for trial in 0..trials {
