@@ -1,6 +1,7 @@
 //! One learning update of the visual learner: refit all features of a class (Algorithm 6.1
 //! for each) at 200 features × 1000 instances.
 
+use std::f64::consts::TAU;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
@@ -18,13 +19,13 @@ fn learner() -> VisualLearner<u64> {
     for id in 0..200u64 {
         let mut f = LearnedFeature::new(id, id, 0);
         let good = id < 20;
-        let offset = rng.random::<f64>() * 6.28;
+        let offset = rng.random::<f64>() * TAU;
         for seq in 0..1000u64 {
-            let theta_h = wrap(rng.random::<f64>() * 6.28);
+            let theta_h = wrap(rng.random::<f64>() * TAU);
             let strong = good && rng.random::<f64>() < 0.33;
             let response = if strong { 0.8 + 0.2 * rng.random::<f64>() } else { 0.8 * rng.random::<f64>() };
             let orientation =
-                if strong { wrap(theta_h - sample(offset, 40.0, &mut rng)) } else { wrap(rng.random::<f64>() * 6.28) };
+                if strong { wrap(theta_h - sample(offset, 40.0, &mut rng)) } else { wrap(rng.random::<f64>() * TAU) };
             let prediction = Some(wrap(orientation + offset));
             let mu0 = if strong { 0.2 } else { 0.6 };
             f.record(seq, (response, orientation), prediction, (Some(theta_h), mu0));

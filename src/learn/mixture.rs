@@ -32,9 +32,9 @@ pub struct Mixture {
     pub components: Vec<Component>,
     /// Total weight of the data the mixture was fitted to (N_f).
     pub n: f64,
-    /// Log-likelihood of that data.
+    /// Log-likelihood of that data (0 for a [`mode_model`]).
     pub log_likelihood: f64,
-    /// The ICL criterion value of this fit (lower is better).
+    /// The ICL criterion value of this fit, lower is better (0 for a [`mode_model`]).
     pub icl: f64,
 }
 
@@ -327,7 +327,8 @@ pub fn refine_data(data: &Data, start: &Mixture, opt: &FitOptions) -> Mixture {
 /// concentrated component (weight = its share of the points, κ = A⁻¹ of their R̄); the rest
 /// is a uniform (κ = 0) component. Used for features that cannot be chosen yet, so that they
 /// keep recording sensible predictions (the offset mode, as k* of a full fit would give)
-/// without paying for EM. The likelihood is exact for this two-component mixture; `icl` is its BIC.
+/// without paying for EM. Its `log_likelihood` and `icl` are not evaluated (left at 0): that
+/// pass would cost more than the model itself, and nothing selects among lazy models.
 pub fn mode_model(data: &Data, half_window: f64, kappa_max: f64) -> Option<Mixture> {
     if data.is_empty() || data.total <= 0.0 {
         return None;
@@ -369,12 +370,8 @@ pub fn mode_model(data: &Data, half_window: f64, kappa_max: f64) -> Option<Mixtu
     if share < 1.0 {
         comps.push(Component { weight: 1.0 - share, mu: 0.0, kappa: 0.0 });
     }
-    let p = prepare(&comps);
-    let mut resp = vec![0.0; comps.len()];
-    let ll: f64 = (0..data.len()).map(|i| data.w[i] * e_point(&p, data.cos[i], data.sin[i], &mut resp)).sum();
-    let k = comps.len();
-    let mut m = finish(comps, ll, 0.0, data.total);
-    m.icl = -2.0 * ll + (3 * k - 1) as f64 * data.total.max(1.0).ln();
+    let mut m = finish(comps, 0.0, 0.0, data.total);
+    m.icl = 0.0;
     Some(m)
 }
 
@@ -464,7 +461,6 @@ mod tests {
         let m = mode_model(&CircularData::new(&xs, None), 20f64.to_radians(), 1000.0).unwrap();
         let k = m.most_concentrated(3.0).unwrap();
         assert!(circular_distance(k.mu, -1.2) < 2f64.to_radians(), "{m:?}");
-        assert!(m.log_likelihood.is_finite());
     }
 
     #[test]
