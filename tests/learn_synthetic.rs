@@ -235,3 +235,38 @@ fn frozen_learner_does_not_change() {
     }
     assert_eq!(a, before);
 }
+
+#[test]
+fn feature_sets_and_instance_lists_stay_bounded() {
+    let params = LearnerParams {
+        feature_cap: 8,
+        instance_cap: 40,
+        prune_period: 10,
+        prune_min_age: 20,
+        ..LearnerParams::default()
+    };
+    let mut learner = VisualLearner::new(params).unwrap();
+    let mut added = 0;
+    for trial in 0..200 {
+        let before: usize = FingerClass::ALL.iter().map(|&c| learner.features(c).len()).sum();
+        step(&mut learner, 6, trial);
+        let after: usize = FingerClass::ALL.iter().map(|&c| learner.features(c).len()).sum();
+        added += after.saturating_sub(before);
+        for c in FingerClass::ALL {
+            let state = &learner.classes[c.index()];
+            assert!(state.features.len() <= 8, "{}", state.features.len());
+            assert!(state.instances.len() <= 40);
+            let oldest = state.instances.front().map_or(0, |i| i.seq);
+            assert!(state
+                .features
+                .iter()
+                .all(|f| f.occurrences.len() <= 40 && f.occurrences.iter().all(|o| o.seq >= oldest)));
+        }
+    }
+    assert!(added > 10, "the learner kept adding features: {added}");
+    // The summaries serialise and parse back unchanged.
+    let summaries = learner.summaries();
+    let json = serde_json::to_string(&summaries).unwrap();
+    let back: Vec<preshape::learn::FeatureSummary<Proto>> = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, summaries);
+}

@@ -220,7 +220,10 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             let meas: Vec<Measurement> = feats
                 .iter()
                 .filter_map(|f| {
-                    space.evaluate(&f.feature, image).map(|(response, orientation)| Measurement {
+                    // Non-finite measurements are treated as absent (they would poison the fits).
+                    let (response, orientation) =
+                        space.evaluate(&f.feature, image).filter(|(r, o)| r.is_finite() && o.is_finite())?;
+                    Some(Measurement {
                         id: f.id,
                         response,
                         orientation,
@@ -282,10 +285,13 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let p = self.params.clone();
         let ci = grasp.class.index();
         let mu0 = match grasp.final_azimuth {
-            Some(_) => grasp.mu0.unwrap_or(p.mu0_poor).min(p.mu0_poor),
-            None => p.mu0_poor,
+            Some(t) if t.is_finite() => {
+                grasp.mu0.filter(|m| m.is_finite()).unwrap_or(p.mu0_poor).clamp(0.0, p.mu0_poor)
+            }
+            _ => p.mu0_poor,
         };
-        let theta_h = grasp.final_azimuth;
+        // A non-finite θ_H (or executed azimuth) is treated as a failed grasp.
+        let theta_h = grasp.final_azimuth.filter(|t| t.is_finite() && grasp.azimuth.is_finite());
         let episode = self.episodes;
         let meas = rec.measurements[ci].clone();
         // Step 5: append the instance.
@@ -295,9 +301,9 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         cls.instances.push_back(Instance {
             seq,
             episode,
-            azimuth: grasp.azimuth,
+            azimuth: if grasp.azimuth.is_finite() { grasp.azimuth } else { 0.0 },
             final_azimuth: theta_h,
-            mu0: grasp.mu0,
+            mu0: grasp.mu0.filter(|m| m.is_finite()),
             probes: grasp.probes,
         });
         cls.mu0_sum += mu0;
@@ -346,7 +352,8 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                     }
                     let mut lf = LearnedFeature::new(self.next_id, f, episode);
                     self.next_id += 1;
-                    if let Some(m) = space.evaluate(&lf.feature, image) {
+                    if let Some(m) = space.evaluate(&lf.feature, image).filter(|(r, o)| r.is_finite() && o.is_finite())
+                    {
                         lf.record(seq, m, None, (theta_h, mu0));
                     }
                     report.added.push(lf.id);

@@ -36,7 +36,7 @@ pub struct LearnerParams {
     /// Features older than `prune_min_age` with KSD below this are pruned.
     pub prune_min_ksd: f64,
     /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
-    /// and in the class exploration score.
+    /// and in the class exploration score; larger measured μ0 are capped at it.
     pub mu0_poor: f64,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
