@@ -36,7 +36,7 @@ pub struct LearnerParams {
     /// Features older than `prune_min_age` with KSD below this are pruned.
     pub prune_min_ksd: f64,
     /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
-    /// and in the class exploration score.
+    /// and in the class exploration score; larger measured μ0 are capped at it.
     pub mu0_poor: f64,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
@@ -46,6 +46,10 @@ pub struct LearnerParams {
     pub explore_tau: f64,
     /// A warm-started refit does full model selection again once N_f grows by this factor.
     pub reselect_growth: f64,
+    /// Half width (degrees) of the arc the cheap mode model of a not-yet-usable feature averages.
+    pub mode_half_window_deg: f64,
+    /// EM iterations of a warm-started refit.
+    pub warm_iterations: usize,
     /// Below this N_f every refit does full model selection.
     pub reselect_below: usize,
 }
@@ -67,11 +71,13 @@ impl Default for LearnerParams {
             prune_min_age: 60,
             prune_min_ksd: 0.2,
             mu0_poor: 2.0,
-            explore_start: 0.2,
+            explore_start: 0.3,
             explore_end: 0.02,
-            explore_tau: 150.0,
+            explore_tau: 300.0,
             reselect_growth: 1.25,
             reselect_below: 60,
+            warm_iterations: 20,
+            mode_half_window_deg: 20.0,
         }
     }
 }
@@ -97,6 +103,8 @@ impl LearnerParams {
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
         check_positive("explore_tau", self.explore_tau)?;
         check_range("reselect_growth", self.reselect_growth, 1.0, 100.0)?;
+        check_range("mode_half_window_deg", self.mode_half_window_deg, 1.0, 180.0)?;
+        check_range("warm_iterations", self.warm_iterations as f64, 1.0, 10_000.0)?;
         check_non_negative("reselect_below", self.reselect_below as f64)?;
         Ok(())
     }
