@@ -1,6 +1,6 @@
-//! Expected grasp quality of a feature's recommendations, Ê[μ0(f)] (Piater Eq. 6.8).
+//! Expected grasp quality of a feature's recommendations, Ê(μ0(f)) (Piater Eq. 6.8).
 
-/// Ê[μ0] = Σ_i μ0_i p(Δθ_i) / Σ_i p(Δθ_i) over `(μ0_i, Δθ_i)` pairs.
+/// Ê(μ0) = Σ_i μ0_i p(Δθ_i) / Σ_i p(Δθ_i) over `(μ0_i, Δθ_i)` pairs.
 ///
 /// The density evaluated is that of the component k* the feature recommends from,
 /// centred on the prediction: p(Δθ) = p_vM(Δθ | 0, κ_k*), with Δθ_i = |θ_H − θ_h(f)| the

@@ -1,5 +1,5 @@
 //! A learned feature: its structure, its record of occurrences, and its model
-//! (α_f, KSD_f, the von Mises mixture of offsets, Ê[μ0]) refitted by Algorithm 6.1.
+//! (α_f, KSD_f, the von Mises mixture of offsets, Ê(μ0)) refitted by Algorithm 6.1.
 
 use std::collections::VecDeque;
 
@@ -51,7 +51,7 @@ pub struct LearnedFeature<F> {
     pub threshold: Threshold,
     /// The mixture of offsets over occurrences with f_f > α_f.
     pub mixture: Option<Mixture>,
-    /// Ê[μ0(f)] (Eq. 6.8).
+    /// Ê(μ0(f)) (Eq. 6.8).
     pub expected_mu0: Option<f64>,
     /// N_f at the last full model selection (warm starts in between).
     pub n_at_selection: f64,
@@ -97,7 +97,7 @@ impl<F> LearnedFeature<F> {
     }
 
     /// Algorithm 6.1: (1) α_f, KSD_f from the occurrences labelled by t_Δθ; (2) the mixture of
-    /// offsets over occurrences with f_f > α_f; (3) Ê[μ0] (Eq. 6.8).
+    /// offsets over occurrences with f_f > α_f; (3) Ê(μ0) (Eq. 6.8).
     ///
     /// Occurrences without a recorded prediction (the feature had no model yet) carry no label;
     /// while *no* occurrence is labelled the model is provisional: α below every response, KSD 0
@@ -155,7 +155,7 @@ impl<F> LearnedFeature<F> {
                 }
             }
         };
-        // Ê[μ0] matters only for a feature that can be chosen (None otherwise: saves time).
+        // Ê(μ0) matters only for a feature that can be chosen (None otherwise: saves time).
         self.expected_mu0 =
             if !characteristic { None } else { self.offset(p.min_component_points) }.and_then(|(_, kappa)| {
                 let pairs: Vec<(f64, f64)> = self

@@ -78,7 +78,7 @@ pub struct Recommendation {
     pub azimuth: Option<f64>,
     /// Id of f*_c, when a feature is present.
     pub feature: Option<u64>,
-    /// Score per class (index by [`FingerClass::index`]): Ê[μ0(f*_c)] or, with no feature
+    /// Score per class (index by [`FingerClass::index`]): Ê(μ0(f*_c)) or, with no feature
     /// present, the class's mean μ0 (0 before any grasp).
     pub scores: [f64; 2],
     /// Measurements of every feature of each class in this image.
@@ -198,7 +198,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     }
 
     /// Algorithm 6.2 steps 1–4: measure F_2 and F_3, take f*_c = argmax KSD among present
-    /// features, choose c = argmin Ê[μ0(f*_c)], and θ_h = θ_f* + μ_k*.
+    /// features, choose c = argmin Ê(μ0(f*_c)), and θ_h = θ_f* + μ_k*.
     ///
     /// On-line exploration (ALGORITHMS.md §7): a class with no present feature is scored by the
     /// mean μ0 of its own past grasps (0 before any), so an untried or promising class is
@@ -263,7 +263,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// Algorithm 6.2 steps 5–10 for the executed grasp `grasp` following `rec`.
     ///
     /// A failed grasp (θ_H = None) is recorded with error π and μ0 = `mu0_poor`: it counts as a
-    /// false prediction for every feature's KSD, lowers Ê[μ0] of features that recommended it,
+    /// false prediction for every feature's KSD, lowers Ê(μ0) of features that recommended it,
     /// contributes no offset to any mixture, and always triggers the refit (step 7) and, lacking
     /// θ_H to check a renewed prediction against, the addition of new features (step 10).
     pub fn learn<S>(

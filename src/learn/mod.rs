@@ -1,5 +1,13 @@
 //! The online visual learner (Piater ch. 6): von Mises mixtures, KSD thresholds, expected μ0,
 //! Algorithms 6.1/6.2, generic over a [`FeatureSpace`].
+//!
+//! Design choices beyond the dissertation (each documented where it lives): EM with an exact
+//! κ step instead of gradient ascent ([`mixture`]); features ranked by a lower confidence
+//! bound of KSD_f ([`ksd::Threshold::lower_bound`]); a cheap mode model for features that
+//! cannot be chosen yet and warm-started EM between full ICL selections
+//! ([`LearnedFeature::refit`]); on-line exploration by the class mean μ0 plus a decaying
+//! ε ([`VisualLearner::recommend`]); failed grasps and μ0 = ∞ as `mu0_poor`
+//! ([`VisualLearner::learn`]); a KSD-based pruning rule with a hard cap per class.
 pub mod expected;
 pub mod feature;
 pub mod ksd;
@@ -12,7 +20,7 @@ pub mod von_mises;
 
 pub use feature::{LearnedFeature, Occurrence};
 pub use learner::{ClassState, GraspRecord, Instance, LearnReport, Measurement, Recommendation, VisualLearner};
-pub use mixture::{Component, FitOptions, Mixture};
+pub use mixture::{CircularData, Component, FitOptions, Mixture};
 pub use params::LearnerParams;
 pub use space::{FeatureSpace, FingerClass};
 pub use summary::FeatureSummary;

@@ -25,7 +25,7 @@ pub struct FeatureSummary<F> {
     pub n_modelled: f64,
     /// Offset μ_k* it recommends from, if any.
     pub offset: Option<f64>,
-    /// Ê[μ0(f)].
+    /// Ê(μ0(f)).
     pub expected_mu0: Option<f64>,
     /// Times it provided the executed recommendation.
     pub times_chosen: u64,
