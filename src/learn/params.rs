@@ -48,7 +48,8 @@ pub struct LearnerParams {
     pub reselect_growth: f64,
     /// Half width (degrees) of the arc the cheap mode model of a not-yet-usable feature averages.
     pub mode_half_window_deg: f64,
-    /// EM iterations of a warm-started refit.
+    /// EM iterations of a warm-started refit (EM resumes from the last fit at every refit, so
+    /// its iterations are spread over successive updates).
     pub warm_iterations: usize,
     /// Below this N_f every refit does full model selection.
     pub reselect_below: usize,
@@ -76,7 +77,7 @@ impl Default for LearnerParams {
             explore_tau: 300.0,
             reselect_growth: 1.25,
             reselect_below: 60,
-            warm_iterations: 20,
+            warm_iterations: 5,
             mode_half_window_deg: 20.0,
         }
     }
