@@ -156,8 +156,9 @@ fn prepare(c: &[Component]) -> Vec<Prepared> {
         .collect()
 }
 
-/// E-step for one point: fills `resp` with responsibilities, returns ln p_mix.
-fn e_point(p: &[Prepared], cos: f64, sin: f64, resp: &mut [f64]) -> f64 {
+/// E-step for one point: fills `resp` with responsibilities, returns (ln p_mix, entropy of
+/// the responsibilities). The entropy uses ln r_k = l_k − ln p_mix, so it costs no logarithm.
+fn e_point(p: &[Prepared], cos: f64, sin: f64, resp: &mut [f64]) -> (f64, f64) {
     let mut max = f64::NEG_INFINITY;
     for (k, c) in p.iter().enumerate() {
         // κ cos(θ−μ) − κ − ln(2π I0e(κ)) + ln P(k)
@@ -166,14 +167,24 @@ fn e_point(p: &[Prepared], cos: f64, sin: f64, resp: &mut [f64]) -> f64 {
         max = max.max(l);
     }
     let mut sum = 0.0;
+    let mut weighted = 0.0;
     for r in resp.iter_mut() {
-        *r = (*r - max).exp();
+        let l = *r;
+        *r = (l - max).exp();
         sum += *r;
+        weighted += *r * (l - max);
     }
-    for r in resp.iter_mut() {
-        *r /= sum;
+    let mut entropy = 0.0;
+    if sum > 0.0 {
+        let ln_sum = sum.ln();
+        for r in resp.iter_mut() {
+            *r /= sum;
+        }
+        // H = −Σ r_k ln r_k = ln Σ − Σ r_k (l_k − max)
+        entropy = (ln_sum - weighted / sum).max(0.0);
+        return (max + ln_sum, entropy);
     }
-    max + sum.ln()
+    (max, entropy)
 }
 
 /// Runs EM from `init`; returns (components, log-likelihood, soft-assignment entropy).
@@ -188,7 +199,7 @@ fn em(data: &Data, mut comps: Vec<Component>, opt: &FitOptions) -> (Vec<Componen
         acc.iter_mut().for_each(|a| *a = (0.0, 0.0, 0.0));
         let mut ll = 0.0;
         for i in 0..n {
-            ll += data.w[i] * e_point(&p, data.cos[i], data.sin[i], &mut resp);
+            ll += data.w[i] * e_point(&p, data.cos[i], data.sin[i], &mut resp).0;
             for (a, &r) in acc.iter_mut().zip(&resp) {
                 let wr = data.w[i] * r;
                 a.0 += wr;
@@ -218,8 +229,9 @@ fn em(data: &Data, mut comps: Vec<Component>, opt: &FitOptions) -> (Vec<Componen
     let p = prepare(&comps);
     let (mut ll, mut ent) = (0.0, 0.0);
     for i in 0..n {
-        ll += data.w[i] * e_point(&p, data.cos[i], data.sin[i], &mut resp);
-        ent -= data.w[i] * resp.iter().filter(|&&r| r > 0.0).map(|&r| r * r.ln()).sum::<f64>();
+        let (l, h) = e_point(&p, data.cos[i], data.sin[i], &mut resp);
+        ll += data.w[i] * l;
+        ent += data.w[i] * h;
     }
     let _ = prev;
     (comps, ll, ent)
