@@ -72,6 +72,31 @@ pub fn upscale(img: &RgbImage, factor: u32) -> RgbImage {
     RgbImage::from_fn(img.width() * f, img.height() * f, |x, y| *img.get_pixel(x / f, y / f))
 }
 
+/// Tiles `images` row by row, `cols` per row (at least 1), each in a cell as
+/// large as the largest image, `gap` pixels of `background` between cells.
+/// No images give a 0×0 picture.
+pub fn tile<P: image::Pixel>(
+    images: &[image::ImageBuffer<P, Vec<P::Subpixel>>],
+    cols: u32,
+    gap: u32,
+    background: P,
+) -> image::ImageBuffer<P, Vec<P::Subpixel>> {
+    if images.is_empty() {
+        return image::ImageBuffer::new(0, 0);
+    }
+    let cols = cols.clamp(1, images.len() as u32);
+    let rows = (images.len() as u32).div_ceil(cols);
+    let cw = images.iter().map(|i| i.width()).max().unwrap_or(0);
+    let ch = images.iter().map(|i| i.height()).max().unwrap_or(0);
+    let (w, h) = (cols * cw + (cols - 1) * gap, rows * ch + (rows - 1) * gap);
+    let mut sheet = image::ImageBuffer::from_pixel(w, h, background);
+    for (k, img) in images.iter().enumerate() {
+        let (x0, y0) = ((k as u32 % cols) * (cw + gap), (k as u32 / cols) * (ch + gap));
+        image::imageops::replace(&mut sheet, img, x0 as i64, y0 as i64);
+    }
+    sheet
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

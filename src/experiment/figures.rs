@@ -63,20 +63,7 @@ pub fn grasp_picture(
 
 /// Tiles RGB images row by row, `cols` per row, with a white gap of 4 px.
 pub fn tile_rgb(images: &[RgbImage], cols: u32) -> RgbImage {
-    let gap = 4;
-    if images.is_empty() {
-        return RgbImage::new(1, 1);
-    }
-    let cols = cols.clamp(1, images.len() as u32);
-    let rows = (images.len() as u32).div_ceil(cols);
-    let cw = images.iter().map(|i| i.width()).max().unwrap_or(1);
-    let ch = images.iter().map(|i| i.height()).max().unwrap_or(1);
-    let mut sheet = RgbImage::from_pixel(cols * cw + (cols - 1) * gap, rows * ch + (rows - 1) * gap, Rgb([255; 3]));
-    for (k, im) in images.iter().enumerate() {
-        let (x0, y0) = ((k as u32 % cols) * (cw + gap), (k as u32 / cols) * (ch + gap));
-        image::imageops::replace(&mut sheet, im, x0 as i64, y0 as i64);
-    }
-    sheet
+    draw::tile(images, cols, 4, Rgb([255; 3]))
 }
 
 /// Each feature drawn on the image (of `examples`) where it matched best.
@@ -102,6 +89,7 @@ mod tests {
     fn tiles_lay_out_row_by_row() {
         let a = RgbImage::from_pixel(10, 8, Rgb([1, 2, 3]));
         let s = tile_rgb(&[a.clone(), a.clone(), a], 2);
+        assert_eq!(tile_rgb(&[], 3).width(), 0);
         assert_eq!((s.width(), s.height()), (24, 20));
         assert_eq!(*s.get_pixel(14, 0), Rgb([1, 2, 3]));
         assert_eq!(*s.get_pixel(14, 12), Rgb([255; 3]));

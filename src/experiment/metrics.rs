@@ -35,7 +35,8 @@ pub struct Figures {
     pub by_object: Option<BTreeMap<String, Figures>>,
 }
 
-fn median(sorted: &[f64]) -> f64 {
+/// Median of an ascending slice (NaN when empty).
+pub(crate) fn median(sorted: &[f64]) -> f64 {
     let n = sorted.len();
     if n == 0 {
         return f64::NAN;

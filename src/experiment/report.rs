@@ -44,15 +44,11 @@ pub struct Summary {
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
     v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
+    if v.is_empty() {
+        0.0
     } else {
-        (v[n / 2 - 1] + v[n / 2]) / 2.0
+        super::metrics::median(&v)
     }
 }
 

@@ -8,23 +8,7 @@ pub const SHEET_GAP: u32 = 2;
 /// Tiles `images` row by row, `cols` per row (at least 1), each in a cell as large as the
 /// largest image, separated by [`SHEET_GAP`] white pixels. No images give a 0×0 sheet.
 pub fn contact_sheet(images: &[GrayImage], cols: u32) -> GrayImage {
-    if images.is_empty() {
-        return GrayImage::new(0, 0);
-    }
-    let cols = cols.clamp(1, images.len() as u32);
-    let rows = (images.len() as u32).div_ceil(cols);
-    let cw = images.iter().map(|i| i.width()).max().unwrap_or(0);
-    let ch = images.iter().map(|i| i.height()).max().unwrap_or(0);
-    let (w, h) = (cols * cw + (cols - 1) * SHEET_GAP, rows * ch + (rows - 1) * SHEET_GAP);
-    let mut sheet = GrayImage::from_pixel(w, h, Luma([255]));
-    for (k, img) in images.iter().enumerate() {
-        let (c, r) = (k as u32 % cols, k as u32 / cols);
-        let (x0, y0) = (c * (cw + SHEET_GAP), r * (ch + SHEET_GAP));
-        for (x, y, p) in img.enumerate_pixels() {
-            sheet.put_pixel(x0 + x, y0 + y, *p);
-        }
-    }
-    sheet
+    crate::draw::tile(images, cols, SHEET_GAP, Luma([255]))
 }
 
 #[cfg(test)]

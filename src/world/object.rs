@@ -112,28 +112,19 @@ impl ObjectSpec {
 
     /// Draws an object of the given category (ALGORITHMS.md §1).
     pub fn sample_category(params: &ObjectParams, category: Category, rng: &mut impl RngExt) -> Self {
-        let t = TRUNCATE_SIGMAS;
         let section = match category {
             Category::Cube => {
                 let c = &params.cube;
-                let a = truncated_normal(
-                    rng,
-                    c.side_mean,
-                    c.side_std,
-                    c.side_mean - t * c.side_std,
-                    c.side_mean + t * c.side_std,
-                );
-                let rel = truncated_normal(rng, 0.0, c.aspect_std, -t * c.aspect_std, t * c.aspect_std);
-                let b = a * (1.0 + rel);
-                let dev = truncated_normal(rng, 0.0, c.angle_std_deg, -t * c.angle_std_deg, t * c.angle_std_deg);
+                let a = normal_within_sigmas(rng, c.side_mean, c.side_std);
+                let b = a * (1.0 + normal_within_sigmas(rng, 0.0, c.aspect_std));
+                let dev = normal_within_sigmas(rng, 0.0, c.angle_std_deg);
                 CrossSection::Polygon(parallelogram(a, b, (90.0 + dev).to_radians()))
             }
             Category::Triangle => {
                 let p = &params.triangle;
-                let (lo, hi) = (p.side_mean - t * p.side_std, p.side_mean + t * p.side_std);
                 let mut sides = [p.side_mean; 3];
                 for _ in 0..1000 {
-                    let s = [0, 1, 2].map(|_| truncated_normal(rng, p.side_mean, p.side_std, lo, hi));
+                    let s = [0, 1, 2].map(|_| normal_within_sigmas(rng, p.side_mean, p.side_std));
                     if triangle_angles(s).is_some_and(|ang| {
                         ang.iter().all(|a| (p.min_angle_deg..=p.max_angle_deg).contains(&a.to_degrees()))
                     }) {
@@ -144,26 +135,13 @@ impl ObjectSpec {
                 CrossSection::Polygon(triangle_from_sides(sides))
             }
             Category::Cylinder => {
-                let c = &params.cylinder;
-                CrossSection::Circle(truncated_normal(
-                    rng,
-                    c.radius_mean,
-                    c.radius_std,
-                    c.radius_mean - t * c.radius_std,
-                    c.radius_mean + t * c.radius_std,
-                ))
+                CrossSection::Circle(normal_within_sigmas(rng, params.cylinder.radius_mean, params.cylinder.radius_std))
             }
         };
-        let height = truncated_normal(
-            rng,
-            params.height_mean,
-            params.height_std,
-            params.height_mean - t * params.height_std,
-            params.height_mean + t * params.height_std,
-        );
+        let height = normal_within_sigmas(rng, params.height_mean, params.height_std);
         let azimuth = rng.random::<f64>() * TAU;
         let o = params.offset_std;
-        let center = [truncated_normal(rng, 0.0, o, -t * o, t * o), truncated_normal(rng, 0.0, o, -t * o, t * o)];
+        let center = [normal_within_sigmas(rng, 0.0, o), normal_within_sigmas(rng, 0.0, o)];
         let [a0, a1] = params.albedo_range;
         let albedo = a0 + (a1 - a0) * rng.random::<f64>();
         Self { category, section, height, center, azimuth, albedo, density: params.density }
@@ -258,6 +236,12 @@ impl ObjectSpec {
         };
         GroundTruth { category: self.category, symmetry, face_normals, face_midpoints, vertices }
     }
+}
+
+/// N(mean, std²) truncated to mean ± [`TRUNCATE_SIGMAS`]·std.
+fn normal_within_sigmas(rng: &mut impl RngExt, mean: f64, std: f64) -> f64 {
+    let t = TRUNCATE_SIGMAS * std;
+    truncated_normal(rng, mean, std, mean - t, mean + t)
 }
 
 /// Shoelace area of a polygon.
