@@ -30,6 +30,9 @@ struct Common {
     /// No progress bars.
     #[arg(long, global = true)]
     quiet: bool,
+    /// Hand model (URDF); without it the embedded robots/stanford_jpl_hand.urdf is used.
+    #[arg(long, global = true, value_name = "FILE")]
+    urdf: Option<PathBuf>,
     /// Worker threads (default: all cores).
     #[arg(long, global = true, value_name = "N")]
     threads: Option<usize>,
@@ -181,7 +184,7 @@ fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
         }
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| CommandError::Run(e.to_string()))?;
     }
-    let opts = RunOptions { quiet: c.quiet, scene_file: c.scene.as_ref().map(|p| p.display().to_string()) };
+    let opts = RunOptions { quiet: c.quiet, urdf: c.urdf };
     match cli.command {
         Command::Grasp { object, fingers, azimuth, seed, json, render } => {
             commands::grasp(&scene, &opts, object.into(), fingers, azimuth, seed, json, render.as_deref())

@@ -45,3 +45,29 @@ fn missing_scene_file_and_bad_override_exit_2() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("render.noise_sigma"), "{err}");
 }
+
+#[test]
+fn malformed_urdf_exits_2_naming_file_and_problem() {
+    let p = temp_file("broken.urdf", "<robot name=\"x\"><link name=\"palm\"></robot>");
+    let (code, err) = preshape(&["grasp", "--object", "cube", "--fingers", "2", "--urdf", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("broken.urdf"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/stanford_jpl_hand.urdf")).unwrap();
+    // Drop the thumb's fingertip link: an incomplete model.
+    let start = text.find("<link name=\"f0_tip\"").expect("the model names its thumb tip f0_tip");
+    let end = start + text[start..].find("</link>").unwrap() + "</link>".len();
+    let p = temp_file("no_tip.urdf", &format!("{}{}", &text[..start], &text[end..]));
+    let (code, err) = preshape(&["grasp", "--object", "cube", "--fingers", "2", "--urdf", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no_tip.urdf") && err.contains("f0_tip"), "{err}");
+}
+
+#[test]
+fn unreadable_image_exits_2() {
+    let p = temp_file("not_a.png", "hello");
+    let (code, err) = preshape(&["features", "--image", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not_a.png"), "{err}");
+}

@@ -43,12 +43,16 @@ pub fn run_err(e: impl std::fmt::Display) -> CommandError {
 pub struct RunOptions {
     /// Hide progress bars.
     pub quiet: bool,
-    /// The scene file given, for reports (`None`: the embedded default).
-    pub scene_file: Option<String>,
+    /// The hand's URDF (`None`: the embedded model).
+    pub urdf: Option<std::path::PathBuf>,
 }
 
-fn pipeline(scene: &Scene, seed: u64) -> Result<Pipeline<'_>, CommandError> {
-    Pipeline::new(scene, seed).map_err(bad_input)
+fn pipeline<'a>(scene: &'a Scene, opts: &RunOptions, seed: u64) -> Result<Pipeline<'a>, CommandError> {
+    let mut p = Pipeline::new(scene, seed).map_err(bad_input)?;
+    if let Some(path) = &opts.urdf {
+        p.hand = crate::hand::HandModel::from_file(path).map_err(bad_input)?;
+    }
+    Ok(p)
 }
 
 fn ensure_parent(path: &Path) -> Result<(), CommandError> {
@@ -64,7 +68,7 @@ fn ensure_parent(path: &Path) -> Result<(), CommandError> {
 #[allow(clippy::too_many_arguments)]
 pub fn grasp(
     scene: &Scene,
-    _opts: &RunOptions,
+    opts: &RunOptions,
     object: Category,
     fingers: u8,
     azimuth_deg: Option<f64>,
@@ -75,7 +79,7 @@ pub fn grasp(
     if azimuth_deg.is_some_and(|a| !a.is_finite()) {
         return Err(bad_input("--azimuth must be a finite number of degrees"));
     }
-    let p = pipeline(scene, seed)?;
+    let p = pipeline(scene, opts, seed)?;
     let trial = p.trial(Phase::Train.key(0), Some(object));
     let class = if fingers == 3 { FingerClass::Three } else { FingerClass::Two };
     let random_az = {
@@ -163,7 +167,7 @@ fn print_summary(summary: &Summary, out: &Path) {
 
 /// `preshape haptic`.
 pub fn haptic(scene: &Scene, opts: &RunOptions, episodes: u64, seed: u64, out: &Path) -> Result<(), CommandError> {
-    let p = pipeline(scene, seed)?;
+    let p = pipeline(scene, opts, seed)?;
     let summary = super::haptic::run_haptic(&p, opts, episodes, out)?;
     print_summary(&summary, out);
     Ok(())
@@ -198,7 +202,7 @@ pub fn learn(
     out: &Path,
     resume: bool,
 ) -> Result<(), CommandError> {
-    let p = pipeline(scene, seed)?;
+    let p = pipeline(scene, opts, seed)?;
     let t0 = std::time::Instant::now();
     let run = run_online(&p, opts, episodes, out, resume)?;
     let recs = &run.records;
@@ -229,7 +233,7 @@ pub fn compare(
     seed: u64,
     out: &Path,
 ) -> Result<(), CommandError> {
-    let p = pipeline(scene, seed)?;
+    let p = pipeline(scene, opts, seed)?;
     let summary = super::compare::run_compare(&p, opts, train, test, out)?;
     print_summary(&summary, out);
     Ok(())
@@ -238,7 +242,7 @@ pub fn compare(
 /// `preshape render`: one image, or `count` images as a contact sheet.
 pub fn render(
     scene: &Scene,
-    _opts: &RunOptions,
+    opts: &RunOptions,
     object: Option<Category>,
     seed: u64,
     count: u32,
@@ -247,7 +251,7 @@ pub fn render(
     if count == 0 {
         return Err(bad_input("--count must be at least 1"));
     }
-    let p = pipeline(scene, seed)?;
+    let p = pipeline(scene, opts, seed)?;
     let images: Vec<GrayImage> = (0..count as u64).map(|i| p.trial(Phase::Train.key(i), object).image).collect();
     let img = if count == 1 {
         images.into_iter().next().expect("one image")
@@ -261,8 +265,8 @@ pub fn render(
 }
 
 /// `preshape gallery`: the reference pictures of `renders/`.
-pub fn gallery(scene: &Scene, _opts: &RunOptions, seed: u64, out: &Path) -> Result<(), CommandError> {
-    let p = pipeline(scene, seed)?;
+pub fn gallery(scene: &Scene, opts: &RunOptions, seed: u64, out: &Path) -> Result<(), CommandError> {
+    let p = pipeline(scene, opts, seed)?;
     std::fs::create_dir_all(out).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
     let save_gray = |name: &str, img: &GrayImage| {
         write_png_atomic(&out.join(name), img).map_err(|e| run_err(format!("{}: {e}", out.join(name).display())))
