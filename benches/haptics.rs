@@ -57,5 +57,26 @@ fn bench_grasp(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_mu0, bench_grasp);
+/// Full physical grasps as the experiments run them: a fresh rapier world, pre-shape,
+/// approaches, probes until convergence, and the lift test (one core, default scene).
+fn bench_physical_grasp(c: &mut Criterion) {
+    use preshape::cue::Preshape;
+    use preshape::experiment::episode::{Phase, Pipeline};
+    use preshape::learn::FingerClass;
+    let scene = preshape::scene::Scene::default();
+    let p = Pipeline::new(&scene, 1).unwrap();
+    let mut g = c.benchmark_group("grasp");
+    g.sample_size(20);
+    for (cat, class) in [(Category::Cube, FingerClass::Two), (Category::Triangle, FingerClass::Three)] {
+        let trial = p.trial(Phase::Train.key(3), Some(cat));
+        let preshape = Preshape { class, azimuth: 0.4, cued: false, feature_id: None };
+        let probes = p.grasp(&trial, &preshape).unwrap().outcome.probes;
+        g.bench_function(format!("physical_{}_fingers_{cat}_{probes}_probes_with_lift", class.fingers()), |b| {
+            b.iter(|| p.grasp(black_box(&trial), &preshape).unwrap().outcome.probes)
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_mu0, bench_grasp, bench_physical_grasp);
 criterion_main!(benches);
