@@ -162,3 +162,28 @@ fn resume_with_another_seed_is_bad_input() {
     assert!(String::from_utf8_lossy(&res.stderr).contains("--seed 1"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let (a, b) = (out_dir("threads-1"), out_dir("threads-2"));
+    for (dir, threads) in [(&a, "1"), (&b, "2")] {
+        run(&[
+            "compare",
+            "--train",
+            "4",
+            "--test",
+            "4",
+            "--seed",
+            "8",
+            "--threads",
+            threads,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+    }
+    let (ea, eb) = (without_timing(lines(&a.join("episodes.jsonl"))), without_timing(lines(&b.join("episodes.jsonl"))));
+    assert_eq!(ea.len(), 4 + 4 * 4);
+    assert_eq!(ea, eb);
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}

@@ -78,6 +78,13 @@ pub fn features_sheet(features: &[&Feature], examples: &[(GrayImage, Measurement
             Some(crate::vision::draw::draw_feature(best.1, f, best.2, FIGURE_SCALE))
         })
         .collect();
+    if tiles.is_empty() {
+        // Nothing learned yet: the plain view, so the file is still a valid picture.
+        return examples.first().map_or_else(
+            || RgbImage::from_pixel(1, 1, Rgb([255; 3])),
+            |(img, _)| draw::upscale(&draw::to_rgb(img), FIGURE_SCALE),
+        );
+    }
     tile_rgb(&tiles, cols)
 }
 
