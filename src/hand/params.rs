@@ -55,6 +55,16 @@ pub struct HandParams {
     pub lift_time: f64,
     /// Lift test: how long the raised grasp is held (s).
     pub hold_time: f64,
+    /// Lift test: tangential stiffness with which a gripping fingertip holds its place (N/m);
+    /// the normal force is the grip force itself (hybrid force/position control).
+    pub grip_tangential_stiffness: f64,
+    /// Lift test: tangential damping of a gripping fingertip (N·s/m).
+    pub grip_tangential_damping: f64,
+    /// Lift test: the joint motors' own stiffness while they realise the grip torques (N·m/rad),
+    /// re-anchored every step (see `physical_hand`), small so the normal force stays the grip force.
+    pub grip_motor_stiffness: f64,
+    /// Lift test: the joint motors' damping while gripping (N·m·s/rad); small for the same reason.
+    pub grip_motor_damping: f64,
     /// Lift test: the largest slip of the object relative to the hand that still counts as held (m).
     pub max_slip: f64,
 }
@@ -85,6 +95,10 @@ impl Default for HandParams {
             squeeze_time: 0.04,
             lift_time: 0.15,
             hold_time: 0.3,
+            grip_tangential_stiffness: 1000.0,
+            grip_tangential_damping: 4.0,
+            grip_motor_stiffness: 1.0,
+            grip_motor_damping: 0.002,
             max_slip: 0.01,
         }
     }
@@ -121,6 +135,10 @@ impl HandParams {
         check_range("squeeze_time", self.squeeze_time, 0.0, 1.0)?;
         check_range("lift_time", self.lift_time, 0.01, 2.0)?;
         check_range("hold_time", self.hold_time, 0.0, 5.0)?;
+        check_range("grip_tangential_stiffness", self.grip_tangential_stiffness, 0.0, 1e5)?;
+        check_range("grip_tangential_damping", self.grip_tangential_damping, 0.0, 100.0)?;
+        check_positive("grip_motor_stiffness", self.grip_motor_stiffness)?;
+        check_range("grip_motor_damping", self.grip_motor_damping, 0.0, 10.0)?;
         check_positive("max_slip", self.max_slip)
     }
 }

@@ -328,9 +328,13 @@ impl GraspWorld {
     /// Commands joint targets with a motor stiffness of its own (N·m/rad): the compliant
     /// pressing of a touching fingertip uses `HandParams::press_stiffness`.
     pub fn command_with_stiffness(&mut self, i: FingerId, q: FingerJoints, stiffness: f64) {
+        self.command_with_gains(i, q, stiffness, self.params.motor_damping);
+    }
+
+    /// Commands joint targets with motor stiffness (N·m/rad) and damping (N·m·s/rad) of their own.
+    pub fn command_with_gains(&mut self, i: FingerId, q: FingerJoints, stiffness: f64, damping: f64) {
         self.targets[i] = q;
-        let p = &self.params;
-        let (stiff, damp) = (stiffness as f32, p.motor_damping as f32);
+        let (stiff, damp) = (stiffness as f32, damping as f32);
         for (h, qk) in self.joints[i].iter().zip(q) {
             if let Some((mb, id)) = self.physics.multibody_joints.get_mut(*h) {
                 if let Some(link) = mb.link_mut(id) {
@@ -360,6 +364,23 @@ impl GraspWorld {
         q
     }
 
+    /// The simulated joint velocities of finger `i` (rad/s).
+    pub fn joint_velocities(&self, i: FingerId) -> FingerJoints {
+        let mut v = [0.0; 3];
+        for (k, vk) in v.iter_mut().enumerate() {
+            if let Some((mb, id)) = self.physics.multibody_joints.get(self.joints[i][k]) {
+                if let Some(link) = mb.link(id) {
+                    let dof = link.assembly_id();
+                    let g = mb.generalized_velocity();
+                    if dof < g.len() {
+                        *vk = g[dof] as f64;
+                    }
+                }
+            }
+        }
+        v
+    }
+
     /// World positions of the simulated bodies of finger `i`: proximal-link origin (joints 1–2),
     /// distal-link origin (joint 3) and fingertip centre.
     pub fn link_origins(&self, i: FingerId) -> [[f64; 3]; 3] {
@@ -374,6 +395,11 @@ impl GraspWorld {
     /// The object's body-frame origin (world, m).
     pub fn object_position(&self) -> [f64; 3] {
         body_translation(&self.physics, self.object)
+    }
+
+    /// The object body's pose (world).
+    pub fn object_pose(&self) -> Pose {
+        self.physics.bodies.get(self.object).map_or(Pose::IDENTITY, |b| *b.position())
     }
 
     /// Horizontal distance the object has moved since it was placed (m).

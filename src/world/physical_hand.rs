@@ -43,6 +43,21 @@ fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
 }
 
 impl GraspWorld {
+    fn dbg(&self, k: usize) {
+        let o = self.object_position();
+        let rb = self.physics.bodies.get(self.object_body()).unwrap();
+        let (ax, ang) = rb.position().rotation.to_axis_angle();
+        let f: Vec<String> = (0..3).map(|i| self.exact_contact(i).map_or("-".into(), |c| format!("{:.2}N n=({:.2},{:.2},{:.2})", c.force, c.normal[0], c.normal[1], c.normal[2]))).collect();
+        let mut others = String::new();
+        for pair in self.physics.narrow_phase.contact_pairs_with(self.object_collider) {
+            let other = if pair.collider1 == self.object_collider { pair.collider2 } else { pair.collider1 };
+            let imp: f32 = pair.solver_manifolds().iter().flat_map(|m| m.points.iter()).map(|p| p.data.impulse).sum();
+            let npts: usize = pair.manifolds().iter().map(|m| m.points.len()).sum();
+            if imp > 0.0 { others += &format!(" [{:?} {:.2}N {}p]", other.into_raw_parts().0, imp / 0.002, npts); }
+        }
+        eprintln!("    contacts:{others}");
+        eprintln!("{k:4} obj ({:.4},{:.4},{:.4}) rot {:.1}deg ax({:.2},{:.2},{:.2}) palm z {:.4} | {:?}", o[0], o[1], o[2], ang.to_degrees(), ax.x, ax.y, ax.z, self.palm_body_pose().z, f);
+    }
     /// Distance (m) a fingertip sphere at `from` can travel along the unit `dir` before it
     /// touches the object, if it touches within `max` (0 when already touching).
     ///
@@ -169,29 +184,77 @@ impl GraspWorld {
         Ok(Approach::Miss { travel: s })
     }
 
-    /// Lift test (ALGORITHMS.md §4): squeeze each touching finger with `grip_force` along its
-    /// sensed normal, raise the palm by `lift_height` and hold for `hold_time`.
+    /// Hybrid force/position control of finger `i` for one step (the lift test's grip): joint
+    /// torques τ = Jᵀ F for the fingertip force F = f n + K_t (I − n nᵀ)(x₀ − x), i.e. a constant
+    /// force `force` along the (sensed) inward normal `n` and a stiff tangential hold of the
+    /// fingertip at its palm-frame anchor `x₀`. This is the finger behaviour μ0 assumes (equal
+    /// normal squeezes, whatever tangential force friction must supply); a joint-space spring
+    /// instead lets the normal force fall as the object gives way and finds equilibria μ0 does not
+    /// describe. τ is realised by the position motor as a target q + τ/K about the current joints
+    /// (re-set every step), so the motor's implicit stiffness K and damping stabilise the loop.
+    fn grip_step(&mut self, i: FingerId, anchor: [f64; 3], n: [f64; 3], force: f64) {
+        let (q, qd) = (self.joint_angles(i), self.joint_velocities(i));
+        let finger = self.model.fingers[i];
+        let x = finger.fk(&q);
+        let jac = finger.jacobian(&q);
+        let v = [0, 1, 2].map(|r| (0..3).map(|k| jac[r][k] * qd[k]).sum::<f64>());
+        let (kt, ct) = (self.params.grip_tangential_stiffness, self.params.grip_tangential_damping);
+        let d = [0, 1, 2].map(|k| anchor[k] - x[k]);
+        let dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+        let vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+        let f = [0, 1, 2].map(|k| force * n[k] + kt * (d[k] - dn * n[k]) - ct * (v[k] - vn * n[k]));
+        let mut tau = finger.torques_for_force(&q, f);
+        // Respect the motors' torque bound by scaling the whole force (keeps its direction).
+        let max = tau.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+        let bound = self.params.motor_max_torque;
+        if max > bound {
+            tau = tau.map(|t| t * bound / max);
+        }
+        if std::env::var("LIFTDBG2").is_ok() { eprintln!("  f{i} d=({:.2},{:.2},{:.2})mm dn {:.2}mm F=({:.2},{:.2},{:.2}) tau=({:.3},{:.3},{:.3}) sat {:.2}", d[0]*1e3, d[1]*1e3,d[2]*1e3, dn*1e3, f[0],f[1],f[2], tau[0],tau[1],tau[2], bound/max); }
+        let (k, damping) = (self.params.grip_motor_stiffness, self.params.grip_motor_damping);
+        self.command_with_gains(i, [0, 1, 2].map(|j| q[j] + tau[j] / k), k, damping);
+    }
+
+    /// Lift test (ALGORITHMS.md §4): grip each touching finger with `grip_force` along its
+    /// sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by `lift_height` and
+    /// hold for `hold_time`.
+    ///
+    /// Rise and slip are those of the object's material point at the contact centroid (the
+    /// grasped point): an object swinging about the axis through two point contacts (rapier's
+    /// contacts have no torsional friction) still rose with the hand and did not slip in it.
     pub fn lift_test(&mut self, grip_force: f64) -> LiftOutcome {
         let p = self.params.clone();
         let active = self.grasp.map_or([false; NUM_FINGERS], |g| g.active);
-        // The contacts to squeeze (exact geometry for the motor targets, sensed normals for the direction).
+        let palm = self.palm_pose();
+        // The contacts to squeeze: anchors at the current fingertip centres, sensed normals.
         let mut grip = Vec::new();
+        let mut centroid = [0.0; 3];
         for i in (0..NUM_FINGERS).filter(|&i| active[i]) {
             if let (Some(exact), Some(c)) = (self.exact_contact(i), self.sensed_contact(i)) {
-                grip.push((i, exact, c.normal));
+                let anchor = self.model.fingers[i].fk(&self.joint_angles(i));
+                grip.push((i, anchor, palm.dir_to_palm(normalize(c.normal)), exact.force));
+                centroid = add(centroid, exact.position, 1.0);
             }
         }
+        if grip.is_empty() {
+            return LiftOutcome { held: false, rise: 0.0, slip: 0.0 };
+        }
+        let centroid = centroid.map(|x| x / grip.len() as f64);
         let n = |t: f64| (t / p.dt).round() as usize;
-        // Ramp the grip force up over the squeeze time (a step to full force would fling the object).
         let squeeze_steps = n(p.squeeze_time).max(1);
-        for k in 1..=squeeze_steps {
-            let f = grip_force.max(0.0) * k as f64 / squeeze_steps as f64;
-            for (i, exact, normal) in &grip {
-                self.press(*i, exact, *normal, f, p.press_stiffness);
+        let grip_all = |w: &mut Self, s: f64| {
+            for (i, anchor, normal, f0) in &grip {
+                w.grip_step(*i, *anchor, *normal, f0 + (grip_force.max(0.0) - f0) * s);
             }
+        };
+        // Ramp the grip force up over the squeeze time (a step to full force would fling the object).
+        for k in 1..=squeeze_steps {
+            grip_all(self, k as f64 / squeeze_steps as f64);
             self.step();
+            if std::env::var("LIFTDBG").is_ok() && k % 5 == 0 { self.dbg(k); }
         }
-        let (obj0, palm0) = (self.object_position(), self.palm_pose());
+        let (pose0, palm0) = (self.object_pose(), self.palm_pose());
+        let local = pose0.inverse_transform_point(v3(centroid));
         let lift_steps = n(p.lift_time).max(1);
         for k in 1..=lift_steps {
             // A smooth (cosine) velocity profile: a sudden start would demand an inertial
@@ -199,17 +262,21 @@ impl GraspWorld {
             let s = k as f64 / lift_steps as f64;
             let z = palm0.z + p.lift_height * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
             self.move_palm(PalmPose { z, ..palm0 });
+            grip_all(self, 1.0);
             self.step();
+            if std::env::var("LIFTDBG").is_ok() && k % 10 == 0 { self.dbg(k); }
         }
         for _ in 0..n(p.hold_time) {
             self.move_palm(PalmPose { z: palm0.z + p.lift_height, ..palm0 });
+            grip_all(self, 1.0);
             self.step();
         }
-        let (obj1, palm1) = (self.object_position(), self.palm_pose());
-        let rise = obj1[2] - obj0[2];
+        let palm1 = self.palm_pose();
+        let (g0, g1) = (pose0 * local, self.object_pose() * local);
+        let rise = (g1.z - g0.z) as f64;
         let rel = [
-            obj1[0] - obj0[0] - (palm1.x - palm0.x),
-            obj1[1] - obj0[1] - (palm1.y - palm0.y),
+            (g1.x - g0.x) as f64 - (palm1.x - palm0.x),
+            (g1.y - g0.y) as f64 - (palm1.y - palm0.y),
             rise - (palm1.z - palm0.z),
         ];
         let slip = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
