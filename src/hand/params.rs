@@ -47,6 +47,14 @@ pub struct HandParams {
     pub hold_force: f64,
     /// Height of the palm's finger bases above the object's top (m); the workspace needs 15–25 mm.
     pub palm_clearance: f64,
+    /// Whether the phalanges (proximal and distal links) collide with the object. Off by default:
+    /// with this model's small hand (finger bases on a 15 mm circle, inside the object's
+    /// footprint) the proximal link leans over the object's top edge and the distal link lies
+    /// along a face in about a third of the grasps (measured), pushing the object while probing
+    /// and carrying or jamming it in the lift — contacts that μ0 (fingertip contacts) does not
+    /// describe and the real hand, whose fingers come down outside the object, does not make.
+    /// The phalanges still collide with the table and the palm.
+    pub phalanx_object_contacts: bool,
     /// Lift test: how far the arm raises the palm (m).
     pub lift_height: f64,
     /// Lift test: time to build up the grip force before lifting (s).
@@ -91,6 +99,7 @@ impl Default for HandParams {
             max_approach_time: 0.2,
             hold_force: 0.1,
             palm_clearance: 0.02,
+            phalanx_object_contacts: false,
             lift_height: 0.05,
             squeeze_time: 0.04,
             lift_time: 0.15,

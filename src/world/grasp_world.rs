@@ -30,7 +30,7 @@ use rapier3d::dynamics::CoefficientCombineRule;
 use rapier3d::dynamics::{
     FixedJointBuilder, FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
 };
-use rapier3d::geometry::{ColliderBuilder, ColliderHandle};
+use rapier3d::geometry::{ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
@@ -45,6 +45,9 @@ use crate::rng::PreshapeRng;
 
 /// Friction coefficient of the objects, above every allowed μ_sim (see the module doc).
 pub const OBJECT_FRICTION: f64 = 2.0;
+
+/// The collision group of the object (phalanges may filter it out).
+const OBJECT_GROUP: Group = Group::GROUP_2;
 
 /// Where the arm holds the palm: the palm frame's origin (world, m) and its rotation about z (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,7 +148,11 @@ impl GraspWorld {
         let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(object.body_pose()).can_sleep(false));
         let (shape, local) = object.local_shape();
         let object_collider = physics.insert_collider(
-            ColliderBuilder::new(shape).position(local).mass(mass as f32).friction(OBJECT_FRICTION as f32),
+            ColliderBuilder::new(shape)
+                .position(local)
+                .mass(mass as f32)
+                .friction(OBJECT_FRICTION as f32)
+                .collision_groups(InteractionGroups::new(OBJECT_GROUP, Group::ALL, InteractionTestMode::And)),
             Some(body),
         );
 
@@ -215,6 +222,21 @@ impl GraspWorld {
             );
             for k in 0..3 {
                 link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
+            }
+        }
+        if !params.phalanx_object_contacts {
+            // Only the fingertips touch the object (see `HandParams::phalanx_object_contacts`).
+            let phalanx = InteractionGroups::new(Group::GROUP_1, Group::ALL ^ OBJECT_GROUP, InteractionTestMode::And);
+            for bodies in &link_bodies {
+                for &b in &bodies[..2] {
+                    let cols: Vec<ColliderHandle> =
+                        physics.bodies.get(b).map_or(Vec::new(), |rb| rb.colliders().to_vec());
+                    for c in cols {
+                        if let Some(co) = physics.colliders.get_mut(c) {
+                            co.set_collision_groups(phalanx);
+                        }
+                    }
+                }
             }
         }
         // The arm: a kinematic body holding the (dynamic) palm through a fixed joint, so the

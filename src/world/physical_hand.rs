@@ -43,21 +43,6 @@ fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
 }
 
 impl GraspWorld {
-    fn dbg(&self, k: usize) {
-        let o = self.object_position();
-        let rb = self.physics.bodies.get(self.object_body()).unwrap();
-        let (ax, ang) = rb.position().rotation.to_axis_angle();
-        let f: Vec<String> = (0..3).map(|i| self.exact_contact(i).map_or("-".into(), |c| format!("{:.2}N n=({:.2},{:.2},{:.2})", c.force, c.normal[0], c.normal[1], c.normal[2]))).collect();
-        let mut others = String::new();
-        for pair in self.physics.narrow_phase.contact_pairs_with(self.object_collider) {
-            let other = if pair.collider1 == self.object_collider { pair.collider2 } else { pair.collider1 };
-            let imp: f32 = pair.solver_manifolds().iter().flat_map(|m| m.points.iter()).map(|p| p.data.impulse).sum();
-            let npts: usize = pair.manifolds().iter().map(|m| m.points.len()).sum();
-            if imp > 0.0 { others += &format!(" [{:?} {:.2}N {}p]", other.into_raw_parts().0, imp / 0.002, npts); }
-        }
-        eprintln!("    contacts:{others}");
-        eprintln!("{k:4} obj ({:.4},{:.4},{:.4}) rot {:.1}deg ax({:.2},{:.2},{:.2}) palm z {:.4} | {:?}", o[0], o[1], o[2], ang.to_degrees(), ax.x, ax.y, ax.z, self.palm_body_pose().z, f);
-    }
     /// Distance (m) a fingertip sphere at `from` can travel along the unit `dir` before it
     /// touches the object, if it touches within `max` (0 when already touching).
     ///
@@ -210,7 +195,6 @@ impl GraspWorld {
         if max > bound {
             tau = tau.map(|t| t * bound / max);
         }
-        if std::env::var("LIFTDBG2").is_ok() { eprintln!("  f{i} d=({:.2},{:.2},{:.2})mm dn {:.2}mm F=({:.2},{:.2},{:.2}) tau=({:.3},{:.3},{:.3}) sat {:.2}", d[0]*1e3, d[1]*1e3,d[2]*1e3, dn*1e3, f[0],f[1],f[2], tau[0],tau[1],tau[2], bound/max); }
         let (k, damping) = (self.params.grip_motor_stiffness, self.params.grip_motor_damping);
         self.command_with_gains(i, [0, 1, 2].map(|j| q[j] + tau[j] / k), k, damping);
     }
@@ -251,7 +235,6 @@ impl GraspWorld {
         for k in 1..=squeeze_steps {
             grip_all(self, k as f64 / squeeze_steps as f64);
             self.step();
-            if std::env::var("LIFTDBG").is_ok() && k % 5 == 0 { self.dbg(k); }
         }
         let (pose0, palm0) = (self.object_pose(), self.palm_pose());
         let local = pose0.inverse_transform_point(v3(centroid));
@@ -264,7 +247,6 @@ impl GraspWorld {
             self.move_palm(PalmPose { z, ..palm0 });
             grip_all(self, 1.0);
             self.step();
-            if std::env::var("LIFTDBG").is_ok() && k % 10 == 0 { self.dbg(k); }
         }
         for _ in 0..n(p.hold_time) {
             self.move_palm(PalmPose { z: palm0.z + p.lift_height, ..palm0 });
