@@ -95,7 +95,7 @@ impl Default for HandParams {
             motor_damping: 0.05,
             motor_max_torque: 0.5,
             dt: 0.002,
-            solver_iterations: 4,
+            solver_iterations: 2,
             max_approach_time: 0.2,
             hold_force: 0.1,
             palm_clearance: 0.02,
