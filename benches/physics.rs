@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use preshape::hand::{Fingertips, HandModel, HandParams, Placement};
+use preshape::haptics::{run_grasp, ControllerParams, FingerSet, GraspPlan};
 use preshape::rng::{stream, Stage};
 use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
 
@@ -78,6 +79,32 @@ fn bench(c: &mut Criterion) {
         )
     });
     eprintln!("steps per probe: {:.2}", steps as f64 / n as f64);
+
+    // A full grasp as the experiments run it: fresh world, the probing controller, the lift
+    // test (2 N grip, the pipeline's default), alternating two- and three-finger grasps from
+    // a few initial azimuths.
+    let cp = ControllerParams::default();
+    let (mut n, mut steps, mut held) = (0u64, 0u64, 0u64);
+    c.bench_function("full_grasp_with_lift", |b| {
+        b.iter(|| {
+            let fingers = if n % 2 == 0 { FingerSet::Pair01 } else { FingerSet::Triple };
+            let plan = GraspPlan {
+                center: o.center,
+                contact_height: 0.025,
+                open_radius: 0.05,
+                fingers,
+                azimuth: 0.3 + 0.7 * (n % 7) as f64,
+            };
+            let mut w = world();
+            let out = run_grasp(&mut w, &plan, &cp);
+            let lift = (out.contacts.len() == fingers.count()).then(|| w.lift_test(2.0));
+            steps += w.steps();
+            held += lift.is_some_and(|l| l.held) as u64;
+            n += 1;
+            lift
+        })
+    });
+    eprintln!("steps per full grasp: {:.1}; held {held} of {n}", steps as f64 / n as f64);
 }
 
 criterion_group!(benches, bench);
