@@ -6,7 +6,7 @@
 //! kinematic multibody root is re-posed by rapier each step without velocity, so friction
 //! would never carry a lifted object; through the joint the palm moves with real velocity.)
 //! Multibody rather than impulse joints, by measurement (one core, release, dt = 2 ms,
-//! 4 solver iterations, this world): impulse joints step in ~42 µs, this multibody in
+//! 4 solver iterations, this world, before the defaults below): impulse joints step in ~42 µs, this multibody in
 //! ~170–180 µs, but with impulse joints the same tests fail — settled link poses 3.4 mm
 //! off FK, a sensed contact point 2.2 mm off the face (the chain sags), and the lift test
 //! drops an antipodally gripped cube. Reduced coordinates hold the joint angles exactly and
@@ -16,6 +16,18 @@
 //! with bounded motors caps the joints at 5 rad/s) is removed; the motors damp instead.
 //! The hand's links have `gravity_scale` 0: the hand's controller compensates gravity, as
 //! the real hand's does, so a touch force of 0.2 N is not swamped by the fingers' weight.
+//!
+//! The default is 2 solver iterations (every hand and lift test passes with them; a full grasp
+//! with its lift test takes ~308 steps, ~27 ms on one core, `benches/physics.rs`).
+//!
+//! Only the fingertips touch the object: the phalanges' colliders filter out the object's
+//! collision group unless `HandParams::phalanx_object_contacts` is set (they still collide with
+//! the table). Measured on `scenes/piater2001.toml`, seed 1, with phalanx contacts on: in 79 of
+//! 220 completed grasps a phalanx touched the object (the proximal link over the top edge, the
+//! distal link along a face — an artefact of this model's small 15 mm base circle); those grasps
+//! pushed the object > 2 mm in 56 % of cases (4 % for fingertip-only grasps) and held a low-μ0
+//! grasp in 17 of 37 (80 of 83 fingertip-only). Simplification: the phalanges pass through the
+//! object instead; the controller and μ0 model fingertip contacts only.
 //!
 //! Friction (ALGORITHMS.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table

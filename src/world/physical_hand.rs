@@ -9,6 +9,14 @@
 //! squeeze and the lift — is simulated by rapier with the joint motors. Simplification:
 //! the free-space check covers the fingertip sphere, not the phalanges (their contacts are
 //! still simulated in every step taken).
+//!
+//! The lift test grips with hybrid force/position control ([`GraspWorld::lift_test`]): a
+//! constant normal force along each sensed normal and a stiff tangential hold — the finger
+//! behaviour μ0 assumes. Measured agreement (`preshape haptic --episodes 120`, μ_sim = 0.5,
+//! grip 2 N): of grasps with μ0 < 0.4, 92–96 % held; of grasps with μ0 > 0.625 or infinite,
+//! 2–7 % held (piater2001 seeds 1–3, default scene seed 1). The grip force matters: μ0 ignores
+//! gravity, and lifting needs an extra friction of about weight / Σ grip (≈0.19 for a 75 g cube
+//! in two 2 N contacts), so with a small μ_sim the grip must be larger (`tests/hand_lift.rs`).
 
 use rapier3d::math::{Pose, Vector};
 use rapier3d::parry::query;
