@@ -18,7 +18,11 @@ pub struct HandParams {
     pub noise_normal_deg: f64,
     /// Relative standard deviation of the sensed normal force; ALGORITHMS.md §2: ~5 %.
     pub noise_force: f64,
-    /// Normal force that ends a guarded approach (N), f_touch.
+    /// Normal force that ends a guarded approach (N), f_touch. ALGORITHMS.md §2 says ≈0.2 N and
+    /// that it must not push the object around; the lightest objects (≈35 g triangles) slide on
+    /// the table (friction 0.5) at ≈0.17 N, so 0.2 N pushed them while the other fingers held
+    /// with only `hold_force`: measured (piater2001, 120 episodes, seeds 1–3) > 2 mm shifts in
+    /// 3.3 / 7.1 / 4.6 % of grasps at 0.2 N and 2.5 / 3.3 / 4.6 % at 0.12 N.
     pub touch_force: f64,
     /// Longest fingertip travel of one guarded approach before it reports a miss (m).
     pub travel_limit: f64,
@@ -85,7 +89,7 @@ impl Default for HandParams {
             noise_position: 0.001,
             noise_normal_deg: 3.0,
             noise_force: 0.05,
-            touch_force: 0.2,
+            touch_force: 0.12,
             travel_limit: 0.06,
             approach_speed: 0.05,
             contact_gap: 0.00025,
