@@ -18,7 +18,11 @@ pub struct HandParams {
     pub noise_normal_deg: f64,
     /// Relative standard deviation of the sensed normal force; ALGORITHMS.md §2: ~5 %.
     pub noise_force: f64,
-    /// Normal force that ends a guarded approach (N), f_touch.
+    /// Normal force that ends a guarded approach (N), f_touch. ALGORITHMS.md §2 says ≈0.2 N and
+    /// that it must not push the object around; the lightest objects (≈35 g triangles) slide on
+    /// the table (friction 0.5) at ≈0.17 N, so 0.2 N pushed them while the other fingers held
+    /// with only `hold_force`: measured (piater2001, 120 episodes, seeds 1–3) > 2 mm shifts in
+    /// 3.3 / 7.1 / 4.6 % of grasps at 0.2 N and 2.5 / 3.3 / 4.6 % at 0.12 N.
     pub touch_force: f64,
     /// Longest fingertip travel of one guarded approach before it reports a miss (m).
     pub travel_limit: f64,
@@ -47,6 +51,14 @@ pub struct HandParams {
     pub hold_force: f64,
     /// Height of the palm's finger bases above the object's top (m); the workspace needs 15–25 mm.
     pub palm_clearance: f64,
+    /// Whether the phalanges (proximal and distal links) collide with the object. Off by default:
+    /// with this model's small hand (finger bases on a 15 mm circle, inside the object's
+    /// footprint) the proximal link leans over the object's top edge and the distal link lies
+    /// along a face in about a third of the grasps (measured), pushing the object while probing
+    /// and carrying or jamming it in the lift — contacts that μ0 (fingertip contacts) does not
+    /// describe and the real hand, whose fingers come down outside the object, does not make.
+    /// The phalanges still collide with the table and the palm.
+    pub phalanx_object_contacts: bool,
     /// Lift test: how far the arm raises the palm (m).
     pub lift_height: f64,
     /// Lift test: time to build up the grip force before lifting (s).
@@ -55,6 +67,16 @@ pub struct HandParams {
     pub lift_time: f64,
     /// Lift test: how long the raised grasp is held (s).
     pub hold_time: f64,
+    /// Lift test: tangential stiffness with which a gripping fingertip holds its place (N/m);
+    /// the normal force is the grip force itself (hybrid force/position control).
+    pub grip_tangential_stiffness: f64,
+    /// Lift test: tangential damping of a gripping fingertip (N·s/m).
+    pub grip_tangential_damping: f64,
+    /// Lift test: the joint motors' own stiffness while they realise the grip torques (N·m/rad),
+    /// re-anchored every step (see `physical_hand`), small so the normal force stays the grip force.
+    pub grip_motor_stiffness: f64,
+    /// Lift test: the joint motors' damping while gripping (N·m·s/rad); small for the same reason.
+    pub grip_motor_damping: f64,
     /// Lift test: the largest slip of the object relative to the hand that still counts as held (m).
     pub max_slip: f64,
 }
@@ -67,7 +89,7 @@ impl Default for HandParams {
             noise_position: 0.001,
             noise_normal_deg: 3.0,
             noise_force: 0.05,
-            touch_force: 0.2,
+            touch_force: 0.12,
             travel_limit: 0.06,
             approach_speed: 0.05,
             contact_gap: 0.00025,
@@ -77,14 +99,19 @@ impl Default for HandParams {
             motor_damping: 0.05,
             motor_max_torque: 0.5,
             dt: 0.002,
-            solver_iterations: 4,
+            solver_iterations: 2,
             max_approach_time: 0.2,
             hold_force: 0.1,
             palm_clearance: 0.02,
+            phalanx_object_contacts: false,
             lift_height: 0.05,
             squeeze_time: 0.04,
             lift_time: 0.15,
             hold_time: 0.3,
+            grip_tangential_stiffness: 1000.0,
+            grip_tangential_damping: 4.0,
+            grip_motor_stiffness: 1.0,
+            grip_motor_damping: 0.002,
             max_slip: 0.01,
         }
     }
@@ -121,6 +148,10 @@ impl HandParams {
         check_range("squeeze_time", self.squeeze_time, 0.0, 1.0)?;
         check_range("lift_time", self.lift_time, 0.01, 2.0)?;
         check_range("hold_time", self.hold_time, 0.0, 5.0)?;
+        check_range("grip_tangential_stiffness", self.grip_tangential_stiffness, 0.0, 1e5)?;
+        check_range("grip_tangential_damping", self.grip_tangential_damping, 0.0, 100.0)?;
+        check_positive("grip_motor_stiffness", self.grip_motor_stiffness)?;
+        check_range("grip_motor_damping", self.grip_motor_damping, 0.0, 10.0)?;
         check_positive("max_slip", self.max_slip)
     }
 }

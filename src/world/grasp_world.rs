@@ -6,7 +6,7 @@
 //! kinematic multibody root is re-posed by rapier each step without velocity, so friction
 //! would never carry a lifted object; through the joint the palm moves with real velocity.)
 //! Multibody rather than impulse joints, by measurement (one core, release, dt = 2 ms,
-//! 4 solver iterations, this world): impulse joints step in ~42 µs, this multibody in
+//! 4 solver iterations, this world, before the defaults below): impulse joints step in ~42 µs, this multibody in
 //! ~170–180 µs, but with impulse joints the same tests fail — settled link poses 3.4 mm
 //! off FK, a sensed contact point 2.2 mm off the face (the chain sags), and the lift test
 //! drops an antipodally gripped cube. Reduced coordinates hold the joint angles exactly and
@@ -16,6 +16,18 @@
 //! with bounded motors caps the joints at 5 rad/s) is removed; the motors damp instead.
 //! The hand's links have `gravity_scale` 0: the hand's controller compensates gravity, as
 //! the real hand's does, so a touch force of 0.2 N is not swamped by the fingers' weight.
+//!
+//! The default is 2 solver iterations (every hand and lift test passes with them; a full grasp
+//! with its lift test takes ~308 steps, ~27 ms on one core, `benches/physics.rs`).
+//!
+//! Only the fingertips touch the object: the phalanges' colliders filter out the object's
+//! collision group unless `HandParams::phalanx_object_contacts` is set (they still collide with
+//! the table). Measured on `scenes/piater2001.toml`, seed 1, with phalanx contacts on: in 79 of
+//! 220 completed grasps a phalanx touched the object (the proximal link over the top edge, the
+//! distal link along a face — an artefact of this model's small 15 mm base circle); those grasps
+//! pushed the object > 2 mm in 56 % of cases (4 % for fingertip-only grasps) and held a low-μ0
+//! grasp in 17 of 37 (80 of 83 fingertip-only). Simplification: the phalanges pass through the
+//! object instead; the controller and μ0 model fingertip contacts only.
 //!
 //! Friction (ALGORITHMS.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table
@@ -30,7 +42,7 @@ use rapier3d::dynamics::CoefficientCombineRule;
 use rapier3d::dynamics::{
     FixedJointBuilder, FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
 };
-use rapier3d::geometry::{ColliderBuilder, ColliderHandle};
+use rapier3d::geometry::{ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
@@ -45,6 +57,9 @@ use crate::rng::PreshapeRng;
 
 /// Friction coefficient of the objects, above every allowed μ_sim (see the module doc).
 pub const OBJECT_FRICTION: f64 = 2.0;
+
+/// The collision group of the object (phalanges may filter it out).
+const OBJECT_GROUP: Group = Group::GROUP_2;
 
 /// Where the arm holds the palm: the palm frame's origin (world, m) and its rotation about z (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,7 +160,11 @@ impl GraspWorld {
         let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(object.body_pose()).can_sleep(false));
         let (shape, local) = object.local_shape();
         let object_collider = physics.insert_collider(
-            ColliderBuilder::new(shape).position(local).mass(mass as f32).friction(OBJECT_FRICTION as f32),
+            ColliderBuilder::new(shape)
+                .position(local)
+                .mass(mass as f32)
+                .friction(OBJECT_FRICTION as f32)
+                .collision_groups(InteractionGroups::new(OBJECT_GROUP, Group::ALL, InteractionTestMode::And)),
             Some(body),
         );
 
@@ -215,6 +234,21 @@ impl GraspWorld {
             );
             for k in 0..3 {
                 link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
+            }
+        }
+        if !params.phalanx_object_contacts {
+            // Only the fingertips touch the object (see `HandParams::phalanx_object_contacts`).
+            let phalanx = InteractionGroups::new(Group::GROUP_1, Group::ALL ^ OBJECT_GROUP, InteractionTestMode::And);
+            for bodies in &link_bodies {
+                for &b in &bodies[..2] {
+                    let cols: Vec<ColliderHandle> =
+                        physics.bodies.get(b).map_or(Vec::new(), |rb| rb.colliders().to_vec());
+                    for c in cols {
+                        if let Some(co) = physics.colliders.get_mut(c) {
+                            co.set_collision_groups(phalanx);
+                        }
+                    }
+                }
             }
         }
         // The arm: a kinematic body holding the (dynamic) palm through a fixed joint, so the
@@ -328,9 +362,13 @@ impl GraspWorld {
     /// Commands joint targets with a motor stiffness of its own (N·m/rad): the compliant
     /// pressing of a touching fingertip uses `HandParams::press_stiffness`.
     pub fn command_with_stiffness(&mut self, i: FingerId, q: FingerJoints, stiffness: f64) {
+        self.command_with_gains(i, q, stiffness, self.params.motor_damping);
+    }
+
+    /// Commands joint targets with motor stiffness (N·m/rad) and damping (N·m·s/rad) of their own.
+    pub fn command_with_gains(&mut self, i: FingerId, q: FingerJoints, stiffness: f64, damping: f64) {
         self.targets[i] = q;
-        let p = &self.params;
-        let (stiff, damp) = (stiffness as f32, p.motor_damping as f32);
+        let (stiff, damp) = (stiffness as f32, damping as f32);
         for (h, qk) in self.joints[i].iter().zip(q) {
             if let Some((mb, id)) = self.physics.multibody_joints.get_mut(*h) {
                 if let Some(link) = mb.link_mut(id) {
@@ -360,6 +398,23 @@ impl GraspWorld {
         q
     }
 
+    /// The simulated joint velocities of finger `i` (rad/s).
+    pub fn joint_velocities(&self, i: FingerId) -> FingerJoints {
+        let mut v = [0.0; 3];
+        for (k, vk) in v.iter_mut().enumerate() {
+            if let Some((mb, id)) = self.physics.multibody_joints.get(self.joints[i][k]) {
+                if let Some(link) = mb.link(id) {
+                    let dof = link.assembly_id();
+                    let g = mb.generalized_velocity();
+                    if dof < g.len() {
+                        *vk = g[dof] as f64;
+                    }
+                }
+            }
+        }
+        v
+    }
+
     /// World positions of the simulated bodies of finger `i`: proximal-link origin (joints 1–2),
     /// distal-link origin (joint 3) and fingertip centre.
     pub fn link_origins(&self, i: FingerId) -> [[f64; 3]; 3] {
@@ -374,6 +429,11 @@ impl GraspWorld {
     /// The object's body-frame origin (world, m).
     pub fn object_position(&self) -> [f64; 3] {
         body_translation(&self.physics, self.object)
+    }
+
+    /// The object body's pose (world).
+    pub fn object_pose(&self) -> Pose {
+        self.physics.bodies.get(self.object).map_or(Pose::IDENTITY, |b| *b.position())
     }
 
     /// Horizontal distance the object has moved since it was placed (m).
