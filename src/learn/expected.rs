@@ -27,6 +27,25 @@ pub fn expected_mu0(pairs: &[(f64, f64)], kappa: f64) -> Option<f64> {
     }
 }
 
+/// Ê(μ0) as the plain mean of the μ0 of the instances on which the feature was present.
+///
+/// Deviation from Eq. 6.8 (the default, `expected_mu0_weighted = false`): the error weights
+/// assume that a grasp far from the feature's prediction failed *because* it was placed far
+/// away. On-line that is not so: when a class does not suit an object (three fingers on a
+/// cube) the haptic controller wanders, θ_H lands far from any prediction, and Eq. 6.8 gives
+/// exactly those poor grasps almost no weight, so a feature firing on both shapes looks as
+/// good as its best cases. The plain mean is the unbiased estimate of the μ0 the class gets
+/// when the feature is present, which is what the class choice (Algorithm 6.2 step 2c)
+/// compares. None when there are no instances.
+pub fn mean_mu0(mu0: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for m in mu0 {
+        sum += m;
+        n += 1;
+    }
+    (n > 0).then(|| sum / n as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -41,5 +60,7 @@ mod tests {
         assert!((expected_mu0(&pairs, 0.0).unwrap() - 0.55).abs() < 1e-12);
         assert!(expected_mu0(&[], 5.0).is_none());
         assert!(expected_mu0(&[(0.4, 3.0)], 1000.0).unwrap().is_finite());
+        assert!((mean_mu0(pairs.iter().map(|p| p.0)).unwrap() - 0.55).abs() < 1e-12);
+        assert!(mean_mu0(std::iter::empty()).is_none());
     }
 }

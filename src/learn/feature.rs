@@ -2,14 +2,15 @@
 //! (α_f, KSD_f, the von Mises mixture of offsets, Ê(μ0)) refitted by Algorithm 6.1.
 
 use std::collections::VecDeque;
+use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::expected::expected_mu0;
+use super::expected::{expected_mu0, mean_mu0};
 use super::ksd::{threshold, Threshold};
 use super::mixture::{fit_data, mode_model, refine_data, CircularData, FitOptions, Mixture};
 use super::params::LearnerParams;
-use super::von_mises::{circular_distance, wrap};
+use super::von_mises::{folded_distance, wrap};
 use crate::rng::PreshapeRng;
 
 /// One row of the instance list as seen by one feature: what it measured in that image,
@@ -24,9 +25,11 @@ pub struct Occurrence {
     pub orientation: f64,
     /// The prediction θ_h(f) = θ_f + μ_k*(f) of the model at that time (None: no usable model).
     pub prediction: Option<f64>,
-    /// Δθ_f = |θ_H − θ_h(f)|; π when the grasp failed; None without a prediction.
+    /// Δθ_f = |θ_H − θ_h(f)| modulo the grasp's symmetry 2π/n (radians); π when the grasp
+    /// failed; None without a prediction.
     pub error: Option<f64>,
-    /// Offset θ_H − θ_f that the mixture models; None when the grasp failed.
+    /// Offset n·(θ_H − θ_f) (wrapped) that the mixture models, n = the feature's `fold`;
+    /// None when the grasp failed.
     pub offset: Option<f64>,
     /// cos and sin of the offset (cached for the fits; 0 without an offset).
     pub offset_cs: (f64, f64),
@@ -57,6 +60,18 @@ pub struct LearnedFeature<F> {
     pub n_at_selection: f64,
     /// The occurrence record (oldest first).
     pub occurrences: VecDeque<Occurrence>,
+    /// Rotational symmetry n of the class's grasp (2 for an opposition pair, 3 for the
+    /// 120°-spaced triple; 1 = none): hand azimuths θ and θ + 2π/n give the same contacts, so
+    /// the mixture models the offsets on the n-fold circle (the usual treatment of axial
+    /// data) and a prediction is any of the n equivalent azimuths. A deviation from the
+    /// dissertation, which modelled full-circle offsets and so needed n mixture components
+    /// (each with 1/n of the data) for what is one hand orientation.
+    #[serde(default = "one")]
+    pub fold: u32,
+}
+
+fn one() -> u32 {
+    1
 }
 
 impl<F> LearnedFeature<F> {
@@ -73,17 +88,30 @@ impl<F> LearnedFeature<F> {
             expected_mu0: None,
             n_at_selection: 0.0,
             occurrences: VecDeque::new(),
+            fold: 1,
         }
     }
 
-    /// The offset μ_k* of the most concentrated component modelling ≥ `min_points` points.
+    /// The same feature for an `n`-fold symmetric grasp (see [`LearnedFeature::fold`]).
+    pub fn with_fold(mut self, n: u32) -> Self {
+        self.fold = n.max(1);
+        self
+    }
+
+    /// The most concentrated component modelling ≥ `min_points` points, (μ_k*, κ_k*) on the
+    /// n-fold circle (see [`LearnedFeature::fold`]).
     pub fn offset(&self, min_points: f64) -> Option<(f64, f64)> {
         self.mixture.as_ref()?.most_concentrated(min_points).map(|c| (c.mu, c.kappa))
     }
 
-    /// θ_h(f) = θ_f + μ_k* for a feature measured at orientation `orientation`.
+    /// The hand offset μ_k*/n (radians, in (−π/n, π/n]) the feature recommends from.
+    pub fn hand_offset(&self, min_points: f64) -> Option<f64> {
+        self.offset(min_points).map(|(mu, _)| mu / self.fold as f64)
+    }
+
+    /// θ_h(f) = θ_f + μ_k*/n for a feature measured at orientation `orientation`.
     pub fn predict(&self, orientation: f64, min_points: f64) -> Option<f64> {
-        self.offset(min_points).map(|(mu, _)| wrap(orientation + mu))
+        self.hand_offset(min_points).map(|mu| wrap(orientation + mu))
     }
 
     /// The selection score: KSD_f's lower confidence bound (see [`Threshold::lower_bound`]).
@@ -96,8 +124,10 @@ impl<F> LearnedFeature<F> {
         self.score(confidence) > 0.0 && response > self.threshold.alpha && self.offset(min_points).is_some()
     }
 
-    /// Algorithm 6.1: (1) α_f, KSD_f from the occurrences labelled by t_Δθ; (2) the mixture of
-    /// offsets over occurrences with f_f > α_f; (3) Ê(μ0) (Eq. 6.8).
+    /// Algorithm 6.1: (1) α_f, KSD_f from the occurrences labelled correct when Δθ_f < t_Δθ
+    /// and μ0 < `mu0_good` (the quality term is a deviation, see [`LearnerParams::mu0_good`]);
+    /// (2) the mixture of offsets over occurrences with f_f > α_f; (3) Ê(μ0) (Eq. 6.8, or the
+    /// plain mean over present instances, see [`super::expected::mean_mu0`]).
     ///
     /// Occurrences without a recorded prediction (the feature had no model yet) carry no label;
     /// while *no* occurrence is labelled the model is provisional: α below every response, KSD 0
@@ -109,7 +139,7 @@ impl<F> LearnedFeature<F> {
     /// selection, and otherwise `warm_iterations` of EM warm-started from its current mixture.
     pub fn refit(&mut self, t_delta_theta: f64, p: &LearnerParams, rng: &mut PreshapeRng) {
         let pairs: Vec<(f64, bool)> =
-            self.occurrences.iter().filter_map(|o| o.error.map(|e| (o.response, e < t_delta_theta))).collect();
+            self.occurrences.iter().filter_map(|o| o.error.map(|e| (o.response, e < t_delta_theta && o.mu0 < p.mu0_good))).collect();
         self.threshold = if pairs.is_empty() {
             let low = self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min);
             Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0, n_correct: 0, n_false: 0 }
@@ -145,7 +175,7 @@ impl<F> LearnedFeature<F> {
         } else if !characteristic {
             // Lazy model: the offset mode over a uniform background, until the feature is usable.
             self.n_at_selection = 0.0;
-            mode_model(&data, p.mode_half_window_deg.to_radians(), p.kappa_max)
+            mode_model(&data, (p.mode_half_window_deg * self.fold as f64).to_radians().min(PI), p.kappa_max)
         } else {
             match (&self.mixture, reselect) {
                 (Some(m), false) => Some(refine_data(&data, m, &FitOptions { max_iter: p.warm_iterations, ..opt })),
@@ -156,24 +186,31 @@ impl<F> LearnedFeature<F> {
             }
         };
         // Ê(μ0) matters only for a feature that can be chosen (None otherwise: saves time).
-        self.expected_mu0 =
-            if !characteristic { None } else { self.offset(p.min_component_points) }.and_then(|(_, kappa)| {
+        let alpha = self.threshold.alpha;
+        let n_fold = self.fold as f64;
+        self.expected_mu0 = match self.offset(p.min_component_points) {
+            Some(_) if !characteristic => None,
+            None => None,
+            Some((_, kappa)) if p.expected_mu0_weighted => {
                 let pairs: Vec<(f64, f64)> = self
                     .occurrences
                     .iter()
-                    .filter(|o| o.response > self.threshold.alpha)
-                    .filter_map(|o| o.error.map(|e| (o.mu0, e)))
+                    .filter(|o| o.response > alpha)
+                    .filter_map(|o| o.error.map(|e| (o.mu0, e * n_fold)))
                     .collect();
                 expected_mu0(&pairs, kappa)
-            });
+            }
+            Some(_) => mean_mu0(self.occurrences.iter().filter(|o| o.response > alpha).map(|o| o.mu0)),
+        };
     }
 
     /// Records this feature's measurement of a finished grasp (Algorithm 6.2 step 5).
     pub fn record(&mut self, seq: u64, measured: (f64, f64), prediction: Option<f64>, outcome: (Option<f64>, f64)) {
         let (response, orientation) = measured;
         let (theta_final, mu0) = outcome;
-        let offset = theta_final.map(|t| wrap(t - orientation));
-        let error = prediction.map(|h| theta_final.map_or(std::f64::consts::PI, |t| circular_distance(t, h)));
+        let n = self.fold;
+        let offset = theta_final.map(|t| wrap(n as f64 * (t - orientation)));
+        let error = prediction.map(|h| theta_final.map_or(PI, |t| folded_distance(t, h, n)));
         self.occurrences.push_back(Occurrence {
             seq,
             response,

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::feature::LearnedFeature;
 use super::params::LearnerParams;
 use super::space::{FeatureSpace, FingerClass};
-use super::von_mises::circular_distance;
+use super::von_mises::folded_distance;
 use crate::params::ParamError;
 use crate::rng::PreshapeRng;
 
@@ -48,11 +48,22 @@ pub struct ClassState<F> {
     pub mu0_sum: f64,
     /// Number of grasps of this class.
     pub grasps: u64,
+    /// Mean effective μ0 of the listed instances on which no usable feature of F_c is present
+    /// under the current models, and their number (see [`VisualLearner::recommend`]).
+    #[serde(default)]
+    pub absent_mu0: (f64, u64),
 }
 
 impl<F> Default for ClassState<F> {
     fn default() -> Self {
-        Self { features: Vec::new(), instances: VecDeque::new(), next_seq: 0, mu0_sum: 0.0, grasps: 0 }
+        Self {
+            features: Vec::new(),
+            instances: VecDeque::new(),
+            next_seq: 0,
+            mu0_sum: 0.0,
+            grasps: 0,
+            absent_mu0: (0.0, 0),
+        }
     }
 }
 
@@ -107,7 +118,7 @@ pub struct GraspRecord {
 pub struct LearnReport {
     /// Learning is frozen: nothing changed.
     pub frozen: bool,
-    /// Error of the executed azimuth |θ_H − θ_h| (π for a failed grasp).
+    /// Error of the executed azimuth |θ_H − θ_h| modulo the grasp's symmetry (π for a failed grasp).
     pub error: f64,
     /// t_Δθ in force (rad).
     pub t_delta_theta: f64,
@@ -173,6 +184,16 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         &self.classes[class.index()].features
     }
 
+    /// The rotational symmetry n of a class's grasp the learner models (1 without
+    /// `hand_symmetry`; see [`LearnedFeature::fold`]).
+    pub fn fold(&self, class: FingerClass) -> u32 {
+        if self.params.hand_symmetry {
+            class.fingers() as u32
+        } else {
+            1
+        }
+    }
+
     /// t_Δθ in force now (rad).
     pub fn t_delta_theta(&self) -> f64 {
         self.params.t_delta_theta(self.episodes)
@@ -185,6 +206,16 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             0.0
         } else {
             s.mu0_sum / s.grasps as f64
+        }
+    }
+
+    /// The score of a class none of whose features is present: the mean μ0 of its listed grasps
+    /// on which none was present either (Ê[μ0 | c, F_c silent]), or, while every listed grasp
+    /// had one, the class mean (0 before any grasp).
+    pub fn absent_score(&self, class: FingerClass) -> f64 {
+        match self.classes[class.index()].absent_mu0 {
+            (m, n) if n > 0 => m,
+            _ => self.class_mean_mu0(class),
         }
     }
 
@@ -234,7 +265,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             picks[c.index()] = select(feats, &meas, &self.params);
             scores[c.index()] = match picks[c.index()] {
                 Some((i, _)) => feats[i].expected_mu0.unwrap_or(self.params.mu0_poor),
-                None => self.class_mean_mu0(c),
+                None => self.absent_score(c),
             };
             measurements[c.index()] = meas;
         }
@@ -284,17 +315,13 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
         let p = self.params.clone();
         let ci = grasp.class.index();
-        let mu0 = match grasp.final_azimuth {
-            Some(t) if t.is_finite() => {
-                grasp.mu0.filter(|m| m.is_finite()).unwrap_or(p.mu0_poor).clamp(0.0, p.mu0_poor)
-            }
-            _ => p.mu0_poor,
-        };
+        let mu0 = effective_mu0(grasp.final_azimuth, grasp.mu0, p.mu0_poor);
         // A non-finite θ_H (or executed azimuth) is treated as a failed grasp.
         let theta_h = grasp.final_azimuth.filter(|t| t.is_finite() && grasp.azimuth.is_finite());
         let episode = self.episodes;
         let meas = rec.measurements[ci].clone();
         // Step 5: append the instance.
+        let fold = self.fold(grasp.class);
         let cls = &mut self.classes[ci];
         let seq = cls.next_seq;
         cls.next_seq += 1;
@@ -325,19 +352,24 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         if let Some(oldest) = cls.instances.front().map(|i| i.seq) {
             cls.features.iter_mut().for_each(|f| f.forget_before(oldest));
         }
-        // Step 6: was the executed azimuth right?
-        let err = |h: f64| theta_h.map_or(std::f64::consts::PI, |t| circular_distance(t, h));
+        // Step 6: was the executed recommendation right? Wrong = the azimuth erred by ≥ t_Δθ, or
+        // the grasp was poor (μ0 ≥ mu0_good: the class did not suit this object).
+        let err = |h: f64| theta_h.map_or(std::f64::consts::PI, |t| folded_distance(t, h, fold));
+        let poor = mu0 >= p.mu0_good;
         report.error = err(grasp.azimuth);
-        if report.error >= t {
+        if report.error >= t || poor {
             // Step 7: refit every feature of the class (Algorithm 6.1).
             for f in cls.features.iter_mut() {
                 f.refit(t, &p, rng);
             }
             report.refitted = true;
-            // Step 8: predict again with c fixed.
-            report.repredicted_error = select(&cls.features, &meas, &p).map(|(_, h)| err(h));
-            // Step 9/10: still wrong → a sampled and an expanded feature.
-            if report.repredicted_error.is_none_or(|e| e >= t) {
+            // Step 8: predict again with c fixed (a poor grasp stays wrong whatever the angle).
+            let again = select(&cls.features, &meas, &p);
+            report.repredicted_error = again.map(|(_, h)| err(h));
+            let still_wrong = poor || report.repredicted_error.is_none_or(|e| e >= t);
+            // Step 9/10: still wrong → a sampled and an expanded feature (from a poor grasp only
+            // if `generate_on_poor`).
+            if still_wrong && (!poor || p.generate_on_poor) {
                 let parent = if cls.features.is_empty() { None } else { Some(rng.random_range(0..cls.features.len())) };
                 let mut new = Vec::new();
                 if let Some(f) = space.sample(image, rng) {
@@ -350,7 +382,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                     if cls.features.iter().any(|g| g.feature == f) {
                         continue;
                     }
-                    let mut lf = LearnedFeature::new(self.next_id, f, episode);
+                    let mut lf = LearnedFeature::new(self.next_id, f, episode).with_fold(fold);
                     self.next_id += 1;
                     if let Some(m) = space.evaluate(&lf.feature, image).filter(|(r, o)| r.is_finite() && o.is_finite())
                     {
@@ -362,14 +394,53 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 report.pruned += enforce_cap(&mut cls.features, p.feature_cap, episode);
             }
         }
+        update_absent(cls, &p);
         self.episodes += 1;
         if self.episodes % p.prune_period == 0 {
             for c in self.classes.iter_mut() {
                 report.pruned += prune(&mut c.features, &p, self.episodes);
+                update_absent(c, &p);
             }
         }
         report
     }
+}
+
+/// The μ0 the learner scores a grasp by: μ0 = ∞, a non-finite value or a failed grasp count
+/// as `poor`, larger values are capped at it.
+fn effective_mu0(final_azimuth: Option<f64>, mu0: Option<f64>, poor: f64) -> f64 {
+    match final_azimuth {
+        Some(t) if t.is_finite() => mu0.filter(|m| m.is_finite()).unwrap_or(poor).clamp(0.0, poor),
+        _ => poor,
+    }
+}
+
+/// Recomputes [`ClassState::absent_mu0`]: an instance is covered when some feature that could
+/// be chosen now (positive score, a component to predict from) responded above its α_f on it.
+fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
+    let Some(first) = cls.instances.front().map(|i| i.seq) else {
+        cls.absent_mu0 = (0.0, 0);
+        return;
+    };
+    let mut covered = vec![false; cls.instances.len()];
+    for f in &cls.features {
+        if f.score(p.ksd_confidence) <= 0.0 || f.offset(p.min_component_points).is_none() {
+            continue;
+        }
+        for o in f.occurrences.iter().filter(|o| o.response > f.threshold.alpha) {
+            if let Some(c) = o.seq.checked_sub(first).and_then(|k| covered.get_mut(k as usize)) {
+                *c = true;
+            }
+        }
+    }
+    let (mut sum, mut n) = (0.0, 0u64);
+    for (inst, c) in cls.instances.iter().zip(&covered) {
+        if !c {
+            sum += effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor);
+            n += 1;
+        }
+    }
+    cls.absent_mu0 = (if n > 0 { sum / n as f64 } else { 0.0 }, n);
 }
 
 /// Weakest first: lower KSD, then fewer uses, then older.

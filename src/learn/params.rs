@@ -38,6 +38,24 @@ pub struct LearnerParams {
     /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
     /// and in the class exploration score; larger measured μ0 are capped at it.
     pub mu0_poor: f64,
+    /// A grasp is a *correct* recommendation only if, besides Δθ < t_Δθ, its μ0 is below this
+    /// (KSD labels of Algorithm 6.1 step 1 and the error test of Algorithm 6.2 step 6). The
+    /// dissertation labels by angle alone because it trained each class off-line on the objects
+    /// that class suits; on-line, a class's instance list also holds the objects it does not suit
+    /// (where θ_H still often lands near the prediction), and only a quality-aware label lets α_f
+    /// separate those images. A value above `mu0_poor` restores the angle-only label.
+    pub mu0_good: f64,
+    /// Ê(μ0) by the error-density weights of Eq. 6.8 (true) or as the plain mean μ0 over the
+    /// present instances (false, the default; see [`super::expected`] for why).
+    pub expected_mu0_weighted: bool,
+    /// Whether a grasp of poor quality (μ0 ≥ `mu0_good`, failed, or ∞) may add features to its
+    /// class (Algorithm 6.2 step 10). Off by default: features sampled from an image on which
+    /// the class did poorly describe objects the class does not suit and can never be correct.
+    pub generate_on_poor: bool,
+    /// Model hand azimuths modulo the grasp's rotational symmetry (π for two fingers, 2π/3 for
+    /// three; see [`super::LearnedFeature::fold`]); false = full-circle offsets as in the
+    /// dissertation.
+    pub hand_symmetry: bool,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -71,7 +89,11 @@ impl Default for LearnerParams {
             prune_period: 25,
             prune_min_age: 60,
             prune_min_ksd: 0.2,
-            mu0_poor: 2.0,
+            mu0_poor: 1.0,
+            mu0_good: 0.35,
+            expected_mu0_weighted: false,
+            generate_on_poor: false,
+            hand_symmetry: true,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
@@ -100,6 +122,7 @@ impl LearnerParams {
         check_non_negative("prune_min_age", self.prune_min_age as f64)?;
         check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
         check_non_negative("mu0_poor", self.mu0_poor)?;
+        check_non_negative("mu0_good", self.mu0_good)?;
         check_range("explore_start", self.explore_start, 0.0, 1.0)?;
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
         check_positive("explore_tau", self.explore_tau)?;

@@ -19,11 +19,11 @@ pub struct FeatureSummary<F> {
     pub ksd: f64,
     /// α_f.
     pub alpha: f64,
-    /// Mixture components (μ_k, κ_k, P(k)); empty without a model.
+    /// Mixture components (μ_k, κ_k, P(k)) on the n-fold circle; empty without a model.
     pub components: Vec<Component>,
     /// N_f, the points the mixture models.
     pub n_modelled: f64,
-    /// Offset μ_k* it recommends from, if any.
+    /// Hand offset μ_k*/n it recommends from (radians), if any.
     pub offset: Option<f64>,
     /// Ê(μ0(f)).
     pub expected_mu0: Option<f64>,
@@ -53,7 +53,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                     alpha: f.threshold.alpha,
                     components: f.mixture.as_ref().map(|m| m.components.clone()).unwrap_or_default(),
                     n_modelled: f.mixture.as_ref().map_or(0.0, |m| m.n),
-                    offset: f.offset(self.params.min_component_points).map(|o| o.0),
+                    offset: f.hand_offset(self.params.min_component_points),
                     expected_mu0: f.expected_mu0,
                     times_chosen: f.times_chosen,
                     times_present: f.times_present,

@@ -23,6 +23,13 @@ pub fn circular_distance(a: f64, b: f64) -> f64 {
     wrap(a - b).abs()
 }
 
+/// Distance between two hand azimuths of an `n`-fold symmetric grasp (2π/n-periodic), in
+/// [0, π/n]: the distance to the nearest equivalent of `b`. `n = 1` is [`circular_distance`].
+pub fn folded_distance(a: f64, b: f64, n: u32) -> f64 {
+    let n = n.max(1) as f64;
+    circular_distance(n * a, n * b) / n
+}
+
 /// Weighted circular mean and mean resultant length R̄ ∈ [0, 1].
 ///
 /// Returns `(0, 0)` for empty or zero-weight data; `weights = None` means unit weights.
