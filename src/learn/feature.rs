@@ -56,6 +56,14 @@ pub struct LearnedFeature<F> {
     pub mixture: Option<Mixture>,
     /// Ê(μ0(f)) (Eq. 6.8).
     pub expected_mu0: Option<f64>,
+    /// The quality threshold: α and KSD from the labels "μ0 < `mu0_good`" over every
+    /// occurrence (angle ignored), for the class choice (see [`LearnerParams::class_by_quality`]).
+    #[serde(default)]
+    pub quality: Threshold,
+    /// Mean μ0 over occurrences above the quality threshold, while its KSD lower bound is
+    /// positive (the feature then says "this class does well here").
+    #[serde(default)]
+    pub quality_mu0: Option<f64>,
     /// N_f at the last full model selection (warm starts in between).
     pub n_at_selection: f64,
     /// The occurrence record (oldest first).
@@ -86,6 +94,8 @@ impl<F> LearnedFeature<F> {
             threshold: Threshold { alpha: 1.0, ksd: 0.0, n_correct: 0, n_false: 0 },
             mixture: None,
             expected_mu0: None,
+            quality: Threshold::default(),
+            quality_mu0: None,
             n_at_selection: 0.0,
             occurrences: VecDeque::new(),
             fold: 1,
@@ -138,8 +148,27 @@ impl<F> LearnedFeature<F> {
     /// N_f is small, new, or has changed by the factor `reselect_growth` since the last
     /// selection, and otherwise `warm_iterations` of EM warm-started from its current mixture.
     pub fn refit(&mut self, t_delta_theta: f64, p: &LearnerParams, rng: &mut PreshapeRng) {
-        let pairs: Vec<(f64, bool)> =
-            self.occurrences.iter().filter_map(|o| o.error.map(|e| (o.response, e < t_delta_theta && o.mu0 < p.mu0_good))).collect();
+        // Modes of the current model that predict at the t_Δθ resolution (real-angle spread
+        // 1/(n√κ) ≤ t_Δθ) and model ≥ min_component_points points.
+        let n_fold = self.fold as f64;
+        let modes: Vec<f64> = match (&self.mixture, p.label_any_mode) {
+            (Some(m), true) => m
+                .components
+                .iter()
+                .filter(|c| m.n * c.weight >= p.min_component_points - 1e-9)
+                .filter(|c| c.kappa * (n_fold * t_delta_theta).powi(2) >= 1.0)
+                .map(|c| c.mu)
+                .collect(),
+            _ => Vec::new(),
+        };
+        let label = |o: &Occurrence| {
+            let e = o.error?;
+            let any_mode = o.offset.map_or(PI, |off| {
+                modes.iter().map(|&mu| folded_distance(off, mu, 1) / n_fold).fold(PI, f64::min)
+            });
+            Some((o.response, e.min(any_mode) < t_delta_theta && o.mu0 < p.mu0_good))
+        };
+        let pairs: Vec<(f64, bool)> = self.occurrences.iter().filter_map(label).collect();
         self.threshold = if pairs.is_empty() {
             let low = self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min);
             Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0, n_correct: 0, n_false: 0 }
@@ -185,9 +214,18 @@ impl<F> LearnedFeature<F> {
                 }
             }
         };
+        if p.class_by_quality {
+            let q: Vec<(f64, bool)> = self.occurrences.iter().map(|o| (o.response, o.mu0 < p.mu0_good)).collect();
+            self.quality = threshold(&q);
+            let qa = self.quality.alpha;
+            self.quality_mu0 = if self.quality.lower_bound(p.ksd_confidence) > 0.0 {
+                mean_mu0(self.occurrences.iter().filter(|o| o.response > qa).map(|o| o.mu0))
+            } else {
+                None
+            };
+        }
         // Ê(μ0) matters only for a feature that can be chosen (None otherwise: saves time).
         let alpha = self.threshold.alpha;
-        let n_fold = self.fold as f64;
         self.expected_mu0 = match self.offset(p.min_component_points) {
             Some(_) if !characteristic => None,
             None => None,

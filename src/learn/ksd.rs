@@ -21,6 +21,13 @@ pub struct Threshold {
     pub n_false: usize,
 }
 
+impl Default for Threshold {
+    /// No history: α above every response, KSD 0.
+    fn default() -> Self {
+        Self { alpha: 1.0, ksd: 0.0, n_correct: 0, n_false: 0 }
+    }
+}
+
 impl Threshold {
     /// KSD_f minus `c` times the two-sample KS scale √((n₁+n₂)/(n₁n₂)) (c = 1.36 is the 5 %
     /// critical value): a lower confidence bound that keeps features with a handful of lucky

@@ -167,6 +167,26 @@ fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerPa
     best.map(|b| (b.0, b.1))
 }
 
+/// The lowest quality mean μ0 over the features whose quality threshold the image passes.
+fn lowest_quality<F>(features: &[LearnedFeature<F>], meas: &[Measurement]) -> Option<f64> {
+    meas.iter()
+        .filter_map(|m| {
+            let f = features.iter().find(|f| f.id == m.id)?;
+            (m.response > f.quality.alpha).then_some(f.quality_mu0?)
+        })
+        .min_by(f64::total_cmp)
+}
+
+/// The lowest Ê(μ0) over the usable features present in the image (None when none is).
+fn lowest_expected<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<f64> {
+    meas.iter()
+        .filter_map(|m| {
+            let f = features.iter().find(|f| f.id == m.id)?;
+            f.usable(m.response, p.min_component_points, p.ksd_confidence).then_some(f.expected_mu0?)
+        })
+        .min_by(f64::total_cmp)
+}
+
 impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// An empty learner (F_2 = F_3 = ∅).
     pub fn new(params: LearnerParams) -> Result<Self, ParamError> {
@@ -263,7 +283,12 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 })
                 .collect();
             picks[c.index()] = select(feats, &meas, &self.params);
+            let quality = if self.params.class_by_quality { lowest_quality(feats, &meas) } else { None };
             scores[c.index()] = match picks[c.index()] {
+                _ if self.params.class_by_quality => quality.unwrap_or_else(|| self.absent_score(c)),
+                Some(_) if self.params.class_by_lowest_expected => {
+                    lowest_expected(feats, &meas, &self.params).unwrap_or(self.params.mu0_poor)
+                }
                 Some((i, _)) => feats[i].expected_mu0.unwrap_or(self.params.mu0_poor),
                 None => self.absent_score(c),
             };
@@ -271,7 +296,14 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
         let coin: bool = rng.random();
         let u: f64 = rng.random();
-        let mut class = if scores[0] < scores[1] || (scores[0] == scores[1] && coin) {
+        // An image on which no usable feature of either class is present is unrecognised: while
+        // learning, its class is a fair coin (both classes keep being sampled where the features
+        // say nothing, instead of the globally better class starving the other's feature set).
+        let unrecognised = picks.iter().all(|p| p.is_none());
+        let mut class = if (unrecognised && self.params.explore_unrecognised && !self.frozen && coin)
+            || (!(unrecognised && self.params.explore_unrecognised && !self.frozen)
+                && (scores[0] < scores[1] || (scores[0] == scores[1] && coin)))
+        {
             FingerClass::Two
         } else {
             FingerClass::Three
@@ -424,10 +456,18 @@ fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
     };
     let mut covered = vec![false; cls.instances.len()];
     for f in &cls.features {
-        if f.score(p.ksd_confidence) <= 0.0 || f.offset(p.min_component_points).is_none() {
-            continue;
-        }
-        for o in f.occurrences.iter().filter(|o| o.response > f.threshold.alpha) {
+        let alpha = if p.class_by_quality {
+            if f.quality_mu0.is_none() {
+                continue;
+            }
+            f.quality.alpha
+        } else {
+            if f.score(p.ksd_confidence) <= 0.0 || f.offset(p.min_component_points).is_none() {
+                continue;
+            }
+            f.threshold.alpha
+        };
+        for o in f.occurrences.iter().filter(|o| o.response > alpha) {
             if let Some(c) = o.seq.checked_sub(first).and_then(|k| covered.get_mut(k as usize)) {
                 *c = true;
             }

@@ -56,6 +56,30 @@ pub struct LearnerParams {
     /// three; see [`super::LearnedFeature::fold`]); false = full-circle offsets as in the
     /// dissertation.
     pub hand_symmetry: bool,
+    /// Score a class by the lowest Ê(μ0) among its usable features present in the image (true)
+    /// rather than by Ê(μ0(f*_c)) of the argmax-KSD feature (Algorithm 6.2 step 2c; false).
+    /// KSD_f ranks how well a feature predicts the *angle*; which feature best predicts the
+    /// *quality* a class will give on this image is a different question, and a non-specific
+    /// feature with the best angle record would otherwise decide the class.
+    pub class_by_lowest_expected: bool,
+    /// Label an occurrence correct (Algorithm 6.1 step 1) when θ_H lies within t_Δθ of the
+    /// recorded prediction *or* of any other concentrated mode of the feature's current mixture.
+    /// An object symmetry (a cube's face pairs 90° apart) gives a feature several valid
+    /// offsets; the haptic controller converges to whichever is nearest its start, so a grasp
+    /// started from another feature's prediction lands on any of them and the single recorded
+    /// prediction would call half the feature's correct cases false.
+    pub label_any_mode: bool,
+    /// While learning, choose the class of an image on which no usable feature of either class
+    /// is present by a fair coin (see [`super::VisualLearner::recommend`]).
+    pub explore_unrecognised: bool,
+    /// Choose the class by quality-thresholded features (true): each feature also gets a KSD
+    /// threshold from the labels "μ0 < `mu0_good`" over *all* its class's grasps, and a class
+    /// scores the lowest mean μ0 above that threshold among its features present in the image
+    /// (the absent score when none is). Algorithm 6.2 (false) scores a class by Ê(μ0) above
+    /// the *angle* threshold, so a class is only judged where its features already predict
+    /// angles, and a class whose object symmetry makes angles slow to learn (a cube's four
+    /// faces) is starved of grasps. The angle choice (θ_h from f*_c) is unchanged.
+    pub class_by_quality: bool,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -94,6 +118,10 @@ impl Default for LearnerParams {
             expected_mu0_weighted: false,
             generate_on_poor: false,
             hand_symmetry: true,
+            class_by_lowest_expected: true,
+            label_any_mode: true,
+            explore_unrecognised: false,
+            class_by_quality: true,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
