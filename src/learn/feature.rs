@@ -218,7 +218,9 @@ impl<F> LearnedFeature<F> {
             let q: Vec<(f64, bool)> = self.occurrences.iter().map(|o| (o.response, o.mu0 < p.mu0_good)).collect();
             self.quality = threshold(&q);
             let qa = self.quality.alpha;
-            self.quality_mu0 = if self.quality.lower_bound(p.ksd_confidence) > 0.0 {
+            // Without a single poor grasp on record the threshold separates nothing (α would sit
+            // below every response): the feature cannot yet say where its class does well.
+            self.quality_mu0 = if self.quality.n_false > 0 && self.quality.lower_bound(p.ksd_confidence) > 0.0 {
                 mean_mu0(self.occurrences.iter().filter(|o| o.response > qa).map(|o| o.mu0))
             } else {
                 None

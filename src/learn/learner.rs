@@ -167,12 +167,28 @@ fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerPa
     best.map(|b| (b.0, b.1))
 }
 
-/// The lowest quality mean μ0 over the features whose quality threshold the image passes.
-fn lowest_quality<F>(features: &[LearnedFeature<F>], meas: &[Measurement]) -> Option<f64> {
+/// The class's quality score in this image: over the features whose quality threshold the
+/// image passes, the lowest local estimate Ê[μ0 | f_f = r] — the mean μ0 of the
+/// `quality_neighbours` occurrences whose responses are nearest the measured r (a
+/// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
+/// that looked like it, not by the feature's best cases). None when no feature is present.
+fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<f64> {
+    let k = p.quality_neighbours.max(1);
+    let mut d: Vec<(f64, f64)> = Vec::new();
     meas.iter()
         .filter_map(|m| {
             let f = features.iter().find(|f| f.id == m.id)?;
-            (m.response > f.quality.alpha).then_some(f.quality_mu0?)
+            f.quality_mu0?;
+            if m.response <= f.quality.alpha {
+                return None;
+            }
+            d.clear();
+            d.extend(f.occurrences.iter().map(|o| ((o.response - m.response).abs(), o.mu0)));
+            let k = k.min(d.len());
+            if k < d.len() {
+                d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+            }
+            Some(d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64)
         })
         .min_by(f64::total_cmp)
 }
@@ -283,7 +299,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 })
                 .collect();
             picks[c.index()] = select(feats, &meas, &self.params);
-            let quality = if self.params.class_by_quality { lowest_quality(feats, &meas) } else { None };
+            let quality = if self.params.class_by_quality { quality_score(feats, &meas, &self.params) } else { None };
             scores[c.index()] = match picks[c.index()] {
                 _ if self.params.class_by_quality => quality.unwrap_or_else(|| self.absent_score(c)),
                 Some(_) if self.params.class_by_lowest_expected => {

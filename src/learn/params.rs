@@ -80,6 +80,9 @@ pub struct LearnerParams {
     /// angles, and a class whose object symmetry makes angles slow to learn (a cube's four
     /// faces) is starved of grasps. The angle choice (θ_h from f*_c) is unchanged.
     pub class_by_quality: bool,
+    /// Occurrences (nearest in response) averaged for a feature's local quality estimate in
+    /// the class choice (see `class_by_quality`).
+    pub quality_neighbours: usize,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -122,6 +125,7 @@ impl Default for LearnerParams {
             label_any_mode: true,
             explore_unrecognised: false,
             class_by_quality: true,
+            quality_neighbours: 15,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
@@ -151,6 +155,7 @@ impl LearnerParams {
         check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
         check_non_negative("mu0_poor", self.mu0_poor)?;
         check_non_negative("mu0_good", self.mu0_good)?;
+        check_range("quality_neighbours", self.quality_neighbours as f64, 1.0, 1e6)?;
         check_range("explore_start", self.explore_start, 0.0, 1.0)?;
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
         check_positive("explore_tau", self.explore_tau)?;
