@@ -8,7 +8,7 @@
 //! similarity, orientation of the best point); expansion adds a second prototype from another
 //! point (value = min of the two best similarities).
 
-use preshape::learn::von_mises::{circular_distance, wrap};
+use preshape::learn::von_mises::{circular_distance, folded_distance, wrap};
 use preshape::learn::{FeatureSpace, FingerClass, GraspRecord, LearnerParams, Recommendation, VisualLearner};
 use preshape::rng::{standard_normal, stream, PreshapeRng, Stage};
 use rand::RngExt;
@@ -140,11 +140,15 @@ fn step(learner: &mut VisualLearner<Proto>, seed: u64, trial: u64) -> (Recommend
     (rec, azimuth, t, phi)
 }
 
+/// Angles are compared modulo the symmetry of the grasp the learner models (π for two
+/// fingers, 2π/3 for three; a full circle with `hand_symmetry = false`): a hand turned by
+/// that period makes the same contacts.
 #[test]
 fn learns_angles_and_finger_classes() {
     let trials = 400;
-    for seed in 1u64..=10 {
-        let mut learner = VisualLearner::new(LearnerParams::default()).unwrap();
+    for (seed, symmetric) in (1u64..=10).map(|s| (s, true)).chain((1u64..=4).map(|s| (s, false))) {
+        let params = LearnerParams { hand_symmetry: symmetric, ..LearnerParams::default() };
+        let mut learner = VisualLearner::new(params).unwrap();
         let (mut good_angle, mut good_class, mut counted) = (0, [0, 0], [0, 0]);
         for trial in 0..trials {
             if trial == 300 {
@@ -153,7 +157,8 @@ fn learns_angles_and_finger_classes() {
             let (rec, azimuth, t, phi) = step(&mut learner, seed, trial);
             if trial >= 300 {
                 let right = wrap(phi + OFFSETS[t]);
-                if rec.azimuth.is_some() && circular_distance(azimuth, right) < learner.t_delta_theta() {
+                let fold = learner.fold(rec.class);
+                if rec.azimuth.is_some() && folded_distance(azimuth, right, fold) < learner.t_delta_theta() {
                     good_angle += 1;
                 }
                 counted[t] += 1;
@@ -162,11 +167,11 @@ fn learns_angles_and_finger_classes() {
         }
         let n = (trials - 300) as f64;
         let sizes = [learner.features(FingerClass::Two).len(), learner.features(FingerClass::Three).len()];
-        assert!(good_angle as f64 >= 0.9 * n, "seed {seed}: angle right in {good_angle}/{n}, sets {sizes:?}");
+        assert!(good_angle as f64 >= 0.9 * n, "seed {seed} ({symmetric}): angle right in {good_angle}/{n}, sets {sizes:?}");
         for t in 0..2 {
             assert!(
                 good_class[t] as f64 >= 0.9 * counted[t] as f64,
-                "seed {seed} type {t}: {good_class:?}/{counted:?}"
+                "seed {seed} ({symmetric}) type {t}: {good_class:?}/{counted:?}"
             );
         }
         assert!(sizes.iter().all(|&s| s <= learner.params.feature_cap));
@@ -174,7 +179,11 @@ fn learns_angles_and_finger_classes() {
         let all = learner.summaries();
         for (t, class) in RIGHT_CLASS.iter().enumerate() {
             let top = all.iter().filter(|s| s.class == *class).max_by_key(|s| (s.times_chosen, s.id)).unwrap();
-            assert!(circular_distance(top.offset.unwrap(), OFFSETS[t]) < 5f64.to_radians(), "{top:?}");
+            let fold = learner.fold(*class);
+            assert!(folded_distance(top.offset.unwrap(), OFFSETS[t], fold) < 5f64.to_radians(), "{top:?}");
+            if !symmetric {
+                assert!(circular_distance(top.offset.unwrap(), OFFSETS[t]) < 5f64.to_radians(), "{top:?}");
+            }
         }
     }
 }

@@ -52,6 +52,9 @@ pub struct ClassState<F> {
     /// under the current models, and their number (see [`VisualLearner::recommend`]).
     #[serde(default)]
     pub absent_mu0: (f64, u64),
+    /// Sum of the class-choice cost ([`LearnerParams::grasp_cost`]) over every grasp of this class.
+    #[serde(default)]
+    pub cost_sum: f64,
 }
 
 impl<F> Default for ClassState<F> {
@@ -63,6 +66,7 @@ impl<F> Default for ClassState<F> {
             mu0_sum: 0.0,
             grasps: 0,
             absent_mu0: (0.0, 0),
+            cost_sum: 0.0,
         }
     }
 }
@@ -168,11 +172,14 @@ fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerPa
 }
 
 /// The class's quality score in this image: over the features whose quality threshold the
-/// image passes, the lowest local estimate Ê[μ0 | f_f = r] — the mean μ0 of the
+/// image passes, the lowest local estimate of the grasp cost (μ0, or poor = 1 / good = 0 with
+/// `class_score_good_rate`) given f_f = r — the mean cost of the
 /// `quality_neighbours` occurrences whose responses are nearest the measured r (a
 /// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
-/// that looked like it, not by the feature's best cases). None when no feature is present.
-fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<f64> {
+/// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
+/// that feature (equal costs: the more characteristic feature wins). None when no feature is
+/// present.
+fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(f64, f64)> {
     let k = p.quality_neighbours.max(1);
     let mut d: Vec<(f64, f64)> = Vec::new();
     meas.iter()
@@ -183,14 +190,15 @@ fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Le
                 return None;
             }
             d.clear();
-            d.extend(f.occurrences.iter().map(|o| ((o.response - m.response).abs(), o.mu0)));
+            d.extend(f.occurrences.iter().map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))));
             let k = k.min(d.len());
             if k < d.len() {
                 d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
             }
-            Some(d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64)
+            let cost = d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64;
+            Some((cost, f.quality.lower_bound(p.ksd_confidence)))
         })
-        .min_by(f64::total_cmp)
+        .min_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)))
 }
 
 /// The lowest Ê(μ0) over the usable features present in the image (None when none is).
@@ -249,9 +257,11 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// on which none was present either (Ê[μ0 | c, F_c silent]), or, while every listed grasp
     /// had one, the class mean (0 before any grasp).
     pub fn absent_score(&self, class: FingerClass) -> f64 {
-        match self.classes[class.index()].absent_mu0 {
+        let s = &self.classes[class.index()];
+        match s.absent_mu0 {
             (m, n) if n > 0 => m,
-            _ => self.class_mean_mu0(class),
+            _ if s.grasps == 0 => 0.0,
+            _ => s.cost_sum / s.grasps as f64,
         }
     }
 
@@ -282,6 +292,9 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let mut measurements: [Vec<Measurement>; 2] = [Vec::new(), Vec::new()];
         let mut picks = [None, None];
         let mut scores = [0.0; 2];
+        // Tie-break between equal scores: the quality-KSD lower bound of the deciding feature
+        // (−1 for a class scored without one).
+        let mut strength = [-1.0; 2];
         for c in FingerClass::ALL {
             let feats = &self.classes[c.index()].features;
             let meas: Vec<Measurement> = feats
@@ -300,6 +313,10 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 .collect();
             picks[c.index()] = select(feats, &meas, &self.params);
             let quality = if self.params.class_by_quality { quality_score(feats, &meas, &self.params) } else { None };
+            if let Some((_, lcb)) = quality {
+                strength[c.index()] = lcb;
+            }
+            let quality = quality.map(|q| q.0);
             scores[c.index()] = match picks[c.index()] {
                 _ if self.params.class_by_quality => quality.unwrap_or_else(|| self.absent_score(c)),
                 Some(_) if self.params.class_by_lowest_expected => {
@@ -318,7 +335,9 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let unrecognised = picks.iter().all(|p| p.is_none());
         let mut class = if (unrecognised && self.params.explore_unrecognised && !self.frozen && coin)
             || (!(unrecognised && self.params.explore_unrecognised && !self.frozen)
-                && (scores[0] < scores[1] || (scores[0] == scores[1] && coin)))
+                && (scores[0] < scores[1]
+                    || (scores[0] == scores[1]
+                        && (strength[0] > strength[1] || (strength[0] == strength[1] && coin)))))
         {
             FingerClass::Two
         } else {
@@ -382,6 +401,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             probes: grasp.probes,
         });
         cls.mu0_sum += mu0;
+        cls.cost_sum += p.grasp_cost(mu0);
         cls.grasps += 1;
         for m in &meas {
             if let Some(f) = cls.features.iter_mut().find(|f| f.id == m.id) {
@@ -492,7 +512,7 @@ fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
     let (mut sum, mut n) = (0.0, 0u64);
     for (inst, c) in cls.instances.iter().zip(&covered) {
         if !c {
-            sum += effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor);
+            sum += p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
             n += 1;
         }
     }

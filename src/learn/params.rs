@@ -83,6 +83,11 @@ pub struct LearnerParams {
     /// Occurrences (nearest in response) averaged for a feature's local quality estimate in
     /// the class choice (see `class_by_quality`).
     pub quality_neighbours: usize,
+    /// With `class_by_quality`, score classes by their estimated rate of poor grasps
+    /// (μ0 ≥ `mu0_good`) instead of their mean μ0: the mean mixes in how well the angle was
+    /// aimed (a class whose record holds early blind grasps looks worse than one whose record
+    /// holds aimed ones), while the class choice asks only whether the class suits the object.
+    pub class_score_good_rate: bool,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -126,6 +131,7 @@ impl Default for LearnerParams {
             explore_unrecognised: false,
             class_by_quality: true,
             quality_neighbours: 15,
+            class_score_good_rate: true,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
@@ -164,6 +170,16 @@ impl LearnerParams {
         check_range("warm_iterations", self.warm_iterations as f64, 1.0, 10_000.0)?;
         check_non_negative("reselect_below", self.reselect_below as f64)?;
         Ok(())
+    }
+
+    /// The cost the class choice minimises for a grasp of effective μ0 `mu0` (see
+    /// `class_score_good_rate`).
+    pub fn grasp_cost(&self, mu0: f64) -> f64 {
+        if self.class_by_quality && self.class_score_good_rate {
+            (mu0 >= self.mu0_good) as u8 as f64
+        } else {
+            mu0
+        }
     }
 
     /// ε, the probability of exploring the other finger class after `episodes` episodes.
