@@ -167,7 +167,10 @@ fn learns_angles_and_finger_classes() {
         }
         let n = (trials - 300) as f64;
         let sizes = [learner.features(FingerClass::Two).len(), learner.features(FingerClass::Three).len()];
-        assert!(good_angle as f64 >= 0.9 * n, "seed {seed} ({symmetric}): angle right in {good_angle}/{n}, sets {sizes:?}");
+        assert!(
+            good_angle as f64 >= 0.9 * n,
+            "seed {seed} ({symmetric}): angle right in {good_angle}/{n}, sets {sizes:?}"
+        );
         for t in 0..2 {
             assert!(
                 good_class[t] as f64 >= 0.9 * counted[t] as f64,

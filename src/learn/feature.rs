@@ -163,9 +163,9 @@ impl<F> LearnedFeature<F> {
         };
         let label = |o: &Occurrence| {
             let e = o.error?;
-            let any_mode = o.offset.map_or(PI, |off| {
-                modes.iter().map(|&mu| folded_distance(off, mu, 1) / n_fold).fold(PI, f64::min)
-            });
+            let any_mode = o
+                .offset
+                .map_or(PI, |off| modes.iter().map(|&mu| folded_distance(off, mu, 1) / n_fold).fold(PI, f64::min));
             Some((o.response, e.min(any_mode) < t_delta_theta && o.mu0 < p.mu0_good))
         };
         let pairs: Vec<(f64, bool)> = self.occurrences.iter().filter_map(label).collect();
@@ -268,5 +268,60 @@ impl<F> LearnedFeature<F> {
         while self.occurrences.front().is_some_and(|o| o.seq < oldest_seq) {
             self.occurrences.pop_front();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::von_mises::sample;
+    use crate::rng::{stream, Stage};
+    use rand::RngExt;
+
+    /// A three-finger feature whose hand offset is 0.4 rad modulo 2π/3: θ_H is drawn at any
+    /// of the three equivalent azimuths, yet one component models it and predictions land
+    /// within a few degrees of an equivalent.
+    #[test]
+    fn folded_offsets_need_one_component() {
+        let p = LearnerParams::default();
+        let mut rng = stream(3, 0, Stage::Learn);
+        let mut f = LearnedFeature::new(0, (), 0).with_fold(3);
+        for seq in 0..90u64 {
+            let theta_f: f64 = rng.random::<f64>() * std::f64::consts::TAU;
+            let k = (seq % 3) as f64;
+            let theta_h = wrap(theta_f + 0.4 + k * std::f64::consts::TAU / 3.0 + sample(0.0, 400.0, &mut rng));
+            let pred = f.predict(theta_f, p.min_component_points);
+            f.record(seq, (0.9, theta_f), pred, (Some(theta_h), 0.1));
+            f.refit(p.t_delta_theta(0), &p, &mut rng);
+        }
+        assert!(f.threshold.ksd > 0.5, "{:?}", f.threshold);
+        let off = f.hand_offset(p.min_component_points).unwrap();
+        assert!(folded_distance(off, 0.4, 3) < 3f64.to_radians(), "{off}");
+        let correct = f.occurrences.iter().filter(|o| o.error.is_some_and(|e| e < 10f64.to_radians())).count();
+        assert!(correct >= 75, "{correct}");
+    }
+
+    /// Quality threshold: responses above 0.8 come with good grasps (μ0 0.1), below with poor
+    /// ones (1.0); α lands between and the quality mean is that of the good grasps. Without a
+    /// single poor grasp the feature says nothing.
+    #[test]
+    fn quality_threshold_separates_good_from_poor() {
+        let p = LearnerParams::default();
+        let mut rng = stream(4, 0, Stage::Learn);
+        let mut f = LearnedFeature::new(0, (), 0).with_fold(2);
+        let mut only_good = LearnedFeature::new(1, (), 0).with_fold(2);
+        for seq in 0..60u64 {
+            let good = seq % 2 == 0;
+            let r = if good { 0.85 + 0.1 * rng.random::<f64>() } else { 0.5 + 0.25 * rng.random::<f64>() };
+            let mu0 = if good { 0.1 } else { 1.0 };
+            f.record(seq, (r, 0.0), None, (Some(0.3), mu0));
+            only_good.record(seq, (0.9, 0.0), None, (Some(0.3), 0.1));
+        }
+        f.refit(p.t_delta_theta(0), &p, &mut rng);
+        only_good.refit(p.t_delta_theta(0), &p, &mut rng);
+        assert!(f.quality.alpha > 0.75 && f.quality.alpha < 0.85, "{:?}", f.quality);
+        assert!((f.quality.ksd - 1.0).abs() < 1e-12);
+        assert!((f.quality_mu0.unwrap() - 0.1).abs() < 1e-12);
+        assert!(only_good.quality_mu0.is_none());
     }
 }

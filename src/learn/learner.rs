@@ -253,9 +253,10 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
     }
 
-    /// The score of a class none of whose features is present: the mean μ0 of its listed grasps
-    /// on which none was present either (Ê[μ0 | c, F_c silent]), or, while every listed grasp
-    /// had one, the class mean (0 before any grasp).
+    /// The score of a class none of whose features is present: the mean grasp cost
+    /// ([`LearnerParams::grasp_cost`]) of its listed grasps on which none was present either
+    /// (Ê[cost | c, F_c silent]), or, while every listed grasp had one, the class mean (0
+    /// before any grasp: optimistic, so an untried class is tried).
     pub fn absent_score(&self, class: FingerClass) -> f64 {
         let s = &self.classes[class.index()];
         match s.absent_mu0 {
@@ -275,14 +276,19 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     }
 
     /// Algorithm 6.2 steps 1–4: measure F_2 and F_3, take f*_c = argmax KSD among present
-    /// features, choose c = argmin Ê(μ0(f*_c)), and θ_h = θ_f* + μ_k*.
+    /// features (it gives θ_h = θ_f* + μ_k*/n), and choose the class c with the lowest score.
     ///
-    /// On-line exploration (ALGORITHMS.md §7): a class with no present feature is scored by the
-    /// mean μ0 of its own past grasps (0 before any), so an untried or promising class is
-    /// tried blind until its features decide. Exact ties are broken by a coin from `rng`.
-    /// In addition, while learning is not frozen, the other class is taken with the decaying
-    /// probability ε (`explore_*`): Algorithm 6.2 learns only from *angle* errors, so a wrong
-    /// class whose feature still gets the angle right would otherwise never be revisited.
+    /// Class scores (deviations, each a [`LearnerParams`] switch): with `class_by_quality` (the
+    /// default) a class scores the lowest local poor-rate estimate among its features whose
+    /// *quality* threshold the image passes (see `quality_score`), ties going to the more
+    /// characteristic feature; otherwise Ê(μ0(f*_c)) as in the dissertation (or the lowest Ê
+    /// over present features with `class_by_lowest_expected`). A class with no present
+    /// feature is scored by its listed grasps on which none of its features was present
+    /// either ([`VisualLearner::absent_score`], 0 before any grasp), so an untried class is
+    /// tried blind and a class is judged on the images its features do not recognise. Exact
+    /// ties are broken by a coin from `rng`. In addition, while learning is not frozen, the
+    /// other class is taken with the decaying probability ε (`explore_*`), so a class that
+    /// looks worse keeps a trickle of grasps that can prove it wrong.
     /// Two uniforms are always drawn, so the stream stays aligned.
     pub fn recommend<S>(&self, space: &S, image: &S::Image, rng: &mut PreshapeRng) -> Recommendation
     where
@@ -336,8 +342,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let mut class = if (unrecognised && self.params.explore_unrecognised && !self.frozen && coin)
             || (!(unrecognised && self.params.explore_unrecognised && !self.frozen)
                 && (scores[0] < scores[1]
-                    || (scores[0] == scores[1]
-                        && (strength[0] > strength[1] || (strength[0] == strength[1] && coin)))))
+                    || (scores[0] == scores[1] && (strength[0] > strength[1] || (strength[0] == strength[1] && coin)))))
         {
             FingerClass::Two
         } else {

@@ -5,8 +5,13 @@
 //! κ step instead of gradient ascent ([`mixture`]); features ranked by a lower confidence
 //! bound of KSD_f ([`ksd::Threshold::lower_bound`]); a cheap mode model for features that
 //! cannot be chosen yet and warm-started EM between full ICL selections
-//! ([`LearnedFeature::refit`]); on-line exploration by the class mean μ0 plus a decaying
-//! ε ([`VisualLearner::recommend`]); failed grasps and μ0 = ∞ as `mu0_poor`
+//! ([`LearnedFeature::refit`]); hand azimuths modulo the grasp's symmetry
+//! ([`LearnedFeature::fold`]); KSD labels that also require a good μ0 and accept any
+//! concentrated mode ([`LearnerParams::mu0_good`], [`LearnerParams::label_any_mode`]); Ê(μ0)
+//! as a plain mean ([`expected::mean_mu0`]); the class chosen by quality thresholds with a
+//! local poor-rate estimate, a silent class scored by the grasps its features did not cover,
+//! and a decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
+//! ([`LearnerParams::generate_on_poor`]); failed grasps and μ0 = ∞ as `mu0_poor`
 //! ([`VisualLearner::learn`]); a KSD-based pruning rule with a hard cap per class.
 pub mod expected;
 pub mod feature;

@@ -165,6 +165,19 @@ mod tests {
     use crate::rng::{stream, Stage};
 
     #[test]
+    fn folded_distance_respects_the_grasp_symmetry() {
+        // Two fingers: θ and θ + π are the same grasp.
+        assert!(folded_distance(0.1, 0.1 + PI, 2) < 1e-12);
+        assert!((folded_distance(0.0, 0.3 + PI, 2) - 0.3).abs() < 1e-12);
+        // Three fingers: 2π/3 periodic, at most π/3 apart.
+        assert!(folded_distance(0.2, 0.2 + TAU / 3.0, 3) < 1e-12);
+        assert!((folded_distance(0.0, PI / 3.0, 3) - PI / 3.0).abs() < 1e-12);
+        assert!((folded_distance(0.0, 0.5 * PI, 3) - PI / 6.0).abs() < 1e-12);
+        // n = 1 is the plain circular distance.
+        assert!((folded_distance(0.0, 3.0, 1) - circular_distance(0.0, 3.0)).abs() < 1e-12);
+    }
+
+    #[test]
     fn density_integrates_to_one() {
         let n = 20_000;
         let h = TAU / n as f64;
