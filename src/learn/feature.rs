@@ -2,14 +2,15 @@
 //! (α_f, KSD_f, the von Mises mixture of offsets, Ê(μ0)) refitted by Algorithm 6.1.
 
 use std::collections::VecDeque;
+use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::expected::expected_mu0;
+use super::expected::{expected_mu0, mean_mu0};
 use super::ksd::{threshold, Threshold};
 use super::mixture::{fit_data, mode_model, refine_data, CircularData, FitOptions, Mixture};
 use super::params::LearnerParams;
-use super::von_mises::{circular_distance, wrap};
+use super::von_mises::{folded_distance, wrap};
 use crate::rng::PreshapeRng;
 
 /// One row of the instance list as seen by one feature: what it measured in that image,
@@ -24,9 +25,11 @@ pub struct Occurrence {
     pub orientation: f64,
     /// The prediction θ_h(f) = θ_f + μ_k*(f) of the model at that time (None: no usable model).
     pub prediction: Option<f64>,
-    /// Δθ_f = |θ_H − θ_h(f)|; π when the grasp failed; None without a prediction.
+    /// Δθ_f = |θ_H − θ_h(f)| modulo the grasp's symmetry 2π/n (radians); π when the grasp
+    /// failed; None without a prediction.
     pub error: Option<f64>,
-    /// Offset θ_H − θ_f that the mixture models; None when the grasp failed.
+    /// Offset n·(θ_H − θ_f) (wrapped) that the mixture models, n = the feature's `fold`;
+    /// None when the grasp failed.
     pub offset: Option<f64>,
     /// cos and sin of the offset (cached for the fits; 0 without an offset).
     pub offset_cs: (f64, f64),
@@ -53,10 +56,30 @@ pub struct LearnedFeature<F> {
     pub mixture: Option<Mixture>,
     /// Ê(μ0(f)) (Eq. 6.8).
     pub expected_mu0: Option<f64>,
+    /// The quality threshold: α and KSD from the labels "μ0 < `mu0_good`" over every
+    /// occurrence (angle ignored), for the class choice (see [`LearnerParams::class_by_quality`]).
+    #[serde(default)]
+    pub quality: Threshold,
+    /// Mean μ0 over occurrences above the quality threshold, while its KSD lower bound is
+    /// positive (the feature then says "this class does well here").
+    #[serde(default)]
+    pub quality_mu0: Option<f64>,
     /// N_f at the last full model selection (warm starts in between).
     pub n_at_selection: f64,
     /// The occurrence record (oldest first).
     pub occurrences: VecDeque<Occurrence>,
+    /// Rotational symmetry n of the class's grasp (2 for an opposition pair, 3 for the
+    /// 120°-spaced triple; 1 = none): hand azimuths θ and θ + 2π/n give the same contacts, so
+    /// the mixture models the offsets on the n-fold circle (the usual treatment of axial
+    /// data) and a prediction is any of the n equivalent azimuths. A deviation from the
+    /// dissertation, which modelled full-circle offsets and so needed n mixture components
+    /// (each with 1/n of the data) for what is one hand orientation.
+    #[serde(default = "one")]
+    pub fold: u32,
+}
+
+fn one() -> u32 {
+    1
 }
 
 impl<F> LearnedFeature<F> {
@@ -71,19 +94,34 @@ impl<F> LearnedFeature<F> {
             threshold: Threshold { alpha: 1.0, ksd: 0.0, n_correct: 0, n_false: 0 },
             mixture: None,
             expected_mu0: None,
+            quality: Threshold::default(),
+            quality_mu0: None,
             n_at_selection: 0.0,
             occurrences: VecDeque::new(),
+            fold: 1,
         }
     }
 
-    /// The offset μ_k* of the most concentrated component modelling ≥ `min_points` points.
+    /// The same feature for an `n`-fold symmetric grasp (see [`LearnedFeature::fold`]).
+    pub fn with_fold(mut self, n: u32) -> Self {
+        self.fold = n.max(1);
+        self
+    }
+
+    /// The most concentrated component modelling ≥ `min_points` points, (μ_k*, κ_k*) on the
+    /// n-fold circle (see [`LearnedFeature::fold`]).
     pub fn offset(&self, min_points: f64) -> Option<(f64, f64)> {
         self.mixture.as_ref()?.most_concentrated(min_points).map(|c| (c.mu, c.kappa))
     }
 
-    /// θ_h(f) = θ_f + μ_k* for a feature measured at orientation `orientation`.
+    /// The hand offset μ_k*/n (radians, in (−π/n, π/n]) the feature recommends from.
+    pub fn hand_offset(&self, min_points: f64) -> Option<f64> {
+        self.offset(min_points).map(|(mu, _)| mu / self.fold as f64)
+    }
+
+    /// θ_h(f) = θ_f + μ_k*/n for a feature measured at orientation `orientation`.
     pub fn predict(&self, orientation: f64, min_points: f64) -> Option<f64> {
-        self.offset(min_points).map(|(mu, _)| wrap(orientation + mu))
+        self.hand_offset(min_points).map(|mu| wrap(orientation + mu))
     }
 
     /// The selection score: KSD_f's lower confidence bound (see [`Threshold::lower_bound`]).
@@ -96,8 +134,10 @@ impl<F> LearnedFeature<F> {
         self.score(confidence) > 0.0 && response > self.threshold.alpha && self.offset(min_points).is_some()
     }
 
-    /// Algorithm 6.1: (1) α_f, KSD_f from the occurrences labelled by t_Δθ; (2) the mixture of
-    /// offsets over occurrences with f_f > α_f; (3) Ê(μ0) (Eq. 6.8).
+    /// Algorithm 6.1: (1) α_f, KSD_f from the occurrences labelled correct when Δθ_f < t_Δθ
+    /// and μ0 < `mu0_good` (the quality term is a deviation, see [`LearnerParams::mu0_good`]);
+    /// (2) the mixture of offsets over occurrences with f_f > α_f; (3) Ê(μ0) (Eq. 6.8, or the
+    /// plain mean over present instances, see [`super::expected::mean_mu0`]).
     ///
     /// Occurrences without a recorded prediction (the feature had no model yet) carry no label;
     /// while *no* occurrence is labelled the model is provisional: α below every response, KSD 0
@@ -108,8 +148,27 @@ impl<F> LearnedFeature<F> {
     /// N_f is small, new, or has changed by the factor `reselect_growth` since the last
     /// selection, and otherwise `warm_iterations` of EM warm-started from its current mixture.
     pub fn refit(&mut self, t_delta_theta: f64, p: &LearnerParams, rng: &mut PreshapeRng) {
-        let pairs: Vec<(f64, bool)> =
-            self.occurrences.iter().filter_map(|o| o.error.map(|e| (o.response, e < t_delta_theta))).collect();
+        // Modes of the current model that predict at the t_Δθ resolution (real-angle spread
+        // 1/(n√κ) ≤ t_Δθ) and model ≥ min_component_points points.
+        let n_fold = self.fold as f64;
+        let modes: Vec<f64> = match (&self.mixture, p.label_any_mode) {
+            (Some(m), true) => m
+                .components
+                .iter()
+                .filter(|c| m.n * c.weight >= p.min_component_points - 1e-9)
+                .filter(|c| c.kappa * (n_fold * t_delta_theta).powi(2) >= 1.0)
+                .map(|c| c.mu)
+                .collect(),
+            _ => Vec::new(),
+        };
+        let label = |o: &Occurrence| {
+            let e = o.error?;
+            let any_mode = o
+                .offset
+                .map_or(PI, |off| modes.iter().map(|&mu| folded_distance(off, mu, 1) / n_fold).fold(PI, f64::min));
+            Some((o.response, e.min(any_mode) < t_delta_theta && o.mu0 < p.mu0_good))
+        };
+        let pairs: Vec<(f64, bool)> = self.occurrences.iter().filter_map(label).collect();
         self.threshold = if pairs.is_empty() {
             let low = self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min);
             Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0, n_correct: 0, n_false: 0 }
@@ -145,7 +204,7 @@ impl<F> LearnedFeature<F> {
         } else if !characteristic {
             // Lazy model: the offset mode over a uniform background, until the feature is usable.
             self.n_at_selection = 0.0;
-            mode_model(&data, p.mode_half_window_deg.to_radians(), p.kappa_max)
+            mode_model(&data, (p.mode_half_window_deg * self.fold as f64).to_radians().min(PI), p.kappa_max)
         } else {
             match (&self.mixture, reselect) {
                 (Some(m), false) => Some(refine_data(&data, m, &FitOptions { max_iter: p.warm_iterations, ..opt })),
@@ -155,25 +214,43 @@ impl<F> LearnedFeature<F> {
                 }
             }
         };
+        if p.class_by_quality {
+            let q: Vec<(f64, bool)> = self.occurrences.iter().map(|o| (o.response, o.mu0 < p.mu0_good)).collect();
+            self.quality = threshold(&q);
+            let qa = self.quality.alpha;
+            // Without a single poor grasp on record the threshold separates nothing (α would sit
+            // below every response): the feature cannot yet say where its class does well.
+            self.quality_mu0 = if self.quality.n_false > 0 && self.quality.lower_bound(p.ksd_confidence) > 0.0 {
+                mean_mu0(self.occurrences.iter().filter(|o| o.response > qa).map(|o| o.mu0))
+            } else {
+                None
+            };
+        }
         // Ê(μ0) matters only for a feature that can be chosen (None otherwise: saves time).
-        self.expected_mu0 =
-            if !characteristic { None } else { self.offset(p.min_component_points) }.and_then(|(_, kappa)| {
+        let alpha = self.threshold.alpha;
+        self.expected_mu0 = match self.offset(p.min_component_points) {
+            Some(_) if !characteristic => None,
+            None => None,
+            Some((_, kappa)) if p.expected_mu0_weighted => {
                 let pairs: Vec<(f64, f64)> = self
                     .occurrences
                     .iter()
-                    .filter(|o| o.response > self.threshold.alpha)
-                    .filter_map(|o| o.error.map(|e| (o.mu0, e)))
+                    .filter(|o| o.response > alpha)
+                    .filter_map(|o| o.error.map(|e| (o.mu0, e * n_fold)))
                     .collect();
                 expected_mu0(&pairs, kappa)
-            });
+            }
+            Some(_) => mean_mu0(self.occurrences.iter().filter(|o| o.response > alpha).map(|o| o.mu0)),
+        };
     }
 
     /// Records this feature's measurement of a finished grasp (Algorithm 6.2 step 5).
     pub fn record(&mut self, seq: u64, measured: (f64, f64), prediction: Option<f64>, outcome: (Option<f64>, f64)) {
         let (response, orientation) = measured;
         let (theta_final, mu0) = outcome;
-        let offset = theta_final.map(|t| wrap(t - orientation));
-        let error = prediction.map(|h| theta_final.map_or(std::f64::consts::PI, |t| circular_distance(t, h)));
+        let n = self.fold;
+        let offset = theta_final.map(|t| wrap(n as f64 * (t - orientation)));
+        let error = prediction.map(|h| theta_final.map_or(PI, |t| folded_distance(t, h, n)));
         self.occurrences.push_back(Occurrence {
             seq,
             response,
@@ -191,5 +268,60 @@ impl<F> LearnedFeature<F> {
         while self.occurrences.front().is_some_and(|o| o.seq < oldest_seq) {
             self.occurrences.pop_front();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::von_mises::sample;
+    use crate::rng::{stream, Stage};
+    use rand::RngExt;
+
+    /// A three-finger feature whose hand offset is 0.4 rad modulo 2π/3: θ_H is drawn at any
+    /// of the three equivalent azimuths, yet one component models it and predictions land
+    /// within a few degrees of an equivalent.
+    #[test]
+    fn folded_offsets_need_one_component() {
+        let p = LearnerParams::default();
+        let mut rng = stream(3, 0, Stage::Learn);
+        let mut f = LearnedFeature::new(0, (), 0).with_fold(3);
+        for seq in 0..90u64 {
+            let theta_f: f64 = rng.random::<f64>() * std::f64::consts::TAU;
+            let k = (seq % 3) as f64;
+            let theta_h = wrap(theta_f + 0.4 + k * std::f64::consts::TAU / 3.0 + sample(0.0, 400.0, &mut rng));
+            let pred = f.predict(theta_f, p.min_component_points);
+            f.record(seq, (0.9, theta_f), pred, (Some(theta_h), 0.1));
+            f.refit(p.t_delta_theta(0), &p, &mut rng);
+        }
+        assert!(f.threshold.ksd > 0.5, "{:?}", f.threshold);
+        let off = f.hand_offset(p.min_component_points).unwrap();
+        assert!(folded_distance(off, 0.4, 3) < 3f64.to_radians(), "{off}");
+        let correct = f.occurrences.iter().filter(|o| o.error.is_some_and(|e| e < 10f64.to_radians())).count();
+        assert!(correct >= 75, "{correct}");
+    }
+
+    /// Quality threshold: responses above 0.8 come with good grasps (μ0 0.1), below with poor
+    /// ones (1.0); α lands between and the quality mean is that of the good grasps. Without a
+    /// single poor grasp the feature says nothing.
+    #[test]
+    fn quality_threshold_separates_good_from_poor() {
+        let p = LearnerParams::default();
+        let mut rng = stream(4, 0, Stage::Learn);
+        let mut f = LearnedFeature::new(0, (), 0).with_fold(2);
+        let mut only_good = LearnedFeature::new(1, (), 0).with_fold(2);
+        for seq in 0..60u64 {
+            let good = seq % 2 == 0;
+            let r = if good { 0.85 + 0.1 * rng.random::<f64>() } else { 0.5 + 0.25 * rng.random::<f64>() };
+            let mu0 = if good { 0.1 } else { 1.0 };
+            f.record(seq, (r, 0.0), None, (Some(0.3), mu0));
+            only_good.record(seq, (0.9, 0.0), None, (Some(0.3), 0.1));
+        }
+        f.refit(p.t_delta_theta(0), &p, &mut rng);
+        only_good.refit(p.t_delta_theta(0), &p, &mut rng);
+        assert!(f.quality.alpha > 0.75 && f.quality.alpha < 0.85, "{:?}", f.quality);
+        assert!((f.quality.ksd - 1.0).abs() < 1e-12);
+        assert!((f.quality_mu0.unwrap() - 0.1).abs() < 1e-12);
+        assert!(only_good.quality_mu0.is_none());
     }
 }

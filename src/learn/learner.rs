@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::feature::LearnedFeature;
 use super::params::LearnerParams;
 use super::space::{FeatureSpace, FingerClass};
-use super::von_mises::circular_distance;
+use super::von_mises::folded_distance;
 use crate::params::ParamError;
 use crate::rng::PreshapeRng;
 
@@ -48,11 +48,26 @@ pub struct ClassState<F> {
     pub mu0_sum: f64,
     /// Number of grasps of this class.
     pub grasps: u64,
+    /// Mean effective μ0 of the listed instances on which no usable feature of F_c is present
+    /// under the current models, and their number (see [`VisualLearner::recommend`]).
+    #[serde(default)]
+    pub absent_mu0: (f64, u64),
+    /// Sum of the class-choice cost ([`LearnerParams::grasp_cost`]) over every grasp of this class.
+    #[serde(default)]
+    pub cost_sum: f64,
 }
 
 impl<F> Default for ClassState<F> {
     fn default() -> Self {
-        Self { features: Vec::new(), instances: VecDeque::new(), next_seq: 0, mu0_sum: 0.0, grasps: 0 }
+        Self {
+            features: Vec::new(),
+            instances: VecDeque::new(),
+            next_seq: 0,
+            mu0_sum: 0.0,
+            grasps: 0,
+            absent_mu0: (0.0, 0),
+            cost_sum: 0.0,
+        }
     }
 }
 
@@ -107,7 +122,7 @@ pub struct GraspRecord {
 pub struct LearnReport {
     /// Learning is frozen: nothing changed.
     pub frozen: bool,
-    /// Error of the executed azimuth |θ_H − θ_h| (π for a failed grasp).
+    /// Error of the executed azimuth |θ_H − θ_h| modulo the grasp's symmetry (π for a failed grasp).
     pub error: f64,
     /// t_Δθ in force (rad).
     pub t_delta_theta: f64,
@@ -156,6 +171,46 @@ fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerPa
     best.map(|b| (b.0, b.1))
 }
 
+/// The class's quality score in this image: over the features whose quality threshold the
+/// image passes, the lowest local estimate of the grasp cost (μ0, or poor = 1 / good = 0 with
+/// `class_score_good_rate`) given f_f = r — the mean cost of the
+/// `quality_neighbours` occurrences whose responses are nearest the measured r (a
+/// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
+/// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
+/// that feature (equal costs: the more characteristic feature wins). None when no feature is
+/// present.
+fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(f64, f64)> {
+    let k = p.quality_neighbours.max(1);
+    let mut d: Vec<(f64, f64)> = Vec::new();
+    meas.iter()
+        .filter_map(|m| {
+            let f = features.iter().find(|f| f.id == m.id)?;
+            f.quality_mu0?;
+            if m.response <= f.quality.alpha {
+                return None;
+            }
+            d.clear();
+            d.extend(f.occurrences.iter().map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))));
+            let k = k.min(d.len());
+            if k < d.len() {
+                d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+            }
+            let cost = d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64;
+            Some((cost, f.quality.lower_bound(p.ksd_confidence)))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)))
+}
+
+/// The lowest Ê(μ0) over the usable features present in the image (None when none is).
+fn lowest_expected<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<f64> {
+    meas.iter()
+        .filter_map(|m| {
+            let f = features.iter().find(|f| f.id == m.id)?;
+            f.usable(m.response, p.min_component_points, p.ksd_confidence).then_some(f.expected_mu0?)
+        })
+        .min_by(f64::total_cmp)
+}
+
 impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// An empty learner (F_2 = F_3 = ∅).
     pub fn new(params: LearnerParams) -> Result<Self, ParamError> {
@@ -173,6 +228,16 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         &self.classes[class.index()].features
     }
 
+    /// The rotational symmetry n of a class's grasp the learner models (1 without
+    /// `hand_symmetry`; see [`LearnedFeature::fold`]).
+    pub fn fold(&self, class: FingerClass) -> u32 {
+        if self.params.hand_symmetry {
+            class.fingers() as u32
+        } else {
+            1
+        }
+    }
+
     /// t_Δθ in force now (rad).
     pub fn t_delta_theta(&self) -> f64 {
         self.params.t_delta_theta(self.episodes)
@@ -188,6 +253,19 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
     }
 
+    /// The score of a class none of whose features is present: the mean grasp cost
+    /// ([`LearnerParams::grasp_cost`]) of its listed grasps on which none was present either
+    /// (Ê[cost | c, F_c silent]), or, while every listed grasp had one, the class mean (0
+    /// before any grasp: optimistic, so an untried class is tried).
+    pub fn absent_score(&self, class: FingerClass) -> f64 {
+        let s = &self.classes[class.index()];
+        match s.absent_mu0 {
+            (m, n) if n > 0 => m,
+            _ if s.grasps == 0 => 0.0,
+            _ => s.cost_sum / s.grasps as f64,
+        }
+    }
+
     /// Algorithm 6.2 step 7: refit every feature of `class` (Algorithm 6.1) at the current t_Δθ.
     pub fn refit_class(&mut self, class: FingerClass, rng: &mut PreshapeRng) {
         let t = self.t_delta_theta();
@@ -198,14 +276,19 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     }
 
     /// Algorithm 6.2 steps 1–4: measure F_2 and F_3, take f*_c = argmax KSD among present
-    /// features, choose c = argmin Ê(μ0(f*_c)), and θ_h = θ_f* + μ_k*.
+    /// features (it gives θ_h = θ_f* + μ_k*/n), and choose the class c with the lowest score.
     ///
-    /// On-line exploration (ALGORITHMS.md §7): a class with no present feature is scored by the
-    /// mean μ0 of its own past grasps (0 before any), so an untried or promising class is
-    /// tried blind until its features decide. Exact ties are broken by a coin from `rng`.
-    /// In addition, while learning is not frozen, the other class is taken with the decaying
-    /// probability ε (`explore_*`): Algorithm 6.2 learns only from *angle* errors, so a wrong
-    /// class whose feature still gets the angle right would otherwise never be revisited.
+    /// Class scores (deviations, each a [`LearnerParams`] switch): with `class_by_quality` (the
+    /// default) a class scores the lowest local poor-rate estimate among its features whose
+    /// *quality* threshold the image passes (see `quality_score`), ties going to the more
+    /// characteristic feature; otherwise Ê(μ0(f*_c)) as in the dissertation (or the lowest Ê
+    /// over present features with `class_by_lowest_expected`). A class with no present
+    /// feature is scored by its listed grasps on which none of its features was present
+    /// either ([`VisualLearner::absent_score`], 0 before any grasp), so an untried class is
+    /// tried blind and a class is judged on the images its features do not recognise. Exact
+    /// ties are broken by a coin from `rng`. In addition, while learning is not frozen, the
+    /// other class is taken with the decaying probability ε (`explore_*`), so a class that
+    /// looks worse keeps a trickle of grasps that can prove it wrong.
     /// Two uniforms are always drawn, so the stream stays aligned.
     pub fn recommend<S>(&self, space: &S, image: &S::Image, rng: &mut PreshapeRng) -> Recommendation
     where
@@ -215,6 +298,9 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let mut measurements: [Vec<Measurement>; 2] = [Vec::new(), Vec::new()];
         let mut picks = [None, None];
         let mut scores = [0.0; 2];
+        // Tie-break between equal scores: the quality-KSD lower bound of the deciding feature
+        // (−1 for a class scored without one).
+        let mut strength = [-1.0; 2];
         for c in FingerClass::ALL {
             let feats = &self.classes[c.index()].features;
             let meas: Vec<Measurement> = feats
@@ -232,15 +318,32 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 })
                 .collect();
             picks[c.index()] = select(feats, &meas, &self.params);
+            let quality = if self.params.class_by_quality { quality_score(feats, &meas, &self.params) } else { None };
+            if let Some((_, lcb)) = quality {
+                strength[c.index()] = lcb;
+            }
+            let quality = quality.map(|q| q.0);
             scores[c.index()] = match picks[c.index()] {
+                _ if self.params.class_by_quality => quality.unwrap_or_else(|| self.absent_score(c)),
+                Some(_) if self.params.class_by_lowest_expected => {
+                    lowest_expected(feats, &meas, &self.params).unwrap_or(self.params.mu0_poor)
+                }
                 Some((i, _)) => feats[i].expected_mu0.unwrap_or(self.params.mu0_poor),
-                None => self.class_mean_mu0(c),
+                None => self.absent_score(c),
             };
             measurements[c.index()] = meas;
         }
         let coin: bool = rng.random();
         let u: f64 = rng.random();
-        let mut class = if scores[0] < scores[1] || (scores[0] == scores[1] && coin) {
+        // An image on which no usable feature of either class is present is unrecognised: while
+        // learning, its class is a fair coin (both classes keep being sampled where the features
+        // say nothing, instead of the globally better class starving the other's feature set).
+        let unrecognised = picks.iter().all(|p| p.is_none());
+        let mut class = if (unrecognised && self.params.explore_unrecognised && !self.frozen && coin)
+            || (!(unrecognised && self.params.explore_unrecognised && !self.frozen)
+                && (scores[0] < scores[1]
+                    || (scores[0] == scores[1] && (strength[0] > strength[1] || (strength[0] == strength[1] && coin)))))
+        {
             FingerClass::Two
         } else {
             FingerClass::Three
@@ -284,17 +387,13 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
         let p = self.params.clone();
         let ci = grasp.class.index();
-        let mu0 = match grasp.final_azimuth {
-            Some(t) if t.is_finite() => {
-                grasp.mu0.filter(|m| m.is_finite()).unwrap_or(p.mu0_poor).clamp(0.0, p.mu0_poor)
-            }
-            _ => p.mu0_poor,
-        };
+        let mu0 = effective_mu0(grasp.final_azimuth, grasp.mu0, p.mu0_poor);
         // A non-finite θ_H (or executed azimuth) is treated as a failed grasp.
         let theta_h = grasp.final_azimuth.filter(|t| t.is_finite() && grasp.azimuth.is_finite());
         let episode = self.episodes;
         let meas = rec.measurements[ci].clone();
         // Step 5: append the instance.
+        let fold = self.fold(grasp.class);
         let cls = &mut self.classes[ci];
         let seq = cls.next_seq;
         cls.next_seq += 1;
@@ -307,6 +406,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             probes: grasp.probes,
         });
         cls.mu0_sum += mu0;
+        cls.cost_sum += p.grasp_cost(mu0);
         cls.grasps += 1;
         for m in &meas {
             if let Some(f) = cls.features.iter_mut().find(|f| f.id == m.id) {
@@ -325,19 +425,24 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         if let Some(oldest) = cls.instances.front().map(|i| i.seq) {
             cls.features.iter_mut().for_each(|f| f.forget_before(oldest));
         }
-        // Step 6: was the executed azimuth right?
-        let err = |h: f64| theta_h.map_or(std::f64::consts::PI, |t| circular_distance(t, h));
+        // Step 6: was the executed recommendation right? Wrong = the azimuth erred by ≥ t_Δθ, or
+        // the grasp was poor (μ0 ≥ mu0_good: the class did not suit this object).
+        let err = |h: f64| theta_h.map_or(std::f64::consts::PI, |t| folded_distance(t, h, fold));
+        let poor = mu0 >= p.mu0_good;
         report.error = err(grasp.azimuth);
-        if report.error >= t {
+        if report.error >= t || poor {
             // Step 7: refit every feature of the class (Algorithm 6.1).
             for f in cls.features.iter_mut() {
                 f.refit(t, &p, rng);
             }
             report.refitted = true;
-            // Step 8: predict again with c fixed.
-            report.repredicted_error = select(&cls.features, &meas, &p).map(|(_, h)| err(h));
-            // Step 9/10: still wrong → a sampled and an expanded feature.
-            if report.repredicted_error.is_none_or(|e| e >= t) {
+            // Step 8: predict again with c fixed (a poor grasp stays wrong whatever the angle).
+            let again = select(&cls.features, &meas, &p);
+            report.repredicted_error = again.map(|(_, h)| err(h));
+            let still_wrong = poor || report.repredicted_error.is_none_or(|e| e >= t);
+            // Step 9/10: still wrong → a sampled and an expanded feature (from a poor grasp only
+            // if `generate_on_poor`).
+            if still_wrong && (!poor || p.generate_on_poor) {
                 let parent = if cls.features.is_empty() { None } else { Some(rng.random_range(0..cls.features.len())) };
                 let mut new = Vec::new();
                 if let Some(f) = space.sample(image, rng) {
@@ -350,7 +455,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                     if cls.features.iter().any(|g| g.feature == f) {
                         continue;
                     }
-                    let mut lf = LearnedFeature::new(self.next_id, f, episode);
+                    let mut lf = LearnedFeature::new(self.next_id, f, episode).with_fold(fold);
                     self.next_id += 1;
                     if let Some(m) = space.evaluate(&lf.feature, image).filter(|(r, o)| r.is_finite() && o.is_finite())
                     {
@@ -362,14 +467,61 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 report.pruned += enforce_cap(&mut cls.features, p.feature_cap, episode);
             }
         }
+        update_absent(cls, &p);
         self.episodes += 1;
         if self.episodes % p.prune_period == 0 {
             for c in self.classes.iter_mut() {
                 report.pruned += prune(&mut c.features, &p, self.episodes);
+                update_absent(c, &p);
             }
         }
         report
     }
+}
+
+/// The μ0 the learner scores a grasp by: μ0 = ∞, a non-finite value or a failed grasp count
+/// as `poor`, larger values are capped at it.
+fn effective_mu0(final_azimuth: Option<f64>, mu0: Option<f64>, poor: f64) -> f64 {
+    match final_azimuth {
+        Some(t) if t.is_finite() => mu0.filter(|m| m.is_finite()).unwrap_or(poor).clamp(0.0, poor),
+        _ => poor,
+    }
+}
+
+/// Recomputes [`ClassState::absent_mu0`]: an instance is covered when some feature that could
+/// be chosen now (positive score, a component to predict from) responded above its α_f on it.
+fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
+    let Some(first) = cls.instances.front().map(|i| i.seq) else {
+        cls.absent_mu0 = (0.0, 0);
+        return;
+    };
+    let mut covered = vec![false; cls.instances.len()];
+    for f in &cls.features {
+        let alpha = if p.class_by_quality {
+            if f.quality_mu0.is_none() {
+                continue;
+            }
+            f.quality.alpha
+        } else {
+            if f.score(p.ksd_confidence) <= 0.0 || f.offset(p.min_component_points).is_none() {
+                continue;
+            }
+            f.threshold.alpha
+        };
+        for o in f.occurrences.iter().filter(|o| o.response > alpha) {
+            if let Some(c) = o.seq.checked_sub(first).and_then(|k| covered.get_mut(k as usize)) {
+                *c = true;
+            }
+        }
+    }
+    let (mut sum, mut n) = (0.0, 0u64);
+    for (inst, c) in cls.instances.iter().zip(&covered) {
+        if !c {
+            sum += p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
+            n += 1;
+        }
+    }
+    cls.absent_mu0 = (if n > 0 { sum / n as f64 } else { 0.0 }, n);
 }
 
 /// Weakest first: lower KSD, then fewer uses, then older.

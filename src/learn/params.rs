@@ -38,6 +38,56 @@ pub struct LearnerParams {
     /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
     /// and in the class exploration score; larger measured μ0 are capped at it.
     pub mu0_poor: f64,
+    /// A grasp is a *correct* recommendation only if, besides Δθ < t_Δθ, its μ0 is below this
+    /// (KSD labels of Algorithm 6.1 step 1 and the error test of Algorithm 6.2 step 6). The
+    /// dissertation labels by angle alone because it trained each class off-line on the objects
+    /// that class suits; on-line, a class's instance list also holds the objects it does not suit
+    /// (where θ_H still often lands near the prediction), and only a quality-aware label lets α_f
+    /// separate those images. A value above `mu0_poor` restores the angle-only label.
+    pub mu0_good: f64,
+    /// Ê(μ0) by the error-density weights of Eq. 6.8 (true) or as the plain mean μ0 over the
+    /// present instances (false, the default; see [`super::expected`] for why).
+    pub expected_mu0_weighted: bool,
+    /// Whether a grasp of poor quality (μ0 ≥ `mu0_good`, failed, or ∞) may add features to its
+    /// class (Algorithm 6.2 step 10). Off by default: features sampled from an image on which
+    /// the class did poorly describe objects the class does not suit and can never be correct.
+    pub generate_on_poor: bool,
+    /// Model hand azimuths modulo the grasp's rotational symmetry (π for two fingers, 2π/3 for
+    /// three; see [`super::LearnedFeature::fold`]); false = full-circle offsets as in the
+    /// dissertation.
+    pub hand_symmetry: bool,
+    /// Score a class by the lowest Ê(μ0) among its usable features present in the image (true)
+    /// rather than by Ê(μ0(f*_c)) of the argmax-KSD feature (Algorithm 6.2 step 2c; false).
+    /// KSD_f ranks how well a feature predicts the *angle*; which feature best predicts the
+    /// *quality* a class will give on this image is a different question, and a non-specific
+    /// feature with the best angle record would otherwise decide the class.
+    pub class_by_lowest_expected: bool,
+    /// Label an occurrence correct (Algorithm 6.1 step 1) when θ_H lies within t_Δθ of the
+    /// recorded prediction *or* of any other concentrated mode of the feature's current mixture.
+    /// An object symmetry (a cube's face pairs 90° apart) gives a feature several valid
+    /// offsets; the haptic controller converges to whichever is nearest its start, so a grasp
+    /// started from another feature's prediction lands on any of them and the single recorded
+    /// prediction would call half the feature's correct cases false.
+    pub label_any_mode: bool,
+    /// While learning, choose the class of an image on which no usable feature of either class
+    /// is present by a fair coin (see [`super::VisualLearner::recommend`]).
+    pub explore_unrecognised: bool,
+    /// Choose the class by quality-thresholded features (true): each feature also gets a KSD
+    /// threshold from the labels "μ0 < `mu0_good`" over *all* its class's grasps, and a class
+    /// scores the lowest mean μ0 above that threshold among its features present in the image
+    /// (the absent score when none is). Algorithm 6.2 (false) scores a class by Ê(μ0) above
+    /// the *angle* threshold, so a class is only judged where its features already predict
+    /// angles, and a class whose object symmetry makes angles slow to learn (a cube's four
+    /// faces) is starved of grasps. The angle choice (θ_h from f*_c) is unchanged.
+    pub class_by_quality: bool,
+    /// Occurrences (nearest in response) averaged for a feature's local quality estimate in
+    /// the class choice (see `class_by_quality`).
+    pub quality_neighbours: usize,
+    /// With `class_by_quality`, score classes by their estimated rate of poor grasps
+    /// (μ0 ≥ `mu0_good`) instead of their mean μ0: the mean mixes in how well the angle was
+    /// aimed (a class whose record holds early blind grasps looks worse than one whose record
+    /// holds aimed ones), while the class choice asks only whether the class suits the object.
+    pub class_score_good_rate: bool,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -71,7 +121,17 @@ impl Default for LearnerParams {
             prune_period: 25,
             prune_min_age: 60,
             prune_min_ksd: 0.2,
-            mu0_poor: 2.0,
+            mu0_poor: 1.0,
+            mu0_good: 0.35,
+            expected_mu0_weighted: false,
+            generate_on_poor: false,
+            hand_symmetry: true,
+            class_by_lowest_expected: true,
+            label_any_mode: true,
+            explore_unrecognised: false,
+            class_by_quality: true,
+            quality_neighbours: 15,
+            class_score_good_rate: true,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
@@ -100,6 +160,8 @@ impl LearnerParams {
         check_non_negative("prune_min_age", self.prune_min_age as f64)?;
         check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
         check_non_negative("mu0_poor", self.mu0_poor)?;
+        check_non_negative("mu0_good", self.mu0_good)?;
+        check_range("quality_neighbours", self.quality_neighbours as f64, 1.0, 1e6)?;
         check_range("explore_start", self.explore_start, 0.0, 1.0)?;
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
         check_positive("explore_tau", self.explore_tau)?;
@@ -108,6 +170,16 @@ impl LearnerParams {
         check_range("warm_iterations", self.warm_iterations as f64, 1.0, 10_000.0)?;
         check_non_negative("reselect_below", self.reselect_below as f64)?;
         Ok(())
+    }
+
+    /// The cost the class choice minimises for a grasp of effective μ0 `mu0` (see
+    /// `class_score_good_rate`).
+    pub fn grasp_cost(&self, mu0: f64) -> f64 {
+        if self.class_by_quality && self.class_score_good_rate {
+            (mu0 >= self.mu0_good) as u8 as f64
+        } else {
+            mu0
+        }
     }
 
     /// ε, the probability of exploring the other finger class after `episodes` episodes.

@@ -23,6 +23,13 @@ pub fn circular_distance(a: f64, b: f64) -> f64 {
     wrap(a - b).abs()
 }
 
+/// Distance between two hand azimuths of an `n`-fold symmetric grasp (2π/n-periodic), in
+/// [0, π/n]: the distance to the nearest equivalent of `b`. `n = 1` is [`circular_distance`].
+pub fn folded_distance(a: f64, b: f64, n: u32) -> f64 {
+    let n = n.max(1) as f64;
+    circular_distance(n * a, n * b) / n
+}
+
 /// Weighted circular mean and mean resultant length R̄ ∈ [0, 1].
 ///
 /// Returns `(0, 0)` for empty or zero-weight data; `weights = None` means unit weights.
@@ -156,6 +163,19 @@ pub fn sample(mu: f64, kappa: f64, rng: &mut impl RngExt) -> f64 {
 mod tests {
     use super::*;
     use crate::rng::{stream, Stage};
+
+    #[test]
+    fn folded_distance_respects_the_grasp_symmetry() {
+        // Two fingers: θ and θ + π are the same grasp.
+        assert!(folded_distance(0.1, 0.1 + PI, 2) < 1e-12);
+        assert!((folded_distance(0.0, 0.3 + PI, 2) - 0.3).abs() < 1e-12);
+        // Three fingers: 2π/3 periodic, at most π/3 apart.
+        assert!(folded_distance(0.2, 0.2 + TAU / 3.0, 3) < 1e-12);
+        assert!((folded_distance(0.0, PI / 3.0, 3) - PI / 3.0).abs() < 1e-12);
+        assert!((folded_distance(0.0, 0.5 * PI, 3) - PI / 6.0).abs() < 1e-12);
+        // n = 1 is the plain circular distance.
+        assert!((folded_distance(0.0, 3.0, 1) - circular_distance(0.0, 3.0)).abs() < 1e-12);
+    }
 
     #[test]
     fn density_integrates_to_one() {
