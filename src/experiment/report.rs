@@ -52,9 +52,10 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Median stage times over `records` and throughput over `wall_s`.
+/// Median stage times over `records` (each stage over the episodes that ran it:
+/// blind and oracle grasps spend nothing on vision) and throughput over `wall_s`.
 pub fn timing_summary(records: &[EpisodeRecord], wall_s: f64) -> TimingSummary {
-    let col = |f: fn(&EpisodeRecord) -> f64| median(records.iter().map(f).collect());
+    let col = |f: fn(&EpisodeRecord) -> f64| median(records.iter().map(f).filter(|&t| t > 0.0).collect());
     TimingSummary {
         wall_s,
         episodes_per_s: if wall_s > 0.0 { records.len() as f64 / wall_s } else { 0.0 },
