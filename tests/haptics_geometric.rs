@@ -13,21 +13,15 @@ use preshape::rng::{stream, Stage};
 use preshape::world::{Category, ObjectParams, ObjectSpec};
 use rand::RngExt;
 
+mod haptics_support;
+use haptics_support::blind_plan;
+
 const GOOD: f64 = 0.35;
 
 /// One blind grasp of episode `ep`'s object with `set`.
 fn grasp(seed: u64, ep: u64, set: FingerSet) -> (Category, HapticOutcome) {
     let spec = ObjectSpec::sample(&ObjectParams::default(), &mut stream(seed, ep, Stage::Object));
-    let mut rng = stream(seed, ep, Stage::Cue);
-    let azimuth = rng.random::<f64>() * std::f64::consts::TAU;
-    let err = [rng.random::<f64>() * 0.008 - 0.004, rng.random::<f64>() * 0.008 - 0.004];
-    let plan = GraspPlan {
-        center: [spec.center[0] + err[0], spec.center[1] + err[1]],
-        contact_height: spec.height / 2.0,
-        open_radius: 0.07,
-        fingers: set,
-        azimuth,
-    };
+    let plan = blind_plan(&spec, set, seed, ep);
     let mut hand = GeometricHand::new(&spec, GeometricHandParams::default()).unwrap();
     (spec.category, run_grasp(&mut hand, &plan, &ControllerParams::default()))
 }

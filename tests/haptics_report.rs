@@ -2,10 +2,12 @@
 //! report (`cargo test --release --test haptics_report -- --ignored --nocapture`).
 //! Not an assertion test: the structure is asserted in `haptics_geometric.rs`.
 
-use preshape::haptics::{run_grasp, ControllerParams, FingerSet, GeometricHand, GeometricHandParams, GraspPlan};
+use preshape::haptics::{run_grasp, ControllerParams, FingerSet, GeometricHand, GeometricHandParams};
 use preshape::rng::{stream, Stage};
 use preshape::world::{Category, ObjectParams, ObjectSpec};
-use rand::RngExt;
+
+mod haptics_support;
+use haptics_support::blind_plan;
 
 fn row(label: &str, mus: &[f64], probes: &mut [u32]) {
     probes.sort_unstable();
@@ -47,16 +49,7 @@ fn report() {
                 let (mut mus, mut probes) = (Vec::new(), Vec::new());
                 for ep in 0..600u64 {
                     let spec = ObjectSpec::sample_category(&op, cat, &mut stream(1, ep, Stage::Object));
-                    let mut rng = stream(1, ep, Stage::Cue);
-                    let azimuth = rng.random::<f64>() * std::f64::consts::TAU;
-                    let err = [rng.random::<f64>() * 0.008 - 0.004, rng.random::<f64>() * 0.008 - 0.004];
-                    let plan = GraspPlan {
-                        center: [spec.center[0] + err[0], spec.center[1] + err[1]],
-                        contact_height: spec.height / 2.0,
-                        open_radius: 0.07,
-                        fingers: set,
-                        azimuth,
-                    };
+                    let plan = blind_plan(&spec, set, 1, ep);
                     let hp = GeometricHandParams { noise_seed: ep, ..hp.clone() };
                     let mut hand = GeometricHand::new(&spec, hp).unwrap();
                     let o = run_grasp(&mut hand, &plan, &cp);
