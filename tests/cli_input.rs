@@ -71,3 +71,23 @@ fn unreadable_image_exits_2() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("not_a.png"), "{err}");
 }
+
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    use std::io::Read;
+    use std::process::Stdio;
+    // Far more output than a pipe buffers (the contact sheet has thousands of salient points).
+    let image = concat!(env!("CARGO_MANIFEST_DIR"), "/renders/contact_sheet.png");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_preshape"))
+        .args(["features", "--image", image, "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 8];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then the pipe is closed
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}

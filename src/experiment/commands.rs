@@ -17,6 +17,19 @@ use crate::scene::Scene;
 use crate::vision::Measurements;
 use crate::world::Category;
 
+/// Prints a line of results to stdout; a closed pipe (`preshape … | head`)
+/// ends the program quietly instead of panicking.
+macro_rules! emit {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+        }
+    }};
+}
+
 /// Why a command failed: bad input (exit code 2) or a failed run (exit code 1).
 #[derive(Debug, thiserror::Error)]
 pub enum CommandError {
@@ -124,10 +137,10 @@ pub fn grasp(
         write_png_atomic(path, &pic).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&value).map_err(run_err)?);
+        emit!("{}", serde_json::to_string_pretty(&value).map_err(run_err)?);
     } else {
         let mu0 = rec.mu0.map_or("inf".to_string(), |m| format!("{m:.3}"));
-        println!(
+        emit!(
             "{} with {} fingers: {} after {} probes, mu0 = {mu0}, theta_H = {}, held = {}",
             trial.object.category,
             fingers,
@@ -141,12 +154,18 @@ pub fn grasp(
 }
 
 fn print_summary(summary: &Summary, out: &Path) {
-    println!(
+    emit!(
         "{:<16} {:>5} {:>9} {:>10} {:>11} {:>10} {:>9}",
-        "condition", "n", "good", "mu0 med", "probes avg", "long", "held"
+        "condition",
+        "n",
+        "good",
+        "mu0 med",
+        "probes avg",
+        "long",
+        "held"
     );
     for (name, f) in &summary.conditions {
-        println!(
+        emit!(
             "{:<16} {:>5} {:>9.3} {:>10} {:>11.2} {:>10.3} {:>9}",
             name,
             f.n,
@@ -158,11 +177,16 @@ fn print_summary(summary: &Summary, out: &Path) {
         );
     }
     let t = &summary.timing;
-    println!(
+    emit!(
         "{:.1} s wall, {:.1} grasps/s; per episode: render {:.1} ms, vision {:.1} ms, learn {:.1} ms, physics {:.1} ms",
-        t.wall_s, t.episodes_per_s, t.render_ms, t.vision_ms, t.learn_ms, t.physics_ms
+        t.wall_s,
+        t.episodes_per_s,
+        t.render_ms,
+        t.vision_ms,
+        t.learn_ms,
+        t.physics_ms
     );
-    println!("results in {}", out.display());
+    emit!("results in {}", out.display());
 }
 
 /// `preshape haptic`.
@@ -260,7 +284,7 @@ pub fn render(
     };
     ensure_parent(out)?;
     write_png_atomic(out, &img).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
-    println!("wrote {} ({}x{})", out.display(), img.width(), img.height());
+    emit!("wrote {} ({}x{})", out.display(), img.width(), img.height());
     Ok(())
 }
 
@@ -289,7 +313,7 @@ pub fn gallery(scene: &Scene, opts: &RunOptions, seed: u64, out: &Path) -> Resul
     let m = Measurements::new(&trial.image, &scene.vision).map_err(run_err)?;
     write_png_atomic(&out.join("salient.png"), &crate::vision::draw::draw_salient(&trial.image, &m, 4))
         .map_err(run_err)?;
-    println!("wrote the gallery into {}", out.display());
+    emit!("wrote the gallery into {}", out.display());
     Ok(())
 }
 
@@ -317,9 +341,9 @@ pub fn features(
             "edgels": counts[0], "blobs": counts[1], "corners": counts[2],
             "points": m.salient_points(),
         });
-        println!("{}", serde_json::to_string_pretty(&v).map_err(run_err)?);
+        emit!("{}", serde_json::to_string_pretty(&v).map_err(run_err)?);
     } else {
-        println!("{}: {} edgels, {} blobs, {} corners", image.display(), counts[0], counts[1], counts[2]);
+        emit!("{}: {} edgels, {} blobs, {} corners", image.display(), counts[0], counts[1], counts[2]);
     }
     Ok(())
 }
