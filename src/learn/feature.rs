@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use super::expected::{expected_mu0, mean_mu0};
-use super::ksd::{threshold, Threshold};
+use super::ksd::{response_key, threshold_presorted, Tally, Threshold};
 use super::mixture::{fit_data, mode_model, refine_data, CircularData, FitOptions, Mixture};
 use super::params::LearnerParams;
 use super::von_mises::{folded_distance, wrap};
@@ -76,6 +76,69 @@ pub struct LearnedFeature<F> {
     /// (each with 1/n of the data) for what is one hand orientation.
     #[serde(default = "one")]
     pub fold: u32,
+    /// The occurrences' response keys in sorted order, kept up to date by [`Self::record`] and
+    /// [`Self::forget_before`] so that a refit sorts nothing (a cache: not serialized, rebuilt
+    /// when out of step with `occurrences`, and ignored by `==`).
+    #[serde(skip)]
+    order: ResponseOrder,
+    /// The inputs of the last refit when its result was a pure function of them (see
+    /// [`RefitMemo`]); None after any change to the occurrences.
+    #[serde(skip)]
+    memo: Option<Box<RefitMemo>>,
+}
+
+/// Everything a refit that took the lazy (non-characteristic) path or found no data read:
+/// the same occurrences (none recorded or forgotten since: the memo is dropped then), the same
+/// labelling modes, t_Δθ, fold and parameters. Such a refit draws no random numbers and does
+/// not read the previous mixture beyond its modes, so repeating it reproduces the current
+/// model bit for bit and can be skipped. Ignored by `==`.
+#[derive(Debug, Clone)]
+struct RefitMemo {
+    t_bits: u64,
+    fold: u32,
+    modes: Vec<u64>,
+    params: LearnerParams,
+}
+
+impl PartialEq for RefitMemo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+/// Sorted `(response key, absolute position)` of a feature's occurrences plus refit scratch.
+///
+/// The absolute position of `occurrences[i]` is `base + i`: it counts every occurrence ever
+/// pushed, so expiring old ones from the front does not renumber the rest.
+#[derive(Debug, Clone, Default)]
+struct ResponseOrder {
+    /// `(response_key(response), absolute position)`, ascending.
+    sorted: Vec<(u64, u64)>,
+    /// Absolute position of `occurrences[0]`.
+    base: u64,
+    /// Scratch: angle labels in history order (0 false, 1 correct, 2 unlabelled).
+    labels: Vec<u8>,
+    /// Scratch: keys handed to the KS scan.
+    keys: Vec<u64>,
+}
+
+impl PartialEq for ResponseOrder {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl ResponseOrder {
+    /// Rebuilds the order from scratch when it does not describe `occ` (e.g. after deserializing).
+    fn sync(&mut self, occ: &VecDeque<Occurrence>) {
+        if self.sorted.len() == occ.len() {
+            return;
+        }
+        self.base = 0;
+        self.sorted.clear();
+        self.sorted.extend(occ.iter().enumerate().map(|(i, o)| (response_key(o.response), i as u64)));
+        self.sorted.sort_unstable();
+    }
 }
 
 fn one() -> u32 {
@@ -99,6 +162,8 @@ impl<F> LearnedFeature<F> {
             n_at_selection: 0.0,
             occurrences: VecDeque::new(),
             fold: 1,
+            order: ResponseOrder::default(),
+            memo: None,
         }
     }
 
@@ -168,12 +233,41 @@ impl<F> LearnedFeature<F> {
                 .map_or(PI, |off| modes.iter().map(|&mu| folded_distance(off, mu, 1) / n_fold).fold(PI, f64::min));
             Some((o.response, e.min(any_mode) < t_delta_theta && o.mu0 < p.mu0_good))
         };
-        let pairs: Vec<(f64, bool)> = self.occurrences.iter().filter_map(label).collect();
-        self.threshold = if pairs.is_empty() {
+        let mode_bits: Vec<u64> = modes.iter().map(|m| m.to_bits()).collect();
+        if let Some(m) = &self.memo {
+            if m.t_bits == t_delta_theta.to_bits() && m.fold == self.fold && m.modes == mode_bits && m.params == *p {
+                return;
+            }
+        }
+        self.memo = None;
+        // One sorted order serves both KS scans (angle labels here, quality labels below).
+        self.order.sync(&self.occurrences);
+        let mut order = std::mem::take(&mut self.order);
+        let mut tally = Tally::default();
+        order.labels.clear();
+        for o in &self.occurrences {
+            let l = match label(o) {
+                Some((v, c)) => {
+                    tally.add(v, c);
+                    c as u8
+                }
+                None => 2,
+            };
+            order.labels.push(l);
+        }
+        order.keys.clear();
+        if tally.needs_keys() {
+            let (labels, base) = (&order.labels, order.base);
+            order.keys.extend(order.sorted.iter().filter_map(|&(k, pos)| {
+                let l = labels[(pos - base) as usize];
+                (l != 2).then_some(k | l as u64)
+            }));
+        }
+        self.threshold = if !tally.is_empty() {
+            threshold_presorted(&tally, &order.keys)
+        } else {
             let low = self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min);
             Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0, n_correct: 0, n_false: 0 }
-        } else {
-            threshold(&pairs)
         };
         // A non-characteristic feature still needs a model to keep recording predictions.
         let alpha = if self.threshold.ksd > 0.0 {
@@ -199,7 +293,8 @@ impl<F> LearnedFeature<F> {
         let reselect = data.len() < p.reselect_below
             || n >= p.reselect_growth * self.n_at_selection
             || n < self.n_at_selection / p.reselect_growth;
-        self.mixture = if data.is_empty() {
+        let data_empty = data.is_empty();
+        self.mixture = if data_empty {
             None
         } else if !characteristic {
             // Lazy model: the offset mode over a uniform background, until the feature is usable.
@@ -215,8 +310,15 @@ impl<F> LearnedFeature<F> {
             }
         };
         if p.class_by_quality {
-            let q: Vec<(f64, bool)> = self.occurrences.iter().map(|o| (o.response, o.mu0 < p.mu0_good)).collect();
-            self.quality = threshold(&q);
+            let good = |o: &Occurrence| o.mu0 < p.mu0_good;
+            let mut tally = Tally::default();
+            self.occurrences.iter().for_each(|o| tally.add(o.response, good(o)));
+            order.keys.clear();
+            if tally.needs_keys() {
+                let (occ, base) = (&self.occurrences, order.base);
+                order.keys.extend(order.sorted.iter().map(|&(k, pos)| k | good(&occ[(pos - base) as usize]) as u64));
+            }
+            self.quality = threshold_presorted(&tally, &order.keys);
             let qa = self.quality.alpha;
             // Without a single poor grasp on record the threshold separates nothing (α would sit
             // below every response): the feature cannot yet say where its class does well.
@@ -242,6 +344,15 @@ impl<F> LearnedFeature<F> {
             }
             Some(_) => mean_mu0(self.occurrences.iter().filter(|o| o.response > alpha).map(|o| o.mu0)),
         };
+        self.order = order;
+        if data_empty || !characteristic {
+            self.memo = Some(Box::new(RefitMemo {
+                t_bits: t_delta_theta.to_bits(),
+                fold: self.fold,
+                modes: mode_bits,
+                params: p.clone(),
+            }));
+        }
     }
 
     /// Records this feature's measurement of a finished grasp (Algorithm 6.2 step 5).
@@ -249,6 +360,11 @@ impl<F> LearnedFeature<F> {
         let (response, orientation) = measured;
         let (theta_final, mu0) = outcome;
         let n = self.fold;
+        self.memo = None;
+        self.order.sync(&self.occurrences);
+        let key = (response_key(response), self.order.base + self.occurrences.len() as u64);
+        let at = self.order.sorted.partition_point(|e| *e < key);
+        self.order.sorted.insert(at, key);
         let offset = theta_final.map(|t| wrap(n as f64 * (t - orientation)));
         let error = prediction.map(|h| theta_final.map_or(PI, |t| folded_distance(t, h, n)));
         self.occurrences.push_back(Occurrence {
@@ -265,8 +381,17 @@ impl<F> LearnedFeature<F> {
 
     /// Drops occurrences older than instance `oldest_seq` (instance-list cap).
     pub fn forget_before(&mut self, oldest_seq: u64) {
+        self.order.sync(&self.occurrences);
+        let mut dropped = 0;
         while self.occurrences.front().is_some_and(|o| o.seq < oldest_seq) {
             self.occurrences.pop_front();
+            dropped += 1;
+        }
+        if dropped > 0 {
+            self.memo = None;
+            let base = self.order.base + dropped;
+            self.order.sorted.retain(|&(_, pos)| pos >= base);
+            self.order.base = base;
         }
     }
 }

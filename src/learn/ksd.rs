@@ -57,6 +57,52 @@ fn from_order_bits(k: u64) -> f64 {
     f64::from_bits(if k >> 63 == 1 { k & !(1 << 63) } else { !k })
 }
 
+/// The sort key of a response: its order-preserving bits with the lowest bit cleared (the
+/// label goes there; responses are thus compared to within one ulp).
+pub(crate) fn response_key(v: f64) -> u64 {
+    order_bits(v) & !1
+}
+
+/// Counts and extremes of a labelled history, folded in history order (so that a caller
+/// that scans presorted keys gets exactly what [`threshold`] computes).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tally {
+    n_correct: usize,
+    n_false: usize,
+    top: f64,
+    low: f64,
+}
+
+impl Default for Tally {
+    fn default() -> Self {
+        Self { n_correct: 0, n_false: 0, top: f64::NEG_INFINITY, low: f64::INFINITY }
+    }
+}
+
+impl Tally {
+    /// Adds one `(response, correct)` case.
+    #[inline]
+    pub(crate) fn add(&mut self, v: f64, correct: bool) {
+        if correct {
+            self.n_correct += 1;
+        } else {
+            self.n_false += 1;
+        }
+        self.top = self.top.max(v);
+        self.low = self.low.min(v);
+    }
+
+    /// No case at all.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.n_correct + self.n_false == 0
+    }
+
+    /// Whether [`threshold_presorted`] needs the sorted keys (both labels present).
+    pub(crate) fn needs_keys(&self) -> bool {
+        self.n_correct > 0 && self.n_false > 0
+    }
+}
+
 /// Computes (α_f, KSD_f) from `(response, correct)` pairs.
 ///
 /// α_f is placed midway between the two distinct responses that the best cut separates.
@@ -65,23 +111,34 @@ fn from_order_bits(k: u64) -> f64 {
 /// with α just below the smallest response (every prediction so far was right). A
 /// non-characteristic feature keeps α at the top response so it is never "present".
 pub fn threshold(pairs: &[(f64, bool)]) -> Threshold {
-    let n_correct = pairs.iter().filter(|p| p.1).count();
-    let n_false = pairs.len() - n_correct;
-    let top = pairs.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-    if pairs.is_empty() {
+    let mut tally = Tally::default();
+    pairs.iter().for_each(|&(v, c)| tally.add(v, c));
+    let mut keys = Vec::new();
+    if tally.needs_keys() {
+        // Sort u64 keys: the order-preserving bits of f_f with the label in the lowest bit
+        // (much faster than sorting pairs).
+        keys = pairs.iter().map(|&(v, c)| response_key(v) | c as u64).collect();
+        keys.sort_unstable();
+    }
+    threshold_presorted(&tally, &keys)
+}
+
+/// [`threshold`] from the tally of the pairs and their keys (`response_key(v) | correct`)
+/// ordered by `key >> 1` (the order of the labels among equal responses does not matter: each
+/// group of equal responses is counted whole before a cut is tried). `keys` is read only
+/// when [`Tally::needs_keys`].
+pub(crate) fn threshold_presorted(tally: &Tally, keys: &[u64]) -> Threshold {
+    let Tally { n_correct, n_false, top, low } = *tally;
+    if n_correct + n_false == 0 {
         return Threshold { alpha: 1.0, ksd: 0.0, n_correct, n_false };
     }
     if n_correct == 0 {
         return Threshold { alpha: top, ksd: 0.0, n_correct, n_false };
     }
     if n_false == 0 {
-        let low = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         return Threshold { alpha: low - 1e-9 * (1.0 + low.abs()), ksd: 1.0, n_correct, n_false };
     }
-    // Sort u64 keys: the order-preserving bits of f_f with the label in the lowest bit
-    // (responses are thus compared to within one ulp; much faster than sorting pairs).
-    let mut keys: Vec<u64> = pairs.iter().map(|&(v, c)| (order_bits(v) & !1) | c as u64).collect();
-    keys.sort_unstable();
+    debug_assert_eq!(keys.len(), n_correct + n_false);
     let (fc, ff) = (1.0 / n_correct as f64, 1.0 / n_false as f64);
     let (mut cdf_c, mut cdf_f) = (0.0, 0.0);
     let mut best = Threshold { alpha: top, ksd: 0.0, n_correct, n_false };
