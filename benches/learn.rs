@@ -59,6 +59,24 @@ fn bench(c: &mut Criterion) {
             black_box(&warm);
         })
     });
+    // The same update after one new occurrence per feature and one expiry (every feature's data
+    // changed: no refit can be skipped), as after a learning episode at the instance cap.
+    let mut moving = warm.clone();
+    let mut data_rng = stream(3, 0, Stage::Learn);
+    g.bench_function("refit_class_200x1000_changed", |b| {
+        b.iter(|| {
+            let cls = &mut moving.classes[FingerClass::Two.index()];
+            let seq = cls.next_seq;
+            cls.next_seq += 1;
+            for f in cls.features.iter_mut() {
+                let (r, o, h): (f64, f64, f64) = (data_rng.random(), data_rng.random(), data_rng.random());
+                f.record(seq, (r, o * TAU), Some(wrap(o * TAU + 1.0)), (Some(wrap(h * TAU)), 0.6));
+                f.forget_before(seq - 999);
+            }
+            moving.refit_class(FingerClass::Two, &mut rng);
+            black_box(&moving);
+        })
+    });
     g.finish();
 }
 

@@ -449,4 +449,36 @@ mod tests {
         assert!((f.quality_mu0.unwrap() - 0.1).abs() < 1e-12);
         assert!(only_good.quality_mu0.is_none());
     }
+
+    /// The incrementally kept response order and the refit memo change nothing: a feature
+    /// refitted after every record/expiry equals one rebuilt from its serialized occurrences
+    /// (no cache) and refitted with the same random stream, and a repeated refit is a no-op.
+    #[test]
+    fn cached_order_and_memo_match_a_fresh_refit() {
+        let p = LearnerParams::default();
+        let mut rng = stream(7, 0, Stage::Learn);
+        let mut f = LearnedFeature::new(0, (), 0).with_fold(2);
+        for seq in 0..200u64 {
+            let r: f64 = (rng.random::<f64>() * 20.0).floor() / 20.0; // ties in the responses
+            let theta_f: f64 = rng.random::<f64>() * std::f64::consts::TAU;
+            let theta_h = if r > 0.6 { wrap(theta_f + 0.3 + sample(0.0, 200.0, &mut rng)) } else { theta_f + 2.0 * r };
+            let pred = f.predict(theta_f, p.min_component_points);
+            f.record(seq, (r, theta_f), pred, (Some(theta_h), if r > 0.6 { 0.1 } else { 0.8 }));
+            f.forget_before(seq.saturating_sub(120));
+            let mut fresh: LearnedFeature<()> = serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
+            let (mut r1, mut r2) = (rng.clone(), rng.clone());
+            f.refit(p.t_delta_theta(0), &p, &mut r1);
+            fresh.refit(p.t_delta_theta(0), &p, &mut r2);
+            assert_eq!(serde_json::to_string(&f).unwrap(), serde_json::to_string(&fresh).unwrap(), "seq {seq}");
+            assert_eq!(r1, r2, "random streams diverged at seq {seq}");
+            let before = serde_json::to_string(&f).unwrap();
+            let mut r3 = r1.clone();
+            f.refit(p.t_delta_theta(0), &p, &mut r1);
+            fresh.refit(p.t_delta_theta(0), &p, &mut r3);
+            assert_eq!(serde_json::to_string(&f).unwrap(), serde_json::to_string(&fresh).unwrap(), "seq {seq}");
+            assert!(f.memo.is_none() || serde_json::to_string(&f).unwrap() == before);
+            rng = r1;
+        }
+        assert!(f.threshold.ksd > 0.0 && f.quality.ksd > 0.0);
+    }
 }
