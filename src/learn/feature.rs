@@ -243,7 +243,11 @@ impl<F> LearnedFeature<F> {
         // One sorted order serves both KS scans (angle labels here, quality labels below).
         self.order.sync(&self.occurrences);
         let mut order = std::mem::take(&mut self.order);
+        // One pass over the record: angle labels (bits 0–1: false, correct, unlabelled), quality
+        // labels (bit 2) and both tallies, and the lowest response.
         let mut tally = Tally::default();
+        let mut q_tally = Tally::default();
+        let mut low = f64::INFINITY;
         order.labels.clear();
         for o in &self.occurrences {
             let l = match label(o) {
@@ -253,28 +257,26 @@ impl<F> LearnedFeature<F> {
                 }
                 None => 2,
             };
-            order.labels.push(l);
+            let good = o.mu0 < p.mu0_good;
+            q_tally.add(o.response, good);
+            low = low.min(o.response);
+            order.labels.push(l | (good as u8) << 2);
         }
         order.keys.clear();
         if tally.needs_keys() {
             let (labels, base) = (&order.labels, order.base);
             order.keys.extend(order.sorted.iter().filter_map(|&(k, pos)| {
-                let l = labels[(pos - base) as usize];
+                let l = labels[(pos - base) as usize] & 3;
                 (l != 2).then_some(k | l as u64)
             }));
         }
         self.threshold = if !tally.is_empty() {
             threshold_presorted(&tally, &order.keys)
         } else {
-            let low = self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min);
             Threshold { alpha: if low.is_finite() { low - 1e-9 } else { 1.0 }, ksd: 0.0, n_correct: 0, n_false: 0 }
         };
         // A non-characteristic feature still needs a model to keep recording predictions.
-        let alpha = if self.threshold.ksd > 0.0 {
-            self.threshold.alpha
-        } else {
-            self.occurrences.iter().map(|o| o.response).fold(f64::INFINITY, f64::min) - 1e-9
-        };
+        let alpha = if self.threshold.ksd > 0.0 { self.threshold.alpha } else { low - 1e-9 };
         let mut data = CircularData::with_capacity(self.occurrences.len());
         for o in self.occurrences.iter().filter(|o| o.response > alpha) {
             if let Some(off) = o.offset {
@@ -310,15 +312,12 @@ impl<F> LearnedFeature<F> {
             }
         };
         if p.class_by_quality {
-            let good = |o: &Occurrence| o.mu0 < p.mu0_good;
-            let mut tally = Tally::default();
-            self.occurrences.iter().for_each(|o| tally.add(o.response, good(o)));
             order.keys.clear();
-            if tally.needs_keys() {
-                let (occ, base) = (&self.occurrences, order.base);
-                order.keys.extend(order.sorted.iter().map(|&(k, pos)| k | good(&occ[(pos - base) as usize]) as u64));
+            if q_tally.needs_keys() {
+                let (labels, base) = (&order.labels, order.base);
+                order.keys.extend(order.sorted.iter().map(|&(k, pos)| k | (labels[(pos - base) as usize] >> 2) as u64));
             }
-            self.quality = threshold_presorted(&tally, &order.keys);
+            self.quality = threshold_presorted(&q_tally, &order.keys);
             let qa = self.quality.alpha;
             // Without a single poor grasp on record the threshold separates nothing (α would sit
             // below every response): the feature cannot yet say where its class does well.

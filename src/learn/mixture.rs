@@ -334,6 +334,19 @@ pub fn refine_data(data: &Data, start: &Mixture, opt: &FitOptions) -> Mixture {
     finish(comps, ll, ent, data.total)
 }
 
+/// `x.floor() as isize` without the libm call (the baseline x86-64 target has no rounding
+/// instruction): the truncation, one lower for negative non-integers; identical for every x
+/// (NaN → 0, saturating at both ends).
+#[inline]
+fn floor_isize(x: f64) -> isize {
+    let t = x as isize;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
 /// A cheap mode-seeking model, O(N): the densest 30° arc of a 36-bin circular histogram,
 /// refined by two mean shifts over the points within ±`half_window` of it, becomes one
 /// concentrated component (weight = its share of the points, κ = A⁻¹ of their R̄); the rest
@@ -348,7 +361,7 @@ pub fn mode_model(data: &Data, half_window: f64, kappa_max: f64) -> Option<Mixtu
     const B: usize = 36;
     let mut hist = [0.0; B];
     for i in 0..data.len() {
-        let b = (((data.angles[i] + std::f64::consts::PI) / TAU * B as f64).floor() as isize).rem_euclid(B as isize);
+        let b = floor_isize((data.angles[i] + std::f64::consts::PI) / TAU * B as f64).rem_euclid(B as isize);
         hist[b as usize] += data.w[i];
     }
     let peak = (0..B)
@@ -483,5 +496,20 @@ mod tests {
         let b = fit(&[0.1, 0.3], Some(&[1.0, 2.0]), &opt, &mut rng).unwrap();
         assert!((a.components[0].mu - b.components[0].mu).abs() < 1e-12);
         assert!((a.components[0].kappa - b.components[0].kappa).abs() < 1e-9 * a.components[0].kappa);
+    }
+
+    /// The fast floor agrees with `f64::floor` everywhere, including the edges.
+    #[test]
+    fn floor_isize_matches_floor() {
+        let edge = [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 35.999999, -1e-300, 1e300, -1e300, 9.3e18, -9.3e18];
+        let special = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MAX, f64::MIN, f64::EPSILON];
+        for &x in edge.iter().chain(&special) {
+            assert_eq!(floor_isize(x), x.floor() as isize, "{x}");
+        }
+        let mut x = -100.0;
+        while x < 100.0 {
+            assert_eq!(floor_isize(x), x.floor() as isize, "{x}");
+            x += 0.013;
+        }
     }
 }
