@@ -10,7 +10,10 @@ use rand::RngExt;
 
 /// Wraps an angle to (−π, π].
 pub fn wrap(angle: f64) -> f64 {
-    let a = angle.rem_euclid(TAU);
+    // `angle.rem_euclid(TAU)` with the fmod call skipped when it is exact anyway (|angle| < 2π:
+    // the remainder is the angle itself), the common case for differences of wrapped angles.
+    let r = if angle.abs() < TAU { angle } else { angle % TAU };
+    let a = if r < 0.0 { r + TAU } else { r };
     if a > PI {
         a - TAU
     } else {
@@ -216,5 +219,27 @@ mod tests {
         assert!((circular_distance(3.0, -3.0) - (TAU - 6.0)).abs() < 1e-12);
         assert!((wrap(3.0 * PI) - PI).abs() < 1e-12);
         assert!(circular_distance(0.1, 0.1 + TAU) < 1e-12);
+    }
+
+    /// The fast path of [`wrap`] is bit-identical to wrapping `rem_euclid`.
+    #[test]
+    fn wrap_matches_rem_euclid() {
+        let reference = |x: f64| {
+            let a = x.rem_euclid(TAU);
+            if a > PI {
+                a - TAU
+            } else {
+                a
+            }
+        };
+        let mut x = -20.0;
+        while x < 20.0 {
+            assert_eq!(wrap(x).to_bits(), reference(x).to_bits(), "{x}");
+            x += 0.0137;
+        }
+        for x in [0.0, -0.0, TAU, -TAU, PI, -PI, TAU - 1e-15, -TAU + 1e-15, 1e300, -1e-300] {
+            assert_eq!(wrap(x).to_bits(), reference(x).to_bits(), "{x}");
+        }
+        assert!(wrap(f64::NAN).is_nan());
     }
 }
