@@ -8,7 +8,7 @@ use image::GrayImage;
 use super::episode::{finger_set, Phase, Pipeline};
 use super::figures::{features_sheet, grasp_picture};
 use super::online::{learner_summary, run_online, ONLINE};
-use super::output::{write_json_atomic, write_png_atomic};
+use super::output::write_png_atomic;
 use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
 use crate::cue::{Decision, Preshape, VisualCue};
 use crate::learn::FingerClass;
@@ -346,9 +346,4 @@ pub fn features(
         emit!("{}: {} edgels, {} blobs, {} corners", image.display(), counts[0], counts[1], counts[2]);
     }
     Ok(())
-}
-
-/// Writes `value` as JSON into `path` atomically (for commands that save state).
-pub fn save_json(path: &Path, value: &impl serde::Serialize) -> Result<(), CommandError> {
-    write_json_atomic(path, value).map_err(run_err)
 }

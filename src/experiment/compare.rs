@@ -8,7 +8,7 @@ use std::time::Instant;
 use super::commands::{run_err, CommandError, RunOptions};
 use super::episode::{Phase, Pipeline, Trial};
 use super::haptic::BLIND;
-use super::online::{learner_summary, run_online, OnlineRun, ONLINE};
+use super::online::{learner_summary, run_online, OnlineRun, EXAMPLES, ONLINE};
 use super::output::JsonlWriter;
 use super::parallel::ordered_par_map;
 use super::progress::bar;
@@ -64,7 +64,7 @@ pub fn run_compare(
                 log.append(&r).map_err(run_err)?;
                 test_recs.push(r);
             }
-            if test_images.len() < 24 {
+            if test_images.len() < EXAMPLES {
                 test_images.push(trial.image);
             }
             pb.inc(1);

@@ -75,35 +75,17 @@ fn figures_of(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
 }
 
 /// Figures of `records`, overall and per object category.
-pub fn summarize(records: &[EpisodeRecord], params: &MetricsParams) -> Figures {
-    let all: Vec<&EpisodeRecord> = records.iter().collect();
-    let mut fig = figures_of(&all, params);
+pub fn summarize(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
+    let mut fig = figures_of(records, params);
     let mut by = BTreeMap::new();
     for cat in crate::world::Category::ALL {
-        let sub: Vec<&EpisodeRecord> = records.iter().filter(|r| r.object == cat).collect();
+        let sub: Vec<&EpisodeRecord> = records.iter().copied().filter(|r| r.object == cat).collect();
         if !sub.is_empty() {
             by.insert(cat.name().to_string(), figures_of(&sub, params));
         }
     }
     fig.by_object = Some(by);
     fig
-}
-
-/// Figures per condition, in the order conditions first appear.
-pub fn summarize_conditions(records: &[EpisodeRecord], params: &MetricsParams) -> BTreeMap<String, Figures> {
-    let mut names: Vec<&str> = Vec::new();
-    for r in records {
-        if !names.contains(&r.condition.as_str()) {
-            names.push(&r.condition);
-        }
-    }
-    names
-        .into_iter()
-        .map(|name| {
-            let sub: Vec<EpisodeRecord> = records.iter().filter(|r| r.condition == name).cloned().collect();
-            (name.to_string(), summarize(&sub, params))
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -137,13 +119,13 @@ pub(crate) mod tests {
 
     #[test]
     fn figures_count_infinite_mu0_as_poor_and_last() {
-        let recs = vec![
+        let recs = [
             record("haptic2", Category::Cube, Some(0.1), 1),
             record("haptic2", Category::Cube, Some(0.2), 3),
             record("haptic2", Category::Triangle, None, 30),
             record("haptic2", Category::Triangle, Some(0.6), 20),
         ];
-        let f = summarize(&recs, &MetricsParams::default());
+        let f = summarize(&recs.iter().collect::<Vec<_>>(), &MetricsParams::default());
         assert_eq!(f.n, 4);
         assert_eq!(f.good_rate, 0.5);
         assert!((f.mu0_median.unwrap() - 0.4).abs() < 1e-12);

@@ -17,6 +17,6 @@ pub mod record;
 pub mod report;
 
 pub use commands::{CommandError, RunOptions};
-pub use metrics::{summarize, summarize_conditions, Figures};
+pub use metrics::{summarize, Figures};
 pub use params::{ArmParams, MetricsParams};
 pub use record::{EpisodeRecord, StageTiming};

@@ -27,7 +27,7 @@ pub const ONLINE: &str = "online";
 const CHECKPOINT_SECONDS: f64 = 2.0;
 
 /// How many trailing images are kept as examples for `features.png`.
-const EXAMPLES: usize = 24;
+pub const EXAMPLES: usize = 24;
 
 /// `learner.json`: the learner's complete state after `episodes_done` episodes.
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -86,10 +86,8 @@ pub fn write_reports(
     timing: TimingSummary,
     learner: Option<serde_json::Value>,
 ) -> std::io::Result<Summary> {
-    let conditions: BTreeMap<String, Figures> = groups
-        .iter()
-        .map(|g| (g.name.clone(), summarize(&g.records.iter().map(|r| (*r).clone()).collect::<Vec<_>>(), metrics)))
-        .collect();
+    let conditions: BTreeMap<String, Figures> =
+        groups.iter().map(|g| (g.name.clone(), summarize(&g.records, metrics))).collect();
     let summary = Summary { conditions, timing, learner };
     write_json_atomic(&out.join("summary.json"), &summary)?;
     let hist_groups: Vec<(String, Vec<&EpisodeRecord>)> =
