@@ -101,7 +101,7 @@
     <child link="f0_knuckle"/>
     <origin xyz="0.015000 0.000000 0" rpy="0 0 3.141592654"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
+    <limit lower="-2.6" upper="2.6" effort="0.5" velocity="6"/>
   </joint>
   <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; -115 to +92 deg.
        Beyond -90 deg the proximal link rises slightly outward past the palm's edge: needed for
@@ -181,7 +181,7 @@
     <child link="f1_knuckle"/>
     <origin xyz="-0.007500 0.012990 0" rpy="0 0 -1.047197551"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
+    <limit lower="-2.6" upper="2.6" effort="0.5" velocity="6"/>
   </joint>
   <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; -115 to +92 deg.
        Beyond -90 deg the proximal link rises slightly outward past the palm's edge: needed for
@@ -261,7 +261,7 @@
     <child link="f2_knuckle"/>
     <origin xyz="-0.007500 -0.012990 0" rpy="0 0 1.047197551"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.66" upper="1.66" effort="0.5" velocity="6"/>
+    <limit lower="-2.6" upper="2.6" effort="0.5" velocity="6"/>
   </joint>
   <!-- Joint 2 (flexion 1): horizontal axis orthogonal to joint 1, at the base; -115 to +92 deg.
        Beyond -90 deg the proximal link rises slightly outward past the palm's edge: needed for

@@ -68,6 +68,8 @@ pub struct GraspResult {
     pub lift: Option<LiftOutcome>,
     /// Horizontal displacement of the object during the grasp (m).
     pub object_shift: f64,
+    /// Number of non-fingertip link contacts with the object during the grasp and lift.
+    pub link_contacts: usize,
     /// Time spent in physics and control (ms).
     pub physics_ms: f64,
 }
@@ -163,7 +165,8 @@ impl<'a> Pipeline<'a> {
         let object_shift = world.object_shift();
         let lift = (self.scene.arm.lift_test && outcome.contacts.len() == outcome.fingers.count())
             .then(|| world.lift_test(self.scene.arm.grip_force));
-        Ok(GraspResult { outcome, lift, object_shift, physics_ms: ms_since(t0) })
+        let link_contacts = world.link_contacts().len();
+        Ok(GraspResult { outcome, lift, object_shift, link_contacts, physics_ms: ms_since(t0) })
     }
 
     /// The record of one executed decision.
@@ -194,7 +197,11 @@ impl<'a> Pipeline<'a> {
             mu0: o.mu0.filter(|m| m.is_finite()),
             mu0_infinite: o.mu0.is_none_or(|m| !m.is_finite()),
             converged: o.converged,
-            held: grasp.lift.map(|l| l.held),
+            held: grasp.lift.as_ref().map(|l| l.held),
+            penetration_mm: grasp.lift.as_ref().map(|l| l.penetration * 1e3),
+            lift_rotation_deg: grasp.lift.as_ref().map(|l| l.rotation.to_degrees()),
+            lift_slip_mm: grasp.lift.as_ref().map(|l| l.slip * 1e3),
+            link_contacts: grasp.link_contacts,
             object_shift_mm: grasp.object_shift * 1e3,
             cued: p.cued,
             feature_id: p.feature_id,

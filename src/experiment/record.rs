@@ -44,6 +44,14 @@ pub struct EpisodeRecord {
     pub converged: bool,
     /// Whether the lift test held the object (`None` when it was not run).
     pub held: Option<bool>,
+    /// Largest fingertip penetration into the object during the lift's hold (mm).
+    pub penetration_mm: Option<f64>,
+    /// Rotation of the object relative to the hand during the lift and hold (deg).
+    pub lift_rotation_deg: Option<f64>,
+    /// Displacement of the grasped point relative to the hand during the lift and hold (mm).
+    pub lift_slip_mm: Option<f64>,
+    /// Number of contacts of non-fingertip links (phalanges, palm) with the object, grasp and lift.
+    pub link_contacts: usize,
     /// Horizontal displacement of the object during the grasp (mm).
     pub object_shift_mm: f64,
     /// Whether the pre-shape came from a visual cue (not blind).

@@ -6,7 +6,7 @@ pub mod model;
 pub mod params;
 pub mod sensor;
 
-pub use contact::{FingerId, SensedContact, THUMB};
+pub use contact::{FingerId, HandLink, LinkContact, SensedContact, THUMB};
 pub use fingertips::{Approach, Fingertips, MotionError, Placement};
 pub use kinematics::{FingerGeometry, FingerJoints};
 pub use model::{HandError, HandModel, NUM_FINGERS};

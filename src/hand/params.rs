@@ -28,8 +28,20 @@ pub struct HandParams {
     pub travel_limit: f64,
     /// Fingertip speed of the final, physically simulated part of an approach (m/s).
     pub approach_speed: f64,
-    /// Gap to the object at which the approach hands over from free-space motion to simulation (m).
-    pub contact_gap: f64,
+    /// Fingertip speed of free-space motions (m/s): the fast part of an approach, the probe's
+    /// retract and tangential move. Every motion is simulated (the joint motors track a moving
+    /// target), so a link that meets the object or the table on the way is stopped by physics.
+    pub move_speed: f64,
+    /// Distance before the planned touch at which an approach slows from `move_speed` to
+    /// `approach_speed` (m). The plan uses the object's shape only for this speed profile; the
+    /// touch itself is detected by the fingertip sensor.
+    pub slowdown_distance: f64,
+    /// Largest joint speed of a pre-shape motion (rad/s).
+    pub joint_speed: f64,
+    /// Largest turning rate of the arm while it orients the palm for a pre-shape (rad/s).
+    pub arm_turn_rate: f64,
+    /// Time the motors get to settle after a pre-shape or retract motion (s).
+    pub settle_time: f64,
     /// Distance a probe lifts the fingertip off the surface before moving tangentially (m).
     pub probe_retract: f64,
     /// Position-motor stiffness of every joint (N·m/rad, `MotorModel::ForceBased`).
@@ -43,21 +55,27 @@ pub struct HandParams {
     pub motor_max_torque: f64,
     /// Simulation time step (s).
     pub dt: f64,
-    /// Constraint-solver iterations per step.
+    /// Constraint-solver iterations per step (rapier's substeps of its soft TGS solver).
     pub solver_iterations: usize,
+    /// Natural frequency of the contact constraints (Hz), rapier's `contact_softness`. rapier's
+    /// default (30 Hz, ζ = 10) is tuned for piles and lets an 8 mm fingertip sink ~3 mm into a
+    /// prism at a 2 N grip; see `GraspWorld` for the measurement that chose this value.
+    pub contact_frequency: f64,
+    /// Damping ratio of the contact constraints (rapier's `contact_softness`).
+    pub contact_damping_ratio: f64,
+    /// Natural frequency of contacts with a fixed body (the table), rapier's `static_contact_softness` (Hz).
+    pub static_contact_frequency: f64,
     /// Longest simulated time of one approach before it gives up (s), a safety bound.
     pub max_approach_time: f64,
     /// Normal force a touching fingertip keeps pressing with after its approach (N).
     pub hold_force: f64,
     /// Height of the palm's finger bases above the object's top (m); the workspace needs 15–25 mm.
     pub palm_clearance: f64,
-    /// Whether the phalanges (proximal and distal links) collide with the object. Off by default:
-    /// with this model's small hand (finger bases on a 15 mm circle, inside the object's
-    /// footprint) the proximal link leans over the object's top edge and the distal link lies
-    /// along a face in about a third of the grasps (measured), pushing the object while probing
-    /// and carrying or jamming it in the lift — contacts that μ0 (fingertip contacts) does not
-    /// describe and the real hand, whose fingers come down outside the object, does not make.
-    /// The phalanges still collide with the table and the palm.
+    /// Whether the phalanges (proximal and distal links) and the palm collide with the object.
+    /// On by default (whole-hand contact): every link is a physical body, a link contact is
+    /// sensed and reported (`GraspWorld::link_contacts`) and the motions treat it as described
+    /// in `physical_hand`. Off is a simplification: the links pass through the object and only
+    /// the fingertips touch it (they still collide with the table).
     pub phalanx_object_contacts: bool,
     /// Lift test: how far the arm raises the palm (m).
     pub lift_height: f64,
@@ -92,7 +110,11 @@ impl Default for HandParams {
             touch_force: 0.12,
             travel_limit: 0.06,
             approach_speed: 0.05,
-            contact_gap: 0.00025,
+            move_speed: 0.2,
+            slowdown_distance: 0.002,
+            joint_speed: 15.0,
+            arm_turn_rate: 20.0,
+            settle_time: 0.01,
             probe_retract: 0.003,
             motor_stiffness: 5.0,
             press_stiffness: 1.0,
@@ -100,10 +122,13 @@ impl Default for HandParams {
             motor_max_torque: 0.5,
             dt: 0.002,
             solver_iterations: 2,
+            contact_frequency: 300.0,
+            contact_damping_ratio: 1.0,
+            static_contact_frequency: 600.0,
             max_approach_time: 0.2,
             hold_force: 0.1,
             palm_clearance: 0.02,
-            phalanx_object_contacts: false,
+            phalanx_object_contacts: true,
             lift_height: 0.05,
             squeeze_time: 0.04,
             lift_time: 0.15,
@@ -133,7 +158,11 @@ impl HandParams {
         check_range("touch_force", self.touch_force, 0.01, 5.0)?;
         check_range("travel_limit", self.travel_limit, 0.005, 0.1)?;
         check_range("approach_speed", self.approach_speed, 0.001, 0.5)?;
-        check_range("contact_gap", self.contact_gap, 0.0, 0.01)?;
+        check_range("move_speed", self.move_speed, 0.001, 2.0)?;
+        check_range("slowdown_distance", self.slowdown_distance, 0.0, 0.05)?;
+        check_range("joint_speed", self.joint_speed, 0.1, 50.0)?;
+        check_range("arm_turn_rate", self.arm_turn_rate, 0.1, 100.0)?;
+        check_range("settle_time", self.settle_time, 0.0, 1.0)?;
         check_range("probe_retract", self.probe_retract, 0.0005, 0.02)?;
         check_positive("motor_stiffness", self.motor_stiffness)?;
         check_positive("press_stiffness", self.press_stiffness)?;
@@ -141,6 +170,9 @@ impl HandParams {
         check_positive("motor_max_torque", self.motor_max_torque)?;
         check_range("dt", self.dt, 1e-4, 0.005)?;
         check_range("solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
+        check_range("contact_frequency", self.contact_frequency, 1.0, 1e5)?;
+        check_range("contact_damping_ratio", self.contact_damping_ratio, 0.0, 100.0)?;
+        check_range("static_contact_frequency", self.static_contact_frequency, 1.0, 1e5)?;
         check_range("max_approach_time", self.max_approach_time, 0.01, 5.0)?;
         check_range("hold_force", self.hold_force, 0.0, 5.0)?;
         check_range("palm_clearance", self.palm_clearance, 0.015, 0.025)?;

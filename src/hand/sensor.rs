@@ -26,27 +26,54 @@ pub fn read_contact(
     object: ColliderHandle,
     dt: f64,
 ) -> Option<SensedContact> {
-    let pair = narrow_phase.contact_pair(tip, object)?;
-    let tip_first = pair.collider1 == tip;
+    let (position, normal, force) = read_pair(narrow_phase, colliders, tip, object, dt, true)?;
+    Some(SensedContact { finger, position, normal, force })
+}
+
+/// The exact reading (point, inward normal, force) of any hand collider `link` against
+/// `object`, as [`read_contact`] reads a fingertip but without the sphere's stale-manifold
+/// filter (a link is not a sphere).
+pub fn read_link_contact(
+    narrow_phase: &NarrowPhase,
+    colliders: &ColliderSet,
+    link: ColliderHandle,
+    object: ColliderHandle,
+    dt: f64,
+) -> Option<([f64; 3], [f64; 3], f64)> {
+    read_pair(narrow_phase, colliders, link, object, dt, false)
+}
+
+/// Point, inward normal and force of the contact between `a` and `object` (see
+/// [`read_contact`]); with `sphere_filter`, points not on `a`'s ball are dropped as stale.
+fn read_pair(
+    narrow_phase: &NarrowPhase,
+    colliders: &ColliderSet,
+    a: ColliderHandle,
+    object: ColliderHandle,
+    dt: f64,
+    sphere_filter: bool,
+) -> Option<([f64; 3], [f64; 3], f64)> {
+    let pair = narrow_phase.contact_pair(a, object)?;
+    let a_first = pair.collider1 == a;
     let obj_pose = *colliders.get(object)?.position();
-    let tip_co = colliders.get(tip)?;
-    let tip_centre = tip_co.position().translation;
-    let tip_radius = tip_co.shape().as_ball().map_or(0.0, |b| b.radius);
-    let mut impulse: f64 =
+    let a_co = colliders.get(a)?;
+    let centre = a_co.position().translation;
+    let ball = if sphere_filter { a_co.shape().as_ball().map(|b| b.radius) } else { None };
+    let impulse: f64 =
         pair.solver_manifolds().iter().flat_map(|m| m.points.iter()).map(|p| p.data.impulse as f64).sum();
     let (mut wsum, mut p, mut n) = (0.0, [0.0; 3], [0.0; 3]);
     let mut touching = false;
     for m in pair.manifolds() {
-        let normal = if tip_first { m.data.normal } else { -m.data.normal };
+        let normal = if a_first { m.data.normal } else { -m.data.normal };
         for c in &m.points {
             if c.dist <= 0.0 || c.data.impulse > 0.0 {
                 touching = true;
             }
-            let local = if tip_first { c.local_p2 } else { c.local_p1 };
+            let local = if a_first { c.local_p2 } else { c.local_p1 };
             let wp = obj_pose * local;
             // A manifold left over from before a fingertip was repositioned (it lags one
             // step behind a direct joint change) is not a contact of the sphere where it is.
-            if ((wp - tip_centre).length() - tip_radius).abs() > STALE_TOLERANCE {
+            if ball.is_some_and(|r| ((wp - centre).length() - r).abs() > STALE_TOLERANCE) {
                 continue;
             }
             let w = if impulse > 0.0 {
@@ -68,12 +95,11 @@ pub fn read_contact(
     if !touching || wsum <= 0.0 {
         return None;
     }
-    impulse = impulse.max(0.0);
     let nn = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
     if nn <= 0.0 {
         return None;
     }
-    Some(SensedContact { finger, position: p.map(|x| x / wsum), normal: n.map(|x| x / nn), force: impulse / dt })
+    Some((p.map(|x| x / wsum), n.map(|x| x / nn), impulse.max(0.0) / dt))
 }
 
 /// The reading with sensor noise added (ALGORITHMS.md §2): isotropic Gaussian on the point

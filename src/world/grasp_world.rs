@@ -41,6 +41,7 @@ use std::path::Path;
 use rapier3d::dynamics::CoefficientCombineRule;
 use rapier3d::dynamics::{
     FixedJointBuilder, FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
+    SpringCoefficients,
 };
 use rapier3d::geometry::{ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode};
 use rapier3d::math::{Pose, Rotation, Vector};
@@ -51,8 +52,8 @@ use super::object::ObjectSpec;
 use super::table::table_collider;
 use crate::hand::kinematics::FingerJoints;
 use crate::hand::model::{finger_joints, finger_links, PALM_LINK};
-use crate::hand::sensor::{add_noise, read_contact};
-use crate::hand::{FingerId, HandError, HandModel, HandParams, SensedContact, NUM_FINGERS};
+use crate::hand::sensor::{add_noise, read_contact, read_link_contact};
+use crate::hand::{FingerId, HandError, HandLink, HandModel, HandParams, LinkContact, SensedContact, NUM_FINGERS};
 use crate::rng::PreshapeRng;
 
 /// Friction coefficient of the objects, above every allowed μ_sim (see the module doc).
@@ -122,6 +123,16 @@ pub struct GraspWorld {
     object: RigidBodyHandle,
     pub(crate) object_collider: ColliderHandle,
     tips: [ColliderHandle; NUM_FINGERS],
+    /// Every other hand collider (palm, phalanges) with the link it belongs to.
+    link_colliders: Vec<(HandLink, ColliderHandle)>,
+    /// The force (N) each of `link_colliders` exerts on the object after the last step, if touching.
+    link_now: Vec<Option<f64>>,
+    /// Every non-fingertip contact with the object so far, one per onset (largest force seen).
+    link_events: Vec<LinkContact>,
+    /// Index into `link_events` of the contact each link collider is in now.
+    link_event_of: Vec<Option<usize>>,
+    /// The last reading each fingertip sensor reported (with its noise), for the controller's motions.
+    pub(crate) last_sensed: [Option<SensedContact>; NUM_FINGERS],
     link_bodies: [[RigidBodyHandle; 3]; NUM_FINGERS],
     joints: [[MultibodyJointHandle; 3]; NUM_FINGERS],
     targets: [FingerJoints; NUM_FINGERS],
@@ -154,6 +165,10 @@ impl GraspWorld {
         ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
         ip.num_solver_iterations = params.solver_iterations;
         ip.contact_recycling = false; // sensors read fresh manifolds every step
+        // Stiff contacts (see `HandParams::contact_frequency` and the module doc).
+        let zeta = params.contact_damping_ratio as f32;
+        ip.contact_softness = SpringCoefficients::new(params.contact_frequency as f32, zeta);
+        ip.static_contact_softness = SpringCoefficients::new(params.static_contact_frequency as f32, zeta);
         ip.friction_model = FrictionModel::Coulomb;
 
         physics.insert_collider(table_collider(), None);
@@ -236,24 +251,31 @@ impl GraspWorld {
                 link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
             }
         }
+        let palm = handles.links[palm_idx].body;
+        let mut link_colliders = Vec::new();
+        let colliders_of = |b: RigidBodyHandle| physics.bodies.get(b).map_or(Vec::new(), |rb| rb.colliders().to_vec());
+        for c in colliders_of(palm) {
+            link_colliders.push((HandLink::Palm, c));
+        }
+        for (i, bodies) in link_bodies.iter().enumerate() {
+            for c in colliders_of(bodies[0]) {
+                link_colliders.push((HandLink::Proximal(i), c));
+            }
+            for c in colliders_of(bodies[1]) {
+                link_colliders.push((HandLink::Distal(i), c));
+            }
+        }
         if !params.phalanx_object_contacts {
-            // Only the fingertips touch the object (see `HandParams::phalanx_object_contacts`).
+            // Simplification on request: only the fingertips touch the object.
             let phalanx = InteractionGroups::new(Group::GROUP_1, Group::ALL ^ OBJECT_GROUP, InteractionTestMode::And);
-            for bodies in &link_bodies {
-                for &b in &bodies[..2] {
-                    let cols: Vec<ColliderHandle> =
-                        physics.bodies.get(b).map_or(Vec::new(), |rb| rb.colliders().to_vec());
-                    for c in cols {
-                        if let Some(co) = physics.colliders.get_mut(c) {
-                            co.set_collision_groups(phalanx);
-                        }
-                    }
+            for &(_, c) in &link_colliders {
+                if let Some(co) = physics.colliders.get_mut(c) {
+                    co.set_collision_groups(phalanx);
                 }
             }
         }
         // The arm: a kinematic body holding the (dynamic) palm through a fixed joint, so the
         // palm's motion reaches the fingers and contacts as real velocities.
-        let palm = handles.links[palm_idx].body;
         let arm = physics.insert_body(RigidBodyBuilder::kinematic_position_based().pose(palm_pose.pose()));
         physics.insert_impulse_joint(arm, palm, FixedJointBuilder::new().contacts_enabled(false));
         let object_start = body_translation(&physics, body);
@@ -267,6 +289,11 @@ impl GraspWorld {
             object: body,
             object_collider,
             tips: [tips[0], tips[1], tips[2]],
+            link_now: vec![None; link_colliders.len()],
+            link_event_of: vec![None; link_colliders.len()],
+            link_colliders,
+            link_events: Vec::new(),
+            last_sensed: [None; NUM_FINGERS],
             link_bodies,
             joints,
             targets: [[0.0; 3]; NUM_FINGERS],
@@ -348,10 +375,48 @@ impl GraspWorld {
         self.steps
     }
 
-    /// Advances the simulation by one step of `HandParams::dt`.
+    /// Advances the simulation by one step of `HandParams::dt` and updates the link-contact log.
     pub fn step(&mut self) {
         self.physics.step();
         self.steps += 1;
+        self.sense_links();
+    }
+
+    /// Reads every non-fingertip hand collider against the object: a contact that starts is
+    /// logged as a new [`LinkContact`], one that lasts keeps its largest force.
+    fn sense_links(&mut self) {
+        let dt = self.params.dt;
+        for (k, &(link, c)) in self.link_colliders.iter().enumerate() {
+            let reading =
+                read_link_contact(&self.physics.narrow_phase, &self.physics.colliders, c, self.object_collider, dt);
+            self.link_now[k] = reading.map(|r| r.2);
+            let Some((position, normal, force)) = reading else {
+                self.link_event_of[k] = None;
+                continue;
+            };
+            let now = LinkContact { link, position, normal, force };
+            match self.link_event_of[k] {
+                Some(e) if self.link_events[e].force >= force => {}
+                Some(e) => self.link_events[e] = now,
+                None => {
+                    self.link_event_of[k] = Some(self.link_events.len());
+                    self.link_events.push(now);
+                }
+            }
+        }
+    }
+
+    /// Every contact of a non-fingertip link with the object since the world was built, one
+    /// per onset, with the largest force it reached.
+    pub fn link_contacts(&self) -> &[LinkContact] {
+        &self.link_events
+    }
+
+    /// The largest normal force (N) a non-fingertip link of finger `i` (or the palm, `None`)
+    /// exerts on the object after the last step; 0 when none touches.
+    pub fn link_force(&self, i: Option<FingerId>) -> f64 {
+        let now = self.link_colliders.iter().zip(&self.link_now);
+        now.filter(|((link, _), _)| link.finger() == i).filter_map(|(_, f)| *f).fold(0.0, f64::max)
     }
 
     /// Commands joint position targets for finger `i` (the motors drive it there, bounded).
@@ -461,9 +526,9 @@ impl GraspWorld {
     }
 
     /// Places the palm and sets every finger's joints at once (zero velocities), with the
-    /// motor targets equal to the new joints: free-space motion of the arm and fingers that is
-    /// not simulated step by step. Callers check that the new pose is collision-free.
-    pub fn teleport(&mut self, palm: PalmPose, q: [FingerJoints; NUM_FINGERS]) {
+    /// motor targets equal to the new joints: the hand's initial state when the world is built
+    /// (parked, above the object). Every later motion is simulated (`physical_hand`).
+    fn teleport(&mut self, palm: PalmPose, q: [FingerJoints; NUM_FINGERS]) {
         self.palm_pose = palm;
         if let Some(rb) = self.physics.bodies.get_mut(self.arm) {
             rb.set_position(palm.pose(), true);
@@ -483,13 +548,6 @@ impl GraspWorld {
         for (i, qi) in q.iter().enumerate() {
             self.command(i, *qi);
         }
-    }
-
-    /// Sets the joints of finger `i` directly (free-space motion; see [`Self::teleport`]).
-    pub fn teleport_finger(&mut self, i: FingerId, q: FingerJoints) {
-        self.set_joints(i, q);
-        self.sync_multibody();
-        self.command(i, q);
     }
 
     fn set_joints(&mut self, i: FingerId, q: FingerJoints) {

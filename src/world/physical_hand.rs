@@ -1,22 +1,26 @@
 //! The physical hand's motion primitives ([`Fingertips`]) and the lift test.
 //!
-//! Speed without dishonest contacts: motion through free space (the arm bringing the open
-//! hand, a fingertip lifting off and moving tangentially, and the part of an approach
-//! before the fingertip comes within `contact_gap` of the object) is not simulated step by
-//! step but set directly in joint space, after an exact parry shape cast of the fingertip
-//! sphere along the path has shown it to be free. Everything that involves contact — the
-//! last `contact_gap` of each approach, the build-up of the touch force, holding, the
-//! squeeze and the lift — is simulated by rapier with the joint motors. Simplification:
-//! the free-space check covers the fingertip sphere, not the phalanges (their contacts are
-//! still simulated in every step taken).
+//! Every motion is simulated: the arm turns the palm as a kinematic body moved step by step,
+//! and the fingers follow moving joint targets through their (bounded) joint motors, so a link
+//! that meets the object or the table on the way is stopped by physics and its contact is
+//! sensed ([`GraspWorld::link_contacts`]). No pose is set directly after the world is built.
+//! Free-space motions run at `move_speed`; the object's shape is used only to plan where an
+//! approach slows down to `approach_speed` (`slowdown_distance` before the fingertip would
+//! touch), never to skip the motion. The hand's links have no gravity (ideal gravity
+//! compensation by the hand's controller).
+//!
+//! Link contacts (whole-hand contact, `HandParams::phalanx_object_contacts`): a guarded motion
+//! of a finger stops as soon as that finger's phalanx presses on the object with more than the
+//! touch force — an approach then reports a miss and the controller re-approaches or ends the
+//! grasp (`ContactLost`), a probe's tangential move stops there and the finger re-approaches
+//! from where it is. Every link contact is logged with its link, point, normal and largest
+//! force, whatever the motion. μ0 describes the fingertip contacts only.
 //!
 //! The lift test grips with hybrid force/position control ([`GraspWorld::lift_test`]): a
 //! constant normal force along each sensed normal and a stiff tangential hold — the finger
-//! behaviour μ0 assumes. Measured agreement (`preshape haptic --episodes 120`, μ_sim = 0.5,
-//! grip 2 N): of grasps with μ0 < 0.4, 92–96 % held; of grasps with μ0 > 0.625 or infinite,
-//! 2–7 % held (piater2001 seeds 1–3, default scene seed 1). The grip force matters: μ0 ignores
-//! gravity, and lifting needs an extra friction of about weight / Σ grip (≈0.19 for a 75 g cube
-//! in two 2 N contacts), so with a small μ_sim the grip must be larger (`tests/hand_lift.rs`).
+//! behaviour μ0 assumes. It reports what a physical prediction of its outcome needs (the
+//! fingertip contacts at lift start, the commanded grip forces, the load of gravity plus the
+//! lift's peak acceleration); the prediction itself (`mu_lift`) is computed in the experiment.
 
 use rapier3d::math::{Pose, Vector};
 use rapier3d::parry::query;
@@ -31,15 +35,27 @@ use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, Sensed
 /// orient the palm for grasps without the thumb.
 const NOMINAL_AZIMUTH: [f64; NUM_FINGERS] = [0.0, 2.0 * std::f64::consts::PI / 3.0, 4.0 * std::f64::consts::PI / 3.0];
 
-/// Result of the lift test (ALGORITHMS.md §4).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Result of the lift test (ALGORITHMS.md §4) and what predicting it needs.
+#[derive(Debug, Clone, PartialEq)]
 pub struct LiftOutcome {
     /// The object rose with the hand (by more than half the lift) and slipped less than `max_slip`.
     pub held: bool,
     /// How far the object rose (m).
     pub rise: f64,
-    /// Displacement of the object relative to the palm during lift and hold (m).
+    /// Displacement of the object's grasped point relative to the palm during lift and hold (m).
     pub slip: f64,
+    /// Rotation of the object relative to the hand during lift and hold (rad).
+    pub rotation: f64,
+    /// Largest fingertip penetration into the object during the hold (m).
+    pub penetration: f64,
+    /// The gripping fingertip contacts at lift start (exact readings, re-sensed after the
+    /// squeeze), each with its commanded normal force as `force`.
+    pub grip: Vec<SensedContact>,
+    /// The object's centre of mass at lift start (world, m).
+    pub center_of_mass: [f64; 3],
+    /// The net force the grip must exert on the object at the lift's peak acceleration (N,
+    /// world): m (g + a_peak) upward, a_peak = π² h / (2 T²) of the cosine profile.
+    pub load: [f64; 3],
 }
 
 fn v3(p: [f64; 3]) -> Vector {
@@ -111,24 +127,40 @@ impl GraspWorld {
         }
     }
 
-    /// The farthest s ∈ [0, s_max] (within 0.1 mm) such that `from + s·dir` is reachable.
-    fn reachable_along(&self, i: FingerId, from: [f64; 3], dir: [f64; 3], s_max: f64, q1: f64) -> f64 {
-        if self.ik_world(i, add(from, dir, s_max), q1).is_ok() {
-            return s_max;
+    /// IK of a world fingertip target for finger `i` on the same branch as `q_prev`: a
+    /// solution whose joints differ from `q_prev` by more than [`MAX_JOINT_JUMP`] (the other
+    /// abduction branch, beyond a joint limit of this one) is refused, since following it would
+    /// swing the finger across the workspace.
+    fn ik_continuous(&self, i: FingerId, p: [f64; 3], q_prev: FingerJoints) -> Result<FingerJoints, MotionError> {
+        let q = self.ik_world(i, p, q_prev[0])?;
+        let jump = (0..3).map(|k| (q[k] - q_prev[k]).abs()).fold(0.0, f64::max);
+        if jump > MAX_JOINT_JUMP {
+            return Err(MotionError::Unreachable {
+                finger: i,
+                why: format!("the path leaves this IK branch (a {:.0}° joint jump)", jump.to_degrees()),
+            });
         }
-        let (mut lo, mut hi) = (0.0, s_max);
-        while hi - lo > 1e-4 {
-            let mid = 0.5 * (lo + hi);
-            if self.ik_world(i, add(from, dir, mid), q1).is_ok() {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
+        Ok(q)
     }
 
-    /// Guarded approach of finger `i` from its commanded position toward the grasp axis.
+    /// The farthest s ∈ [0, s_max] (within [`PATH_RESOLUTION`]) such that the fingertip path
+    /// `from + t·dir`, t ∈ [0, s], is followed continuously by IK from the joints `q0`.
+    fn reachable_along(&self, i: FingerId, from: [f64; 3], dir: [f64; 3], s_max: f64, q0: FingerJoints) -> f64 {
+        let (mut s, mut q) = (0.0, q0);
+        while s < s_max {
+            let next = (s + PATH_RESOLUTION).min(s_max);
+            match self.ik_continuous(i, add(from, dir, next), q) {
+                Ok(qn) => (s, q) = (next, qn),
+                Err(_) => break,
+            }
+        }
+        s
+    }
+
+    /// Guarded approach of finger `i` from its commanded position toward the grasp axis:
+    /// the target moves at `move_speed` until `slowdown_distance` before the planned touch,
+    /// then at `approach_speed`, until the fingertip senses the touch force (then it presses
+    /// with `hold_force`), the finger's phalanx presses on the object, or the reach is spent.
     fn guarded_approach(&mut self, i: FingerId) -> Result<Approach, MotionError> {
         let g = self.check_active(i)?;
         let start = self.commanded_tip(i);
@@ -140,29 +172,16 @@ impl GraspWorld {
         let dir = normalize(to_axis);
         let p = self.params.clone();
         let limit = p.travel_limit.min(dist_axis);
-        let q1 = self.target(i)[0];
-        let reach = self.reachable_along(i, start, dir, limit, q1);
-        // Free-space part: straight to `contact_gap` before the fingertip sphere would touch.
-        let toi = self.tip_time_of_impact(start, dir, reach);
-        let free = match toi {
-            Some(t) => (t - p.contact_gap).max(0.0),
-            None => reach,
-        };
-        if free > 0.0 {
-            let q = self.ik_world(i, add(start, dir, free), q1)?;
-            self.teleport_finger(i, q);
-        }
-        if toi.is_none() {
-            return Ok(Approach::Miss { travel: free });
-        }
-        // Simulated part: the target advances at the approach speed until the touch force.
-        let mut s = free;
-        let ds = p.approach_speed * p.dt;
-        let max_steps = (p.max_approach_time / p.dt).ceil() as usize;
-        for _ in 0..max_steps {
+        let reach = self.reachable_along(i, start, dir, limit, self.target(i));
+        // Speed profile only: where the fingertip sphere would first meet the object.
+        let slow_from = self.tip_time_of_impact(start, dir, reach).map_or(reach, |t| (t - p.slowdown_distance).max(0.0));
+        let time = slow_from / p.move_speed + (reach - slow_from) / p.approach_speed + p.max_approach_time;
+        let mut s = 0.0;
+        for _ in 0..(time / p.dt).ceil() as usize {
             if s < reach {
-                s = (s + ds).min(reach);
-                if let Ok(q) = self.ik_world(i, add(start, dir, s), self.target(i)[0]) {
+                let v = if s < slow_from { p.move_speed } else { p.approach_speed };
+                s = (s + v * p.dt).min(reach);
+                if let Ok(q) = self.ik_continuous(i, add(start, dir, s), self.target(i)) {
                     self.command(i, q);
                 }
             }
@@ -170,11 +189,66 @@ impl GraspWorld {
             if let Some(c) = self.exact_contact(i) {
                 if c.force > p.touch_force {
                     self.press(i, &c, c.normal, p.hold_force, p.press_stiffness);
-                    return Ok(Approach::Touch(add_noise(c, &self.params, &mut self.rng)));
+                    return Ok(Approach::Touch(self.report(c)));
                 }
+            }
+            if self.link_force(Some(i)) > p.touch_force {
+                // The phalanx, not the fingertip, met the object: stop where the finger is.
+                self.command(i, self.joint_angles(i));
+                return Ok(Approach::Miss { travel: s });
             }
         }
         Ok(Approach::Miss { travel: s })
+    }
+
+    /// The reading a touch reports: sensor noise added, remembered for the next motion.
+    fn report(&mut self, c: SensedContact) -> SensedContact {
+        let sensed = add_noise(c, &self.params, &mut self.rng);
+        self.last_sensed[c.finger] = Some(sensed);
+        sensed
+    }
+
+    /// Moves the fingertip of finger `i` along the straight segment `from → to` (world) at
+    /// `move_speed`, the joint motors tracking a target that advances every step. With
+    /// `guarded`, the motion stops when the fingertip senses the touch force (returned, the
+    /// finger then presses) or a phalanx of the finger presses on the object.
+    fn move_tip(&mut self, i: FingerId, from: [f64; 3], to: [f64; 3], guarded: bool) -> Result<Moved, MotionError> {
+        let p = self.params.clone();
+        let d = [to[0] - from[0], to[1] - from[1], to[2] - from[2]];
+        let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let n = ((len / p.move_speed) / p.dt).ceil().max(1.0) as usize;
+        // Plan the joint path first: an unreachable or discontinuous path is an error, not a half motion.
+        let mut path = Vec::with_capacity(n);
+        let mut q = self.target(i);
+        for k in 1..=n {
+            q = self.ik_continuous(i, add(from, d, k as f64 / n as f64), q)?;
+            path.push(q);
+        }
+        for q in path {
+            self.command(i, q);
+            self.step();
+            if !guarded {
+                continue;
+            }
+            if let Some(c) = self.exact_contact(i) {
+                if c.force > p.touch_force {
+                    self.press(i, &c, c.normal, p.hold_force, p.press_stiffness);
+                    return Ok(Moved::Touched(self.report(c)));
+                }
+            }
+            if self.link_force(Some(i)) > p.touch_force {
+                self.command(i, self.joint_angles(i));
+                return Ok(Moved::Blocked);
+            }
+        }
+        Ok(Moved::Arrived)
+    }
+
+    /// Steps for `HandParams::settle_time` with the current targets.
+    fn settle(&mut self) {
+        for _ in 0..(self.params.settle_time / self.params.dt).round() as usize {
+            self.step();
+        }
     }
 
     /// Hybrid force/position control of finger `i` for one step (the lift test's grip): joint
@@ -208,8 +282,8 @@ impl GraspWorld {
     }
 
     /// Lift test (ALGORITHMS.md §4): grip each touching finger with `grip_force` along its
-    /// sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by `lift_height` and
-    /// hold for `hold_time`.
+    /// freshly sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by
+    /// `lift_height` with a cosine velocity profile and hold for `hold_time`.
     ///
     /// Rise and slip are those of the object's material point at the contact centroid (the
     /// grasped point): an object swinging about the axis through two point contacts (rapier's
@@ -218,32 +292,51 @@ impl GraspWorld {
         let p = self.params.clone();
         let active = self.grasp.map_or([false; NUM_FINGERS], |g| g.active);
         let palm = self.palm_pose();
-        // The contacts to squeeze: anchors at the current fingertip centres, sensed normals.
+        // The contacts to squeeze, re-sensed now: anchors at the current fingertip centres.
         let mut grip = Vec::new();
-        let mut centroid = [0.0; 3];
         for i in (0..NUM_FINGERS).filter(|&i| active[i]) {
             if let (Some(exact), Some(c)) = (self.exact_contact(i), self.sensed_contact(i)) {
                 let anchor = self.model.fingers[i].fk(&self.joint_angles(i));
                 grip.push((i, anchor, palm.dir_to_palm(normalize(c.normal)), exact.force));
-                centroid = add(centroid, exact.position, 1.0);
             }
         }
-        if grip.is_empty() {
-            return LiftOutcome { held: false, rise: 0.0, slip: 0.0 };
-        }
-        let centroid = centroid.map(|x| x / grip.len() as f64);
         let n = |t: f64| (t / p.dt).round() as usize;
-        let squeeze_steps = n(p.squeeze_time).max(1);
         let grip_all = |w: &mut Self, s: f64| {
             for (i, anchor, normal, f0) in &grip {
                 w.grip_step(*i, *anchor, *normal, f0 + (grip_force.max(0.0) - f0) * s);
             }
         };
-        // Ramp the grip force up over the squeeze time (a step to full force would fling the object).
-        for k in 1..=squeeze_steps {
-            grip_all(self, k as f64 / squeeze_steps as f64);
-            self.step();
+        if !grip.is_empty() {
+            // Ramp the grip force up over the squeeze time (a step to full force would fling the object).
+            let squeeze_steps = n(p.squeeze_time).max(1);
+            for k in 1..=squeeze_steps {
+                grip_all(self, k as f64 / squeeze_steps as f64);
+                self.step();
+            }
         }
+        // The state the prediction starts from: contacts after the squeeze, the commanded forces.
+        let contacts: Vec<SensedContact> = grip
+            .iter()
+            .filter_map(|(i, ..)| self.exact_contact(*i))
+            .map(|c| SensedContact { force: grip_force, ..c })
+            .collect();
+        let (center_of_mass, mass) = self.object_mass_properties();
+        let peak = std::f64::consts::PI.powi(2) * p.lift_height / (2.0 * p.lift_time * p.lift_time);
+        let load = [0.0, 0.0, mass * (GRAVITY + peak)];
+        let mut outcome = LiftOutcome {
+            held: false,
+            rise: 0.0,
+            slip: 0.0,
+            rotation: 0.0,
+            penetration: 0.0,
+            grip: contacts,
+            center_of_mass,
+            load,
+        };
+        if outcome.grip.is_empty() {
+            return outcome;
+        }
+        let centroid = outcome.grip.iter().fold([0.0; 3], |c, g| add(c, g.position, 1.0 / outcome.grip.len() as f64));
         let (pose0, palm0) = (self.object_pose(), self.palm_pose());
         let local = pose0.inverse_transform_point(v3(centroid));
         let lift_steps = n(p.lift_time).max(1);
@@ -260,18 +353,78 @@ impl GraspWorld {
             self.move_palm(PalmPose { z: palm0.z + p.lift_height, ..palm0 });
             grip_all(self, 1.0);
             self.step();
+            for (i, ..) in &grip {
+                outcome.penetration = outcome.penetration.max(self.tip_penetration(self.tip_position(*i)));
+            }
         }
         let palm1 = self.palm_pose();
-        let (g0, g1) = (pose0 * local, self.object_pose() * local);
+        let pose1 = self.object_pose();
+        let (g0, g1) = (pose0 * local, pose1 * local);
         let rise = (g1.z - g0.z) as f64;
         let rel = [
             (g1.x - g0.x) as f64 - (palm1.x - palm0.x),
             (g1.y - g0.y) as f64 - (palm1.y - palm0.y),
             rise - (palm1.z - palm0.z),
         ];
-        let slip = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
-        LiftOutcome { held: rise > 0.5 * p.lift_height && slip < p.max_slip, rise, slip }
+        outcome.slip = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
+        outcome.rise = rise;
+        // The palm only translates, so the object's own rotation is its rotation in the hand.
+        outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
+        outcome.held = rise > 0.5 * p.lift_height && outcome.slip < p.max_slip;
+        outcome
     }
+
+    /// The object's centre of mass (world, m) and mass (kg).
+    fn object_mass_properties(&self) -> ([f64; 3], f64) {
+        self.physics.bodies.get(self.object_body()).map_or(([f64::NAN; 3], f64::NAN), |b| {
+            let c = b.center_of_mass();
+            ([c.x as f64, c.y as f64, c.z as f64], b.mass() as f64)
+        })
+    }
+
+    /// How deep (m) a fingertip sphere centred at `p` sinks into the object (0 when apart).
+    pub fn tip_penetration(&self, p: [f64; 3]) -> f64 {
+        let Some(co) = self.physics.colliders.get(self.object_collider) else { return 0.0 };
+        let ball = Ball::new(self.model.tip_radius as f32);
+        query::contact(&Pose::from_translation(v3(p)), &ball, co.position(), co.shape(), 0.0)
+            .ok()
+            .flatten()
+            .map_or(0.0, |c| (-c.dist as f64).max(0.0))
+    }
+}
+
+/// The fractions s(t) = 3t² − 2t³ at the steps of a smooth-step motion lasting `time` (a
+/// smooth step peaks at 1.5× its mean rate, so the motion takes 1.5× the time at the mean rate).
+fn smooth_steps(time: f64, dt: f64) -> impl Iterator<Item = f64> {
+    let n = (1.5 * time / dt).ceil().max(1.0) as usize;
+    (1..=n).map(move |k| {
+        let t = k as f64 / n as f64;
+        t * t * (3.0 - 2.0 * t)
+    })
+}
+
+/// Euclidean distance.
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// Largest joint change (rad) between consecutive IK solutions of a continuous fingertip path.
+const MAX_JOINT_JUMP: f64 = 0.35;
+
+/// Spacing (m) of the points at which a fingertip path is checked for a continuous IK solution.
+const PATH_RESOLUTION: f64 = 5e-4;
+
+/// Gravitational acceleration of the world (m/s²).
+const GRAVITY: f64 = 9.81;
+
+/// How a simulated fingertip motion ended.
+enum Moved {
+    /// The whole path was followed.
+    Arrived,
+    /// The fingertip touched the object on the way (the sensed reading; the finger presses).
+    Touched(SensedContact),
+    /// A phalanx of the moving finger pressed on the object; the finger stopped there.
+    Blocked,
 }
 
 /// The palm azimuth for a pre-shape: the thumb's azimuth when it takes part (palm +x points
@@ -289,10 +442,11 @@ fn palm_azimuth(placements: &[Placement]) -> f64 {
 }
 
 impl Fingertips for GraspWorld {
-    /// Places the palm above `center` (its bases `palm_clearance` above the object's top, +x
-    /// toward the thumb), each placed fingertip centre at `radius` from the centre at its
-    /// azimuth and at height `z`; the other fingers are parked. The arm's reach is free-space
-    /// motion and is not simulated step by step.
+    /// Opens the hand above `center`: the arm turns and moves the palm (its bases
+    /// `palm_clearance` above the object's top, +x toward the thumb) while each placed finger
+    /// unfolds through its joint motors to its fingertip target at `radius` from the centre, at
+    /// its azimuth and height `z`; the other fingers stay parked. All simulated (smooth-step
+    /// profiles at `arm_turn_rate` and `joint_speed`), then the motors settle.
     fn preshape(&mut self, center: [f64; 2], z: f64, radius: f64, placements: &[Placement]) -> Result<(), MotionError> {
         let mut active = [false; NUM_FINGERS];
         for p in placements {
@@ -307,19 +461,61 @@ impl Fingertips for GraspWorld {
         let az = palm_azimuth(placements);
         let palm =
             PalmPose { x: center[0], y: center[1], z: self.object_top() + self.params.palm_clearance, azimuth: az };
-        let mut q = self.model.fingers.map(|f| f.parked());
+        let mut goal = self.model.fingers.map(|f| f.parked());
         for p in placements {
             let rel = wrap_angle(p.azimuth - az);
             let target = [radius * rel.cos(), radius * rel.sin(), z - palm.z];
-            q[p.finger] = self.model.fingers[p.finger].ik(target, 0.0)?;
-            if self.tip_clearance(palm.to_world(target)) < 0.0 {
+            goal[p.finger] = self.model.fingers[p.finger].ik(target, 0.0)?;
+            if self.tip_clearance(palm.to_world(target)) <= 0.0 {
                 return Err(MotionError::Unreachable {
                     finger: p.finger,
                     why: format!("a pre-shape radius of {:.1} mm puts the fingertip inside the object", radius * 1e3),
                 });
             }
         }
-        self.teleport(palm, q);
+        // Stage 1: the arm turns (and moves) the palm while each placed finger swings its
+        // abduction joint to the goal's, its flexion joints staying parked (fingertips far out).
+        let (palm0, start) = (self.palm_pose(), [0, 1, 2].map(|i| self.target(i)));
+        let mut swung = start;
+        for i in (0..NUM_FINGERS).filter(|&i| active[i]) {
+            swung[i][0] = goal[i][0];
+        }
+        let turn = wrap_angle(az - palm0.azimuth);
+        let shift = (palm.x - palm0.x).hypot(palm.y - palm0.y) + (palm.z - palm0.z).abs();
+        let swing = (0..NUM_FINGERS).map(|i| (swung[i][0] - start[i][0]).abs()).fold(0.0, f64::max);
+        let p = &self.params;
+        let time = (turn.abs() / p.arm_turn_rate).max(swing / p.joint_speed).max(shift / p.move_speed);
+        for s in smooth_steps(time, p.dt) {
+            let at = |a: f64, b: f64| a + (b - a) * s;
+            let azimuth = palm0.azimuth + turn * s;
+            self.move_palm(PalmPose { x: at(palm0.x, palm.x), y: at(palm0.y, palm.y), z: at(palm0.z, palm.z), azimuth });
+            for i in 0..NUM_FINGERS {
+                self.command(i, [0, 1, 2].map(|j| at(start[i][j], swung[i][j])));
+            }
+            self.step();
+        }
+        // The same rotation as `palm`, but reached continuously: a kinematic target given as
+        // the other quaternion of the pair would be read as a 2π turn within one step.
+        let palm = PalmPose { azimuth: palm0.azimuth + turn, ..palm };
+        self.move_palm(palm);
+        // Stage 2: each placed fingertip moves in a straight line, within its finger's plane,
+        // from where it is (far out, high) to its pre-shape point outside the object.
+        let paths: Vec<(FingerId, [f64; 3], [f64; 3])> = (0..NUM_FINGERS)
+            .filter(|&i| active[i])
+            .map(|i| (i, self.model.fingers[i].fk(&swung[i]), self.model.fingers[i].fk(&goal[i])))
+            .collect();
+        let longest = paths.iter().map(|(_, a, b)| dist(*a, *b)).fold(0.0, f64::max);
+        for s in smooth_steps(longest / self.params.move_speed, self.params.dt) {
+            for &(i, a, b) in &paths {
+                let q = self.model.fingers[i].ik(add(a, [b[0] - a[0], b[1] - a[1], b[2] - a[2]], s), self.target(i)[0]);
+                self.command(i, q.unwrap_or_else(|_| [0, 1, 2].map(|j| swung[i][j] + (goal[i][j] - swung[i][j]) * s)));
+            }
+            self.step();
+        }
+        for i in (0..NUM_FINGERS).filter(|&i| active[i]) {
+            self.command(i, goal[i]);
+        }
+        self.settle();
         self.grasp = Some(GraspFrame { center, active });
         Ok(())
     }
@@ -328,36 +524,32 @@ impl Fingertips for GraspWorld {
         self.guarded_approach(finger)
     }
 
-    /// Lifts the fingertip `probe_retract` off the surface (along the horizontal outward
-    /// normal), moves it by `delta` (stopping `contact_gap` short of the object if the path
-    /// would hit it), and approaches again.
+    /// Lifts the fingertip `probe_retract` off the surface along the horizontal part of its
+    /// last *sensed* outward normal, moves it tangentially by `delta` (a guarded motion: a
+    /// touch on the way ends the probe there), and approaches again. All simulated.
     fn probe(&mut self, finger: FingerId, delta: [f64; 3]) -> Result<Approach, MotionError> {
         let g = self.check_active(finger)?;
         let i = finger;
-        let q = self.joint_angles(i);
-        let tip = self.palm_pose().to_world(self.model.fingers[i].fk(&q));
-        let outward = match self.exact_contact(i) {
+        let tip = self.palm_pose().to_world(self.model.fingers[i].fk(&self.joint_angles(i)));
+        let outward = match self.last_sensed[i] {
             Some(c) => normalize([-c.normal[0], -c.normal[1], 0.0]),
             None => normalize([tip[0] - g.center[0], tip[1] - g.center[1], 0.0]),
         };
+        self.last_sensed[i] = None;
         let lifted = add(tip, outward, self.params.probe_retract);
-        let len = (delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2]).sqrt();
-        let mut target = add(lifted, delta, 1.0);
-        if len > 0.0 {
-            let d = delta.map(|x| x / len);
-            if let Some(t) = self.tip_time_of_impact(lifted, d, len) {
-                target = add(lifted, d, (t - self.params.contact_gap).max(0.0));
-            }
+        self.move_tip(i, tip, lifted, false)?;
+        match self.move_tip(i, lifted, add(lifted, delta, 1.0), true)? {
+            Moved::Touched(c) => Ok(Approach::Touch(c)),
+            Moved::Arrived | Moved::Blocked => self.guarded_approach(i),
         }
-        let qn = self.ik_world(i, target, q[0])?;
-        self.teleport_finger(i, qn);
-        self.guarded_approach(i)
     }
 
     fn sense(&mut self, finger: FingerId) -> Option<SensedContact> {
         if finger >= NUM_FINGERS {
             return None;
         }
-        self.sensed_contact(finger)
+        let c = self.sensed_contact(finger);
+        self.last_sensed[finger] = c;
+        c
     }
 }
