@@ -14,7 +14,7 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
-use rapier3d::na::{DMatrix, DVector, Vector3};
+use rapier3d::na::{DMatrix, DVector, Matrix3x2, Vector2, Vector3};
 
 use super::wrench::GraspWrench;
 
@@ -50,30 +50,61 @@ pub fn mu0(w: &GraspWrench, residual_tol: f64) -> Mu0 {
     let bases = w.tangent_bases();
     let gt = w.friction_jacobian(&bases);
     let rho = DVector::from_column_slice(w.residual.as_slice());
-    let n = 2 * k;
-    // One-sided Jacobi SVD (accurate for repeated and vanishing singular values):
-    // G_t V = W with orthogonal columns w_j, σ_j = |w_j|.
-    let Some((w_cols, v)) = jacobi_svd(&gt) else {
+    let Some(fit) = least_max_norm(&gt, &rho) else {
         return infinite(k);
     };
+    let tangential = tangent_forces(&bases, &fit.s);
+    let value = (fit.residual_sq <= residual_tol).then(|| max_pair_norm(&fit.s, k));
+    Mu0 { value, epsilon_res: fit.residual_sq, tangential, null_dim: fit.null_dim, exact: fit.exact }
+}
+
+/// The point of the least-squares set of `G s + ρ = 0` with the least max-norm
+/// over the pairs s_i = (s_{2i}, s_{2i+1}) (see [`least_max_norm`]).
+#[derive(Debug, Clone)]
+pub(crate) struct MaxNormFit {
+    /// The minimiser s (2k entries, pair i belongs to contact i).
+    pub s: DVector<f64>,
+    /// ‖G s_LS + ρ‖² of the least-squares set (in the units of the rows of G and ρ).
+    pub residual_sq: f64,
+    /// Dimension of null(G), over which the max-norm was minimised.
+    pub null_dim: usize,
+    /// False when the cone solver failed and `s` is the minimum-norm
+    /// least-squares point (its max-norm an upper bound on the minimum).
+    pub exact: bool,
+}
+
+/// The shared core of μ0 and the lift friction (`lift_friction.rs`): given a
+/// friction Jacobian `g` (any number of rows, 2k columns, pair i = contact i's
+/// two tangent directions) and the wrench `rho` the friction must cancel,
+/// returns min over S = argmin_s ‖g s + ρ‖ of max_i ‖s_i‖ and its minimiser.
+///
+/// S = s_LS + N z from a one-sided Jacobi SVD; the max-norm over S is the
+/// cone program [`minimise_max_norm`] when null(g) ≠ 0. `None` when the SVD
+/// fails or the input or least-squares point is not finite.
+pub(crate) fn least_max_norm(g: &DMatrix<f64>, rho: &DVector<f64>) -> Option<MaxNormFit> {
+    let n = g.ncols();
+    let k = n / 2;
+    // One-sided Jacobi SVD (accurate for repeated and vanishing singular values):
+    // G V = W with orthogonal columns w_j, σ_j = |w_j|.
+    let (w_cols, v) = jacobi_svd(g)?;
     let sigmas: Vec<f64> = (0..n).map(|j| w_cols.column(j).norm()).collect();
     let smax = sigmas.iter().cloned().fold(0.0, f64::max);
     let cut = (smax * RANK_RTOL).max(1e-300);
-    // s_LS = −Σ_{σ_j > cut} v_j (w_jᵀρ)/σ_j²; the other v_j span null(G_t).
+    // s_LS = −Σ_{σ_j > cut} v_j (w_jᵀρ)/σ_j²; the other v_j span null(G).
     let mut s_ls = DVector::zeros(n);
     let mut null_cols = Vec::new();
     for (j, &sigma) in sigmas.iter().enumerate() {
         let vj = v.column(j).into_owned();
         if sigma > cut {
-            s_ls -= vj * (w_cols.column(j).dot(&rho) / (sigma * sigma));
+            s_ls -= vj * (w_cols.column(j).dot(rho) / (sigma * sigma));
         } else {
             null_cols.push(vj);
         }
     }
-    let res = &gt * &s_ls + &rho;
-    let epsilon_res = res.norm_squared();
-    if !epsilon_res.is_finite() || s_ls.iter().any(|x| !x.is_finite()) {
-        return infinite(k);
+    let res = g * &s_ls + rho;
+    let residual_sq = res.norm_squared();
+    if !residual_sq.is_finite() || s_ls.iter().any(|x| !x.is_finite()) {
+        return None;
     }
     let null_dim = null_cols.len();
     let (s, exact) = if null_dim == 0 {
@@ -93,14 +124,19 @@ pub fn mu0(w: &GraspWrench, residual_tol: f64) -> Mu0 {
             None => (s_ls, false),
         }
     };
-    let tangential = (0..k)
-        .map(|i| {
-            let t: Vector3<f64> = bases[i] * rapier3d::na::Vector2::new(s[2 * i], s[2 * i + 1]);
+    Some(MaxNormFit { s, residual_sq, null_dim, exact })
+}
+
+/// World-frame tangential forces t_i = B_i s_i of the pairs of `s`.
+pub(crate) fn tangent_forces(bases: &[Matrix3x2<f64>], s: &DVector<f64>) -> Vec<[f64; 3]> {
+    bases
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let t: Vector3<f64> = b * Vector2::new(s[2 * i], s[2 * i + 1]);
             [t.x, t.y, t.z]
         })
-        .collect();
-    let value = (epsilon_res <= residual_tol).then(|| max_pair_norm(&s, k));
-    Mu0 { value, epsilon_res, tangential, null_dim, exact }
+        .collect()
 }
 
 /// One-sided (Hestenes) Jacobi SVD: returns (W, V) with A·V = W, V orthogonal
@@ -147,7 +183,7 @@ fn jacobi_svd(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
 }
 
 /// max_i ‖(s_{2i}, s_{2i+1})‖.
-fn max_pair_norm(s: &DVector<f64>, k: usize) -> f64 {
+pub(crate) fn max_pair_norm(s: &DVector<f64>, k: usize) -> f64 {
     (0..k).map(|i| s[2 * i].hypot(s[2 * i + 1])).fold(0.0, f64::max)
 }
 
