@@ -1,8 +1,9 @@
-//! Haptic grasping (Coelho & Grupen; ALGORITHMS.md §3–4): wrench residual, μ0, hand
-//! orientation θ_H, the four probing controllers, and an idealised geometric hand for tests.
+//! Haptic grasping (Coelho & Grupen; ALGORITHMS.md §3–4): wrench residual, μ0, the lift
+//! friction, hand orientation θ_H, the four probing controllers, and an idealised geometric hand for tests.
 pub mod controller;
 pub mod finger_set;
 pub mod geometric_hand;
+pub mod lift_friction;
 pub mod mu0;
 pub mod orientation;
 pub mod params;
@@ -12,6 +13,7 @@ pub mod wrench;
 pub use controller::{run_grasp, GraspPlan, HapticOutcome, HapticStatus, ProbeRecord};
 pub use finger_set::FingerSet;
 pub use geometric_hand::{GeometricHand, GeometricHandParams};
+pub use lift_friction::{cosine_lift_peak_acceleration, lift_friction, LiftContact, LiftFriction};
 pub use mu0::{mu0, Mu0};
 pub use orientation::hand_orientation;
 pub use params::ControllerParams;
