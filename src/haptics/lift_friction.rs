@@ -14,9 +14,9 @@
 //!
 //! With t_i = f_i B_i s_i (B_i an orthonormal tangent basis) the least μ is
 //! min max_i ‖s_i‖ over the least-squares set of the linear equalities: the
-//! problem μ0 solves ([`super::mu0`]), with the friction Jacobian columns
+//! problem [μ0](fn@super::mu0::mu0) solves, with the friction Jacobian columns
 //! scaled by f_i and the normal forces and the load as the wrench to cancel.
-//! Both share [`super::mu0`]'s SVD and cone program.
+//! Both call the SVD and cone program of `mu0.rs` (`least_max_norm`).
 
 use rapier3d::na::{DMatrix, DVector, Vector3};
 
