@@ -79,6 +79,23 @@ fn tilted_pair_friction_cancels_the_net_push() {
     }
 }
 
+/// Two contacts leave 4 tangential unknowns for 5 equations. With n_1 = x̂ and n_2
+/// tilted by δ, moment and force balance ⊥ x fix t_2, whose axial part makes
+/// c_2 · x̂ = −f / cos δ against c_1 · x̂ = f: an axial drift force f (1/cos δ − 1)
+/// that friction cannot cancel (least squares spreads it a little over the rows).
+#[test]
+fn asymmetric_pair_leaves_an_axial_drift() {
+    let (f, w) = (2.0, 3.0);
+    for (delta, feasible) in [(5f64, true), (10.0, false)] {
+        let d = delta.to_radians();
+        let cs = [lc([-0.03, 0.0, 0.0], [1.0, 0.0, 0.0], f), lc([0.03, 0.0, 0.0], [-d.cos(), d.sin(), 0.0], f)];
+        let r = lift_friction(&cs, [0.0; 3], up(w));
+        let drift = f * (1.0 / d.cos() - 1.0);
+        assert!(r.residual <= drift && r.residual > 0.97 * drift, "{} vs {drift}", r.residual);
+        assert_eq!(r.value.is_some(), feasible, "{r:?}");
+    }
+}
+
 /// COM at x = c between contacts at ±a: t_1 + t_2 = W and t_1 (a + c) = t_2 (a − c),
 /// so the nearer finger carries t_2 = W (a + c) / 2a and μ = t_2 / f.
 #[test]
