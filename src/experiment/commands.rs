@@ -124,7 +124,19 @@ pub fn grasp(
         "converged": o.converged,
         "status": rec.status,
         "held": rec.held,
-        "lift": g.lift.map(|l| serde_json::json!({"held": l.held, "rise_mm": l.rise * 1e3, "slip_mm": l.slip * 1e3})),
+        "lift": g.lift.as_ref().map(|l| serde_json::json!({
+            "held": l.held,
+            "predicted_held": rec.lift_predicted,
+            "mu_lift": rec.mu_lift,
+            "rise_mm": l.rise * 1e3,
+            "slip_mm": l.slip * 1e3,
+            "rotation_deg": l.rotation.to_degrees(),
+            "penetration_mm": l.penetration * 1e3,
+            "grip": l.grip,
+            "center_of_mass": l.center_of_mass,
+            "load_n": l.load,
+        })),
+        "link_contacts": g.link_contacts,
         "object_shift_mm": rec.object_shift_mm,
         "contacts": contacts,
         "object_spec": trial.object,
@@ -155,18 +167,19 @@ pub fn grasp(
 
 fn print_summary(summary: &Summary, out: &Path) {
     emit!(
-        "{:<16} {:>5} {:>9} {:>10} {:>11} {:>10} {:>9}",
+        "{:<16} {:>5} {:>9} {:>10} {:>11} {:>10} {:>9} {:>10}",
         "condition",
         "n",
         "good",
         "mu0 med",
         "probes avg",
         "long",
-        "held"
+        "held",
+        "lift agr"
     );
     for (name, f) in &summary.conditions {
         emit!(
-            "{:<16} {:>5} {:>9.3} {:>10} {:>11.2} {:>10.3} {:>9}",
+            "{:<16} {:>5} {:>9.3} {:>10} {:>11.2} {:>10.3} {:>9} {:>10}",
             name,
             f.n,
             f.good_rate,
@@ -174,6 +187,7 @@ fn print_summary(summary: &Summary, out: &Path) {
             f.probes_mean,
             f.long_rate,
             f.held_rate.map_or("-".into(), |h| format!("{h:.3}")),
+            f.lift_agreement.map_or("-".into(), |h| format!("{h:.3}")),
         );
     }
     let t = &summary.timing;

@@ -9,7 +9,7 @@ use image::GrayImage;
 
 use crate::cue::{Decision, GraspObservation, Preshape, View};
 use crate::hand::{HandError, HandModel};
-use crate::haptics::{run_grasp, FingerSet, GraspPlan, HapticOutcome};
+use crate::haptics::{lift_friction, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact};
 use crate::learn::FingerClass;
 use crate::render::Renderer;
 use crate::rng::{stream, PreshapeRng, Stage};
@@ -66,6 +66,9 @@ pub struct GraspResult {
     pub outcome: HapticOutcome,
     /// The lift test, when the controller reached a grasp configuration.
     pub lift: Option<LiftOutcome>,
+    /// The lift's physical prediction: the least friction with which the grip at lift start
+    /// resists gravity plus the lift's peak acceleration (`None`: none suffices, or no lift).
+    pub mu_lift: Option<f64>,
     /// Horizontal displacement of the object during the grasp (m).
     pub object_shift: f64,
     /// Number of non-fingertip link contacts with the object during the grasp and lift.
@@ -117,6 +120,13 @@ fn ms_since(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
+/// `mu_lift` of a lift test: [`lift_friction`] of its grip contacts (commanded normal forces)
+/// about the object's centre of mass, against its load; `None` when no friction suffices.
+pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
+    let contacts: Vec<LiftContact> = lift.grip.iter().map(LiftContact::from).collect();
+    lift_friction(&contacts, lift.center_of_mass, lift.load).value
+}
+
 impl<'a> Pipeline<'a> {
     /// A pipeline for `scene` (validated) and `seed`, with the embedded hand model.
     pub fn new(scene: &'a Scene, seed: u64) -> Result<Self, HandError> {
@@ -165,8 +175,9 @@ impl<'a> Pipeline<'a> {
         let object_shift = world.object_shift();
         let lift = (self.scene.arm.lift_test && outcome.contacts.len() == outcome.fingers.count())
             .then(|| world.lift_test(self.scene.arm.grip_force));
+        let mu_lift = lift.as_ref().and_then(predicted_lift_friction);
         let link_contacts = world.link_contacts().len();
-        Ok(GraspResult { outcome, lift, object_shift, link_contacts, physics_ms: ms_since(t0) })
+        Ok(GraspResult { outcome, lift, mu_lift, object_shift, link_contacts, physics_ms: ms_since(t0) })
     }
 
     /// The record of one executed decision.
@@ -198,6 +209,8 @@ impl<'a> Pipeline<'a> {
             mu0_infinite: o.mu0.is_none_or(|m| !m.is_finite()),
             converged: o.converged,
             held: grasp.lift.as_ref().map(|l| l.held),
+            mu_lift: grasp.mu_lift,
+            lift_predicted: grasp.lift.as_ref().map(|_| grasp.mu_lift.is_some_and(|m| m < self.scene.hand.fingertip_friction)),
             penetration_mm: grasp.lift.as_ref().map(|l| l.penetration * 1e3),
             lift_rotation_deg: grasp.lift.as_ref().map(|l| l.rotation.to_degrees()),
             lift_slip_mm: grasp.lift.as_ref().map(|l| l.slip * 1e3),

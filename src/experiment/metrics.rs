@@ -30,6 +30,9 @@ pub struct Figures {
     pub single_probe_rate: f64,
     /// Fraction of lift tests that held (over episodes where it ran).
     pub held_rate: Option<f64>,
+    /// Fraction of lift tests whose outcome the physical prediction got right (`held` equals
+    /// `mu_lift < hand.fingertip_friction`).
+    pub lift_agreement: Option<f64>,
     /// The same figures per object category (absent inside a category).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub by_object: Option<BTreeMap<String, Figures>>,
@@ -70,6 +73,10 @@ fn figures_of(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
         long_rate: probes.iter().filter(|&&p| p >= params.long_probes as f64).count() as f64 / nf,
         single_probe_rate: probes.iter().filter(|&&p| p <= 1.0).count() as f64 / nf,
         held_rate: (!lifted.is_empty()).then(|| lifted.iter().filter(|&&h| h).count() as f64 / lifted.len() as f64),
+        lift_agreement: (!lifted.is_empty()).then(|| {
+            let agree = records.iter().filter(|r| r.held.is_some() && r.held == r.lift_predicted).count();
+            agree as f64 / lifted.len() as f64
+        }),
         by_object: None,
     }
 }
@@ -108,6 +115,12 @@ pub(crate) mod tests {
             mu0_infinite: mu0.is_none(),
             converged: true,
             held: Some(mu0.is_some_and(|m| m < 0.5)),
+            mu_lift: mu0,
+            lift_predicted: Some(mu0.is_some_and(|m| m < 0.5)),
+            penetration_mm: None,
+            lift_rotation_deg: None,
+            lift_slip_mm: None,
+            link_contacts: 0,
             object_shift_mm: 0.0,
             cued: false,
             feature_id: None,

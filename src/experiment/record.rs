@@ -44,6 +44,11 @@ pub struct EpisodeRecord {
     pub converged: bool,
     /// Whether the lift test held the object (`None` when it was not run).
     pub held: Option<bool>,
+    /// The lift's physical prediction: the least fingertip friction with which the grip at lift
+    /// start resists gravity plus the lift's peak acceleration (`None`: none suffices, or no lift).
+    pub mu_lift: Option<f64>,
+    /// Whether the prediction says the lift holds (`mu_lift < hand.fingertip_friction`); `None` without a lift.
+    pub lift_predicted: Option<bool>,
     /// Largest fingertip penetration into the object during the lift's hold (mm).
     pub penetration_mm: Option<f64>,
     /// Rotation of the object relative to the hand during the lift and hold (deg).

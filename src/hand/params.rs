@@ -95,7 +95,11 @@ pub struct HandParams {
     pub grip_motor_stiffness: f64,
     /// Lift test: the joint motors' damping while gripping (N·m·s/rad); small for the same reason.
     pub grip_motor_damping: f64,
-    /// Lift test: the largest slip of the object relative to the hand that still counts as held (m).
+    /// Lift test: the largest slip of the object in the grip that still counts as held (m): the
+    /// distance between a contact's material point on the object at lift start and that
+    /// fingertip's contact at the end. 2 mm allows for the grip's tangential compliance and the
+    /// fingertips' rolling (measured: grasps predicted to hold slip a median 0.6–1.1 mm), so
+    /// "held" means held without sliding, the outcome `mu_lift` predicts.
     pub max_slip: f64,
 }
 
@@ -137,7 +141,7 @@ impl Default for HandParams {
             grip_tangential_damping: 4.0,
             grip_motor_stiffness: 1.0,
             grip_motor_damping: 0.002,
-            max_slip: 0.01,
+            max_slip: 0.002,
         }
     }
 }

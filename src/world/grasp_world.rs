@@ -586,6 +586,11 @@ impl GraspWorld {
         self.object
     }
 
+    /// The rigid body of the fingertip of finger `i`.
+    pub fn tip_body(&self, i: FingerId) -> RigidBodyHandle {
+        self.link_bodies[i][2]
+    }
+
     /// The fingertip collider of finger `i`.
     pub fn tip_collider(&self, i: FingerId) -> ColliderHandle {
         self.tips[i]

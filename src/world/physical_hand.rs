@@ -336,9 +336,11 @@ impl GraspWorld {
         if outcome.grip.is_empty() {
             return outcome;
         }
-        let centroid = outcome.grip.iter().fold([0.0; 3], |c, g| add(c, g.position, 1.0 / outcome.grip.len() as f64));
         let (pose0, palm0) = (self.object_pose(), self.palm_pose());
-        let local = pose0.inverse_transform_point(v3(centroid));
+        // The object's material points under the fingertips: how far each ends up from its
+        // fingertip's contact is the slip of that contact in the grip.
+        let material: Vec<(FingerId, Vector)> =
+            grip.iter().zip(&outcome.grip).map(|((i, ..), c)| (*i, pose0.inverse_transform_point(v3(c.position)))).collect();
         let lift_steps = n(p.lift_time).max(1);
         for k in 1..=lift_steps {
             // A smooth (cosine) velocity profile: a sudden start would demand an inertial
@@ -357,20 +359,26 @@ impl GraspWorld {
                 outcome.penetration = outcome.penetration.max(self.tip_penetration(self.tip_position(*i)));
             }
         }
-        let palm1 = self.palm_pose();
         let pose1 = self.object_pose();
-        let (g0, g1) = (pose0 * local, pose1 * local);
-        let rise = (g1.z - g0.z) as f64;
-        let rel = [
-            (g1.x - g0.x) as f64 - (palm1.x - palm0.x),
-            (g1.y - g0.y) as f64 - (palm1.y - palm0.y),
-            rise - (palm1.z - palm0.z),
-        ];
-        outcome.slip = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
-        outcome.rise = rise;
+        let centre = pose1 * pose0.inverse_transform_point(v3(outcome.center_of_mass));
+        outcome.rise = centre.z as f64 - outcome.center_of_mass[2];
+        // Turning about the contacts (a two-finger grasp swings about their axis) is not slip;
+        // a lost contact slips by at least the fingertip radius.
+        let r = self.model.tip_radius;
+        outcome.slip = material
+            .iter()
+            .map(|(i, local)| {
+                let m = pose1 * *local;
+                let m = [m.x as f64, m.y as f64, m.z as f64];
+                match self.exact_contact(*i) {
+                    Some(c) => dist(m, c.position),
+                    None => dist(m, self.tip_position(*i)).max(r),
+                }
+            })
+            .fold(0.0, f64::max);
         // The palm only translates, so the object's own rotation is its rotation in the hand.
         outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
-        outcome.held = rise > 0.5 * p.lift_height && outcome.slip < p.max_slip;
+        outcome.held = outcome.rise > 0.5 * p.lift_height && outcome.slip < p.max_slip;
         outcome
     }
 
