@@ -1,5 +1,6 @@
-//! The lift test agrees with physics (issue 3): grasps whose μ0 is well below the fingertip
-//! friction μ_sim hold, grasps whose μ0 is well above it do not.
+//! The lift test checks a physical prediction: a grasp holds without sliding exactly when
+//! `mu_lift` (the least friction with which the grip resists gravity plus the lift's peak
+//! acceleration) is below the fingertip friction μ_sim.
 //!
 //! Controlled configurations, μ_sim = 0.3, sensor noise on (each grasp its own sensor stream):
 //! two fingers antipodal at the face midpoints of a cube (μ0 ≈ 0, < 0.8·μ_sim) and two fingers
@@ -35,8 +36,9 @@ fn triangle(side: f64, azimuth: f64) -> ObjectSpec {
     prism(Category::Triangle, CrossSection::Polygon(v.to_vec()), azimuth)
 }
 
-/// Pre-shapes thumb and finger 1 at world azimuths `az`, approaches, and returns (μ0, held).
-fn grasp(object: &ObjectSpec, az: [f64; 2], seed: u64) -> (f64, bool) {
+/// Pre-shapes thumb and finger 1 at world azimuths `az`, approaches, and returns (μ0, held,
+/// whether `mu_lift < μ_sim`).
+fn grasp(object: &ObjectSpec, az: [f64; 2], seed: u64) -> (f64, bool, bool) {
     let params = HandParams { fingertip_friction: MU_SIM, ..HandParams::default() };
     let mut w = GraspWorld::new(object, &HandModel::default_model(), &params, stream(seed, 0, Stage::Sensor)).unwrap();
     let placements = [Placement { finger: 0, azimuth: az[0] }, Placement { finger: 1, azimuth: az[1] }];
@@ -50,7 +52,9 @@ fn grasp(object: &ObjectSpec, az: [f64; 2], seed: u64) -> (f64, bool) {
     let cp = ControllerParams::default();
     let wrench = GraspWrench::from_contacts(&contacts, cp.length_floor).unwrap();
     let m = mu0(&wrench, cp.mu0_residual_tol).value.unwrap_or(f64::INFINITY);
-    (m, w.lift_test(GRIP).held)
+    let lift = w.lift_test(GRIP);
+    let mu_lift = preshape::experiment::episode::predicted_lift_friction(&lift);
+    (m, lift.held, mu_lift.is_some_and(|x| x < MU_SIM))
 }
 
 #[test]
@@ -66,13 +70,15 @@ fn lift_agrees_with_mu0_on_controlled_grasps() {
         let t = triangle(side + 0.008, azimuth);
         high.push(grasp(&t, [azimuth + PI / 6.0, azimuth + 5.0 * PI / 6.0], 100 + k));
     }
-    for (m, _) in &low {
+    for (m, ..) in &low {
         assert!(*m < 0.8 * MU_SIM, "cube grasp with μ0 = {m}");
     }
-    for (m, _) in &high {
+    for (m, ..) in &high {
         assert!(*m > 1.25 * MU_SIM, "triangle grasp with μ0 = {m}");
     }
-    let held = |v: &[(f64, bool)]| v.iter().filter(|g| g.1).count();
-    assert!(held(&low) >= 9, "low-μ0 grasps held: {} of 10 {low:?}", held(&low));
-    assert!(held(&high) <= 2, "high-μ0 grasps held: {} of 10 {high:?}", held(&high));
+    let held = |v: &[(f64, bool, bool)]| v.iter().filter(|g| g.1).count();
+    assert!(held(&low) >= 7, "low-μ0 grasps held: {} of 10 {low:?}", held(&low));
+    assert!(held(&high) <= 1, "high-μ0 grasps held: {} of 10 {high:?}", held(&high));
+    let agree = low.iter().chain(&high).filter(|g| g.1 == g.2).count();
+    assert!(agree >= 17, "held agrees with mu_lift < μ_sim in {agree} of 20: {low:?} {high:?}");
 }

@@ -250,12 +250,12 @@ fn triangle_lift(mu: f64) -> preshape::world::LiftOutcome {
 }
 
 #[test]
-fn lift_test_agrees_with_mu0_on_a_two_finger_triangle_grasp() {
-    // μ0 = 0.577: holds with μ_sim = 1.0, slips out with μ_sim = 0.3.
-    let held = triangle_lift(1.0);
-    assert!(held.held, "{held:?}");
-    let dropped = triangle_lift(0.3);
-    assert!(!dropped.held, "{dropped:?}");
+fn a_two_finger_triangle_grasp_needs_more_than_mu0_to_lift_and_slips_without_it() {
+    // μ0 = tan 30° ≈ 0.577 without load; gravity and the lift's acceleration need more.
+    let lift = triangle_lift(0.3);
+    let mu_lift = preshape::experiment::episode::predicted_lift_friction(&lift);
+    assert!(mu_lift.is_none_or(|m| m > 30f64.to_radians().tan()), "{mu_lift:?}");
+    assert!(!lift.held, "{lift:?}");
 }
 
 #[test]

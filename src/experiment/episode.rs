@@ -215,6 +215,7 @@ impl<'a> Pipeline<'a> {
             lift_rotation_deg: grasp.lift.as_ref().map(|l| l.rotation.to_degrees()),
             lift_slip_mm: grasp.lift.as_ref().map(|l| l.slip * 1e3),
             link_contacts: grasp.link_contacts,
+            contact_losses: o.contact_losses,
             object_shift_mm: grasp.object_shift * 1e3,
             cued: p.cued,
             feature_id: p.feature_id,

@@ -121,6 +121,7 @@ pub(crate) mod tests {
             lift_rotation_deg: None,
             lift_slip_mm: None,
             link_contacts: 0,
+            contact_losses: 0,
             object_shift_mm: 0.0,
             cued: false,
             feature_id: None,

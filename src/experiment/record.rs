@@ -57,6 +57,8 @@ pub struct EpisodeRecord {
     pub lift_slip_mm: Option<f64>,
     /// Number of contacts of non-fingertip links (phalanges, palm) with the object, grasp and lift.
     pub link_contacts: usize,
+    /// How many times a re-sensed finger had lost its contact during the grasp (it was re-approached).
+    pub contact_losses: u32,
     /// Horizontal displacement of the object during the grasp (mm).
     pub object_shift_mm: f64,
     /// Whether the pre-shape came from a visual cue (not blind).

@@ -59,7 +59,11 @@ pub struct HandParams {
     pub solver_iterations: usize,
     /// Natural frequency of the contact constraints (Hz), rapier's `contact_softness`. rapier's
     /// default (30 Hz, ζ = 10) is tuned for piles and lets an 8 mm fingertip sink ~3 mm into a
-    /// prism at a 2 N grip; see `GraspWorld` for the measurement that chose this value.
+    /// prism at a 2 N grip. Measured at a 2 N grip with whole-hand contact (noise off, 54 grasps
+    /// of cubes, triangles and cylinders, `tests/physics_contacts.rs`): 300 Hz, ζ = 1 sinks a
+    /// median 0.04 mm but up to 2.3 mm in a two-finger triangle grasp; 1000 Hz, ζ = 1 (static
+    /// 2000 Hz) a median 0.04 mm and at most 1 mm. The response is not monotone (100 Hz, ζ = 1 is
+    /// worse than the default), so choose by measurement.
     pub contact_frequency: f64,
     /// Damping ratio of the contact constraints (rapier's `contact_softness`).
     pub contact_damping_ratio: f64,
@@ -97,8 +101,8 @@ pub struct HandParams {
     pub grip_motor_damping: f64,
     /// Lift test: the largest slip of the object in the grip that still counts as held (m): the
     /// distance between a contact's material point on the object at lift start and that
-    /// fingertip's contact at the end. 2 mm allows for the grip's tangential compliance and the
-    /// fingertips' rolling (measured: grasps predicted to hold slip a median 0.6–1.1 mm), so
+    /// fingertip's contact at the end. 3 mm allows for the grip's tangential compliance and the
+    /// fingertips' rolling (measured: grasps predicted to hold slip a median 0.6–1.1 mm at a 2 N grip, 1.7–1.9 mm at 4 N), so
     /// "held" means held without sliding, the outcome `mu_lift` predicts.
     pub max_slip: f64,
 }
@@ -126,9 +130,9 @@ impl Default for HandParams {
             motor_max_torque: 0.5,
             dt: 0.002,
             solver_iterations: 2,
-            contact_frequency: 300.0,
+            contact_frequency: 1000.0,
             contact_damping_ratio: 1.0,
-            static_contact_frequency: 600.0,
+            static_contact_frequency: 2000.0,
             max_approach_time: 0.2,
             hold_force: 0.1,
             palm_clearance: 0.02,
@@ -141,7 +145,7 @@ impl Default for HandParams {
             grip_tangential_damping: 4.0,
             grip_motor_stiffness: 1.0,
             grip_motor_damping: 0.002,
-            max_slip: 0.002,
+            max_slip: 0.003,
         }
     }
 }

@@ -165,12 +165,21 @@ pub struct HapticOutcome {
     pub contacts: Vec<SensedContact>,
     /// ε after every probe, starting with the initial configuration.
     pub trace: Vec<ProbeRecord>,
+    /// How many times a re-sensed finger had lost its contact (each was re-approached).
+    #[serde(default)]
+    pub contact_losses: u32,
 }
 
 /// Runs the controller π_c of `plan.fingers` on `hand` (ALGORITHMS.md §3).
 pub fn run_grasp<F: Fingertips>(hand: &mut F, plan: &GraspPlan, params: &ControllerParams) -> HapticOutcome {
     let mut run = Run::new(plan);
-    let status = run.execute(hand, plan, params);
+    let mut status = run.execute(hand, plan, params);
+    if status.completed() {
+        // The configuration μ0 is computed from is read afresh after the last motion.
+        if let Err(s) = run.resense(hand, None, params) {
+            status = s;
+        }
+    }
     run.finish(status, params)
 }
 
@@ -182,6 +191,7 @@ struct Run {
     probes: u32,
     trace: Vec<ProbeRecord>,
     epsilon: Option<f64>,
+    contact_losses: u32,
 }
 
 impl Run {
@@ -193,6 +203,7 @@ impl Run {
             probes: 0,
             trace: Vec::new(),
             epsilon: None,
+            contact_losses: 0,
         }
     }
 
@@ -258,7 +269,7 @@ impl Run {
             if let Err(s) = self.probe(hand, step.contact, delta, params) {
                 return s;
             }
-            if let Err(s) = self.resense(hand, step.contact, params) {
+            if let Err(s) = self.resense(hand, Some(step.contact), params) {
                 return s;
             }
             let curvature = model == ForceModel::Curvature;
@@ -285,7 +296,7 @@ impl Run {
                 if let Err(s) = self.probe(hand, step.contact, back, params) {
                     return s;
                 }
-                if let Err(s) = self.resense(hand, step.contact, params) {
+                if let Err(s) = self.resense(hand, Some(step.contact), params) {
                     return s;
                 }
                 eps = match self.record(Some(finger), back, 0.0, false, params) {
@@ -335,34 +346,48 @@ impl Run {
         }
     }
 
-    /// Re-reads every contact but the probed one; a lost contact is re-approached.
+    /// Re-reads every contact but the one `probed` has just reported; a lost contact is
+    /// re-approached. A re-approach moves the world, so the readings are taken again (every
+    /// finger) until one pass needs no re-approach: the contacts are all read after the last motion.
     fn resense<F: Fingertips>(
         &mut self,
         hand: &mut F,
-        probed: usize,
+        probed: Option<usize>,
         params: &ControllerParams,
     ) -> Result<(), HapticStatus> {
-        for (slot, &finger) in self.fingers.fingers().iter().enumerate() {
-            if slot == probed {
-                continue;
-            }
-            let mut contact = hand.sense(finger);
-            let mut attempts = 0;
-            while contact.is_none() && attempts < params.reapproach_attempts {
-                attempts += 1;
-                contact = match hand.approach(finger) {
-                    Ok(Approach::Touch(c)) => Some(c),
-                    Ok(Approach::Miss { .. }) => None,
-                    Err(e) => return Err(HapticStatus::MotionFailed { finger, reason: e.to_string() }),
-                };
-            }
-            match contact {
-                Some(c) => self.contacts[slot] = Some(c),
-                None => {
-                    self.contacts[slot] = None;
-                    return Err(HapticStatus::ContactLost { finger });
+        let mut skip = probed;
+        for _pass in 0..=self.fingers.count() * params.reapproach_attempts.max(1) as usize {
+            let mut moved = false;
+            for (slot, &finger) in self.fingers.fingers().iter().enumerate() {
+                if Some(slot) == skip {
+                    continue;
+                }
+                let mut contact = hand.sense(finger);
+                let mut attempts = 0;
+                if contact.is_none() {
+                    self.contact_losses += 1;
+                }
+                while contact.is_none() && attempts < params.reapproach_attempts {
+                    attempts += 1;
+                    moved = true;
+                    contact = match hand.approach(finger) {
+                        Ok(Approach::Touch(c)) => Some(c),
+                        Ok(Approach::Miss { .. }) => None,
+                        Err(e) => return Err(HapticStatus::MotionFailed { finger, reason: e.to_string() }),
+                    };
+                }
+                match contact {
+                    Some(c) => self.contacts[slot] = Some(c),
+                    None => {
+                        self.contacts[slot] = None;
+                        return Err(HapticStatus::ContactLost { finger });
+                    }
                 }
             }
+            if !moved {
+                return Ok(());
+            }
+            skip = None;
         }
         Ok(())
     }
@@ -424,6 +449,7 @@ impl Run {
             status,
             contacts: self.contacts.into_iter().flatten().collect(),
             trace: self.trace,
+            contact_losses: self.contact_losses,
         }
     }
 }

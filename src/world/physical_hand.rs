@@ -363,7 +363,7 @@ impl GraspWorld {
         let centre = pose1 * pose0.inverse_transform_point(v3(outcome.center_of_mass));
         outcome.rise = centre.z as f64 - outcome.center_of_mass[2];
         // Turning about the contacts (a two-finger grasp swings about their axis) is not slip;
-        // a lost contact slips by at least the fingertip radius.
+        // without a reading, the material point's distance from the fingertip sphere is.
         let r = self.model.tip_radius;
         outcome.slip = material
             .iter()
@@ -372,7 +372,7 @@ impl GraspWorld {
                 let m = [m.x as f64, m.y as f64, m.z as f64];
                 match self.exact_contact(*i) {
                     Some(c) => dist(m, c.position),
-                    None => dist(m, self.tip_position(*i)).max(r),
+                    None => (dist(m, self.tip_position(*i)) - r).abs(),
                 }
             })
             .fold(0.0, f64::max);
@@ -388,6 +388,14 @@ impl GraspWorld {
             let c = b.center_of_mass();
             ([c.x as f64, c.y as f64, c.z as f64], b.mass() as f64)
         })
+    }
+
+    /// Distance (m) from the world point `p` to the object's surface (inside or out).
+    pub fn surface_distance(&self, p: [f64; 3]) -> f64 {
+        use rapier3d::parry::query::PointQuery;
+        let Some(co) = self.physics.colliders.get(self.object_collider) else { return f64::INFINITY };
+        let proj = co.shape().project_point(co.position(), v3(p), false);
+        (proj.point - v3(p)).length() as f64
     }
 
     /// How deep (m) a fingertip sphere centred at `p` sinks into the object (0 when apart).
