@@ -392,7 +392,6 @@ impl GraspWorld {
 
     /// Distance (m) from the world point `p` to the object's surface (inside or out).
     pub fn surface_distance(&self, p: [f64; 3]) -> f64 {
-        use rapier3d::parry::query::PointQuery;
         let Some(co) = self.physics.colliders.get(self.object_collider) else { return f64::INFINITY };
         let proj = co.shape().project_point(co.position(), v3(p), false);
         (proj.point - v3(p)).length() as f64
