@@ -57,6 +57,20 @@ struct Args {
     /// Timing mode: simulated time the press settles before timing (s).
     #[arg(long, default_value_t = 0.2)]
     settle_time: f64,
+    /// Diagnosis: contact natural frequency (Hz) of rapier's soft contacts during the press, set
+    /// after the approaches (rapier's default 30 Hz; 60 Hz against fixed bodies).
+    #[arg(long)]
+    contact_hz: Option<f32>,
+    /// Diagnosis: contact damping ratio during the press (rapier's default 10).
+    #[arg(long)]
+    contact_zeta: Option<f32>,
+    /// Diagnosis: rapier's normalized allowed linear error (penetration slop, times the scene's
+    /// length unit of 0.01 m) during the press (default 0.005, i.e. 0.05 mm).
+    #[arg(long)]
+    allowed_error: Option<f32>,
+    /// Diagnosis: solver iterations during the press (the scene's `hand.solver_iterations`).
+    #[arg(long)]
+    press_iterations: Option<usize>,
     /// Scene override KEY=VALUE on the embedded default scene (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     overrides: Vec<String>,
@@ -104,6 +118,54 @@ fn penetration(w: &GraspWorld, i: usize) -> f64 {
         .map_or(f64::NAN, |co| w.model().tip_radius - co.shape().distance_to_point(co.position(), c, false) as f64)
 }
 
+/// The friction force on fingertip `i` (N): the tangential impulses of its contact with the
+/// cube over `dt`, summed as vectors within each manifold (one tangent basis) and as magnitudes
+/// across manifolds.
+fn friction_force(w: &GraspWorld, i: usize, dt: f64) -> f64 {
+    let Some(cube) = w.physics.bodies.get(w.object_body()).and_then(|b| b.colliders().first().copied()) else {
+        return f64::NAN;
+    };
+    w.physics.contact_pair(w.tip_collider(i), cube).map_or(0.0, |pair| {
+        pair.solver_manifolds()
+            .iter()
+            .map(|m| {
+                let t = m.points.iter().fold([0.0f64; 2], |a, p| {
+                    [a[0] + p.data.tangent_impulse[0] as f64, a[1] + p.data.tangent_impulse[1] as f64]
+                });
+                t[0].hypot(t[1]) / dt
+            })
+            .sum()
+    })
+}
+
+/// Applies the diagnostic integration parameters (`--contact-hz` etc.) to the world.
+fn apply_diagnosis(w: &mut GraspWorld, args: &Args) -> Value {
+    let ip = &mut w.physics.integration_parameters;
+    if let Some(hz) = args.contact_hz {
+        ip.contact_softness.natural_frequency = hz;
+        ip.static_contact_softness.natural_frequency = 2.0 * hz;
+    }
+    if let Some(z) = args.contact_zeta {
+        ip.contact_softness.damping_ratio = z;
+        ip.static_contact_softness.damping_ratio = z;
+    }
+    if let Some(e) = args.allowed_error {
+        ip.normalized_allowed_linear_error = e;
+    }
+    if let Some(n) = args.press_iterations {
+        ip.num_solver_iterations = n;
+    }
+    json!({
+        "contact_hz": ip.contact_softness.natural_frequency,
+        "static_contact_hz": ip.static_contact_softness.natural_frequency,
+        "contact_zeta": ip.contact_softness.damping_ratio,
+        "allowed_linear_error": ip.normalized_allowed_linear_error * ip.length_unit,
+        "solver_iterations": ip.num_solver_iterations,
+        "changed": args.contact_hz.is_some() || args.contact_zeta.is_some() || args.allowed_error.is_some()
+            || args.press_iterations.is_some(),
+    })
+}
+
 fn steps_for(time: f64, dt: f64) -> usize {
     (time / dt).round().max(1.0) as usize
 }
@@ -125,6 +187,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn time_steps(scene: &Scene, set: FingerSet, args: &Args, n: usize) -> Result<Value> {
     let (mut w, _) = pressed_world(scene, set)?;
+    let contact_model = apply_diagnosis(&mut w, args);
     for _ in 0..steps_for(args.settle_time, scene.hand.dt) {
         w.step();
     }
@@ -147,6 +210,7 @@ fn time_steps(scene: &Scene, set: FingerSet, args: &Args, n: usize) -> Result<Va
         "repeats": per_step.len(),
         "dt": scene.hand.dt,
         "solver_iterations": scene.hand.solver_iterations,
+        "contact_model": contact_model,
         "us_per_step": per_step.clone(),
         "us_per_step_median": median(per_step),
     }))
@@ -163,16 +227,19 @@ fn press(scene: &Scene, set: FingerSet, args: &Args) -> Result<Value> {
     let cube_start = w.object_pose();
     let start_force: Vec<Option<f64>> = (0..NUM_FINGERS).map(|i| w.exact_contact(i).map(|c| c.force)).collect();
     let steps_after_approach = w.steps();
+    let contact_model = apply_diagnosis(&mut w, args);
 
     let n = steps_for(args.press_time, p.dt);
     let window = steps_for(STEADY_WINDOW, p.dt).min(n);
     let mut trace = vec![Vec::with_capacity(n); NUM_FINGERS];
     let mut pen_trace = vec![Vec::with_capacity(n); NUM_FINGERS];
+    let mut friction_trace = vec![Vec::with_capacity(n); NUM_FINGERS];
     for _ in 0..n {
         w.step();
         for i in 0..NUM_FINGERS {
             trace[i].push(w.exact_contact(i).map_or(0.0, |c| c.force));
             pen_trace[i].push(penetration(&w, i));
+            friction_trace[i].push(friction_force(&w, i, p.dt));
         }
     }
     let mean_last = |v: &[f64]| v[v.len() - window..].iter().sum::<f64>() / window as f64;
@@ -191,6 +258,7 @@ fn press(scene: &Scene, set: FingerSet, args: &Args) -> Result<Value> {
                 "steady_force": mean_last(&trace[i]),
                 "force_trace": trace[i],
                 "penetration": mean_last(&pen_trace[i]),
+                "steady_friction": mean_last(&friction_trace[i]),
                 "tip_position": w.tip_position(i),
                 "contact_normal": c.map(|c| c.normal),
                 "contact_point": c.map(|c| c.position),
@@ -208,6 +276,7 @@ fn press(scene: &Scene, set: FingerSet, args: &Args) -> Result<Value> {
         "fingers_pressing": active,
         "dt": p.dt,
         "solver_iterations": p.solver_iterations,
+        "contact_model": contact_model,
         "gravity": [0.0, 0.0, -9.81],
         "hand_gravity_compensated": true,
         "press_time": n as f64 * p.dt,
@@ -277,9 +346,15 @@ fn print_table(v: &Value) {
         v["dt"],
         v["friction"]["fingertip"]
     );
-    println!("finger  steady force (N)  penetration (mm)");
+    println!("finger  steady force (N)  friction (N)  penetration (mm)");
     for fi in v["fingers"].as_array().into_iter().flatten().filter(|fi| fi["active"] == true) {
-        println!("{:>6}  {:>16.4}  {:>16.4}", fi["finger"], f(&fi["steady_force"]), f(&fi["penetration"]) * 1e3);
+        println!(
+            "{:>6}  {:>16.4}  {:>12.4}  {:>16.4}",
+            fi["finger"],
+            f(&fi["steady_force"]),
+            f(&fi["steady_friction"]),
+            f(&fi["penetration"]) * 1e3
+        );
     }
     let l = &v["lift"];
     println!(
