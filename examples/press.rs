@@ -231,9 +231,8 @@ fn press(scene: &Scene, set: FingerSet, args: &Args) -> Result<Value> {
 
     let n = steps_for(args.press_time, p.dt);
     let window = steps_for(STEADY_WINDOW, p.dt).min(n);
-    let mut trace = vec![Vec::with_capacity(n); NUM_FINGERS];
-    let mut pen_trace = vec![Vec::with_capacity(n); NUM_FINGERS];
-    let mut friction_trace = vec![Vec::with_capacity(n); NUM_FINGERS];
+    let traces = || -> Vec<Vec<f64>> { (0..NUM_FINGERS).map(|_| Vec::with_capacity(n)).collect() };
+    let (mut trace, mut pen_trace, mut friction_trace) = (traces(), traces(), traces());
     for _ in 0..n {
         w.step();
         for i in 0..NUM_FINGERS {

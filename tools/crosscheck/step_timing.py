@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Side-by-side step timing: preshape's rapier world and MuJoCo on the same hand and press.
+
+For the two-finger press (thumb and finger 1) and the three-finger press on the 50 mm cube of
+`examples/press.rs`, times world steps with every pressing fingertip in contact:
+
+* rapier: `cargo run --release --example press -- --time-steps N --repeats R --json`, which
+  settles the press for 0.2 s and then times N steps per repeat (median of the repeats);
+* MuJoCo: the scene of `press.py` (same URDF, state, gains, dt; implicitfast, Newton, elliptic
+  cones) built from the press report, settled for the same 0.2 s, then N steps per repeat with
+  `mujoco.mj_step(model, data, nstep=N)` (one call, no Python in the loop), on one thread
+  (MuJoCo steps single-threaded unless a thread pool is installed, and none is here).
+
+Prints µs per world step for both and the ratio rapier / MuJoCo. Both run one after the other in
+this process's machine; other load on the machine inflates both, so the load average is printed.
+
+Usage:
+    python3 tools/crosscheck/step_timing.py [--steps 2000] [--repeats 5] [--fingers 2 3] [--set KEY=VALUE ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import press  # noqa: E402  (exits with a message when mujoco is missing)
+
+mujoco = press.mujoco
+
+
+def time_rapier(fingers: int, steps: int, repeats: int, overrides: list[str]) -> dict:
+    """The press example's timing mode."""
+    cmd = ["cargo", "run", "--quiet", "--release", "--example", "press", "--", "--json",
+           "--fingers", str(fingers), "--time-steps", str(steps), "--repeats", str(repeats)]
+    for o in overrides:
+        cmd += ["--set", o]
+    out = subprocess.run(cmd, cwd=press.ROOT, check=True, stdout=subprocess.PIPE, text=True).stdout
+    return json.loads(out)
+
+
+def time_mujoco(report: dict, steps: int, repeats: int, settle_time: float = 0.2) -> dict:
+    """µs per mj_step of the press scene built from `report`, after `settle_time` seconds."""
+    scene = press.Scene(report, None, press.DEFAULT_SOLIMP, "elliptic", 1.0)
+    m, d = scene.model, scene.data
+    mujoco.mj_step(m, d, nstep=max(1, round(settle_time / report["dt"])))
+    per_step, iters, nefc = [], [], []
+    for _ in range(max(1, repeats)):
+        t0 = time.perf_counter()
+        mujoco.mj_step(m, d, nstep=steps)
+        per_step.append((time.perf_counter() - t0) * 1e6 / steps)
+        iters.append(int(d.solver_niter[0]))
+        nefc.append(int(d.nefc))
+    touching = all(scene.contact(i) is not None for i in report["fingers_pressing"])
+    if not touching:
+        raise RuntimeError("a fingertip lost contact in MuJoCo while the steps were timed")
+    return {"us_per_step": per_step, "us_per_step_median": statistics.median(per_step),
+            "solver_iterations_last_step": iters, "constraint_rows": nefc, "nv": m.nv}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--fingers", type=int, nargs="+", default=[2, 3], choices=(2, 3))
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--json", dest="json_out", help="also write the timings to this JSON file")
+    args = ap.parse_args()
+    rows, results = [], []
+    for k in args.fingers:
+        rapier = time_rapier(k, args.steps, args.repeats, args.overrides)
+        report = press.run_preshape(k, args.overrides)
+        mj = time_mujoco(report, args.steps, args.repeats)
+        ratio = rapier["us_per_step_median"] / mj["us_per_step_median"]
+        rows.append((k, rapier, mj, ratio))
+        results.append({"fingers": k, "rapier": rapier, "mujoco": mj, "ratio": ratio})
+    load = os.getloadavg()
+    print(f"{args.steps} steps x {args.repeats} repeats per simulator, dt {rows[0][1]['dt']} s, one thread each; "
+          f"MuJoCo {mujoco.__version__}; load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} "
+          f"on {os.cpu_count()} cores")
+    print(f"{'fingers':>7} {'rapier us/step':>15} {'(range)':>15} {'MuJoCo us/step':>15} {'(range)':>15} "
+          f"{'rapier/MuJoCo':>14}")
+    for k, r, m, ratio in rows:
+        rr = f"{min(r['us_per_step']):.1f}-{max(r['us_per_step']):.1f}"
+        mr = f"{min(m['us_per_step']):.1f}-{max(m['us_per_step']):.1f}"
+        print(f"{k:>7} {r['us_per_step_median']:>15.1f} {rr:>15} {m['us_per_step_median']:>15.1f} {mr:>15} "
+              f"{ratio:>14.1f}")
+    print(f"rapier: {rows[0][1]['solver_iterations']} solver iterations; MuJoCo: Newton, "
+          f"{', '.join(str(m['solver_iterations_last_step'][-1]) for _, _, m, _ in rows)} iterations and "
+          f"{', '.join(str(m['constraint_rows'][-1]) for _, _, m, _ in rows)} constraint rows in the last step")
+    if args.json_out:
+        with open(args.json_out, "w", encoding="utf-8") as fh:
+            json.dump(results, fh)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
