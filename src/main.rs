@@ -101,9 +101,12 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out/learn")]
         out: PathBuf,
-        /// Continue an interrupted run in --out.
+        /// Continue an interrupted run in --out (same scene, --set, --urdf and seed).
         #[arg(long)]
         resume: bool,
+        /// Checkpoint the learner every N episodes (default: every 2 s of wall time).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+        checkpoint_every: Option<u64>,
     },
     /// On-line training, then haptic2 / haptic3 / cued / oracle on the same test objects.
     Compare {
@@ -150,6 +153,10 @@ enum Command {
         /// Input image (PNG, converted to grayscale).
         #[arg(long, value_name = "PNG")]
         image: PathBuf,
+        /// Refuse images of more pixels (width x height, read from the header before decoding).
+        #[arg(long, value_name = "N", default_value_t = preshape::experiment::inputs::DEFAULT_MAX_PIXELS,
+              value_parser = clap::value_parser!(u64).range(1..))]
+        max_pixels: u64,
         /// Draw the salient points into this PNG.
         #[arg(long, value_name = "PNG")]
         out: Option<PathBuf>,
@@ -163,21 +170,17 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(preshape::experiment::CommandError::BadInput(msg)) => {
-            eprintln!("preshape: error: {msg}");
-            ExitCode::from(2)
-        }
         Err(e) => {
             eprintln!("preshape: error: {e}");
-            ExitCode::from(1)
+            ExitCode::from(e.exit_code())
         }
     }
 }
 
 fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
-    use preshape::experiment::{commands, CommandError, RunOptions};
+    use preshape::experiment::{commands, inputs, CommandError, RunOptions};
     let c = cli.common;
-    let scene = preshape::scene::load(c.scene.as_deref(), &c.set).map_err(|e| CommandError::BadInput(e.to_string()))?;
+    let scene = inputs::load_scene(c.scene.as_deref(), &c.set)?;
     if let Some(n) = c.threads {
         if n == 0 {
             return Err(CommandError::BadInput("--threads must be at least 1".into()));
@@ -190,12 +193,16 @@ fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
             commands::grasp(&scene, &opts, object.into(), fingers, azimuth, seed, json, render.as_deref())
         }
         Command::Haptic { episodes, seed, out } => commands::haptic(&scene, &opts, episodes, seed, &out),
-        Command::Learn { episodes, seed, out, resume } => commands::learn(&scene, &opts, episodes, seed, &out, resume),
+        Command::Learn { episodes, seed, out, resume, checkpoint_every } => {
+            commands::learn(&scene, &opts, episodes, seed, &out, resume, checkpoint_every)
+        }
         Command::Compare { train, test, seed, out } => commands::compare(&scene, &opts, train, test, seed, &out),
         Command::Render { object, seed, count, out } => {
             commands::render(&scene, &opts, object.map(Into::into), seed, count, &out)
         }
         Command::Gallery { out, seed } => commands::gallery(&scene, &opts, seed, &out),
-        Command::Features { image, out, json } => commands::features(&scene, &opts, &image, out.as_deref(), json),
+        Command::Features { image, max_pixels, out, json } => {
+            commands::features(&scene, &opts, &image, max_pixels, out.as_deref(), json)
+        }
     }
 }

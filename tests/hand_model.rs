@@ -114,12 +114,16 @@ fn malformed_urdfs_give_typed_errors_naming_file_and_problem() {
     assert!(e.contains("8 revolute joints"), "{e}");
 
     // A file that does not exist.
-    let e = HandModel::from_file("/nonexistent/dir/hand.urdf").unwrap_err();
+    let e = preshape::experiment::inputs::load_hand(std::path::Path::new("/nonexistent/dir/hand.urdf")).unwrap_err();
     assert!(matches!(&e, HandError::Io { file, .. } if file.contains("hand.urdf")), "{e}");
 }
 
 #[test]
 fn the_urdf_file_on_disk_equals_the_embedded_one() {
-    let m = HandModel::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/stanford_jpl_hand.urdf")).unwrap();
+    let m = preshape::experiment::inputs::load_hand(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/robots/stanford_jpl_hand.urdf"
+    )))
+    .unwrap();
     assert_eq!(m.fingers, HandModel::default_model().fingers);
 }

@@ -7,13 +7,15 @@ use image::GrayImage;
 
 use super::episode::{finger_set, Phase, Pipeline};
 use super::figures::{features_sheet, grasp_picture};
+use super::inputs::{load_hand, load_image, ImageInputError};
 use super::online::{learner_summary, run_online, ONLINE};
-use super::output::write_png_atomic;
+use super::output::{ensure_dir, ensure_parent, write_png_atomic, OutLock, OutputError};
 use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
 use crate::cue::{Decision, Preshape, VisualCue};
+use crate::hand::HandError;
 use crate::learn::FingerClass;
 use crate::rng::Stage;
-use crate::scene::Scene;
+use crate::scene::{Scene, SceneError};
 use crate::vision::Measurements;
 use crate::world::Category;
 
@@ -33,12 +35,36 @@ macro_rules! emit {
 /// Why a command failed: bad input (exit code 2) or a failed run (exit code 1).
 #[derive(Debug, thiserror::Error)]
 pub enum CommandError {
+    /// The scene could not be loaded (bad input).
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The hand model could not be loaded (bad input).
+    #[error(transparent)]
+    Hand(#[from] HandError),
+    /// An input image could not be used (bad input).
+    #[error(transparent)]
+    Image(#[from] ImageInputError),
+    /// An output could not be written: bad input when the location is unusable
+    /// (not a regular file or directory, locked, not writable), a failed run otherwise.
+    #[error(transparent)]
+    Output(#[from] OutputError),
     /// The input was unusable: the message names the file, key and problem.
     #[error("{0}")]
     BadInput(String),
     /// The run itself failed (I/O, an internal error).
     #[error("{0}")]
     Run(String),
+}
+
+impl CommandError {
+    /// The process exit code: 2 for bad input, 1 for a failed run.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Scene(_) | Self::Hand(_) | Self::Image(_) | Self::BadInput(_) => 2,
+            Self::Output(e) if e.is_bad_input() => 2,
+            Self::Output(_) | Self::Run(_) => 1,
+        }
+    }
 }
 
 /// A bad-input error from anything printable.
@@ -61,20 +87,11 @@ pub struct RunOptions {
 }
 
 fn pipeline<'a>(scene: &'a Scene, opts: &RunOptions, seed: u64) -> Result<Pipeline<'a>, CommandError> {
-    let mut p = Pipeline::new(scene, seed).map_err(bad_input)?;
+    let mut p = Pipeline::new(scene, seed)?;
     if let Some(path) = &opts.urdf {
-        p.hand = crate::hand::HandModel::from_file(path).map_err(bad_input)?;
+        p.hand = load_hand(path)?;
     }
     Ok(p)
-}
-
-fn ensure_parent(path: &Path) -> Result<(), CommandError> {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => {
-            std::fs::create_dir_all(d).map_err(|e| run_err(format!("{}: {e}", d.display())))
-        }
-        _ => Ok(()),
-    }
 }
 
 /// `preshape grasp`: one grasp of one object; prints the outcome.
@@ -134,7 +151,7 @@ pub fn grasp(
     if let Some(path) = render {
         ensure_parent(path)?;
         let pic = grasp_picture(&trial.image, p.renderer.camera(), &trial.object, &o.contacts, o.final_azimuth);
-        write_png_atomic(path, &pic).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
+        write_png_atomic(path, &pic)?;
     }
     if json {
         emit!("{}", serde_json::to_string_pretty(&value).map_err(run_err)?);
@@ -192,6 +209,7 @@ fn print_summary(summary: &Summary, out: &Path) {
 /// `preshape haptic`.
 pub fn haptic(scene: &Scene, opts: &RunOptions, episodes: u64, seed: u64, out: &Path) -> Result<(), CommandError> {
     let p = pipeline(scene, opts, seed)?;
+    let _lock = OutLock::acquire(out)?;
     let summary = super::haptic::run_haptic(&p, opts, episodes, out)?;
     print_summary(&summary, out);
     Ok(())
@@ -214,10 +232,13 @@ pub fn write_features_png(
         chosen.extend(top.into_iter().take(4).map(|s| &s.structure));
     }
     let sheet = features_sheet(&chosen, &examples, 4);
-    write_png_atomic(&out.join("features.png"), &sheet).map_err(run_err)
+    Ok(write_png_atomic(&out.join("features.png"), &sheet)?)
 }
 
-/// `preshape learn`.
+/// `preshape learn`: `episodes` on-line episodes into `out`, checkpointed every
+/// `checkpoint_every` episodes (every few seconds when `None`); with `resume`,
+/// continued from the state in `out`. Timing covers the episodes this process ran.
+#[allow(clippy::too_many_arguments)]
 pub fn learn(
     scene: &Scene,
     opts: &RunOptions,
@@ -225,10 +246,15 @@ pub fn learn(
     seed: u64,
     out: &Path,
     resume: bool,
+    checkpoint_every: Option<u64>,
 ) -> Result<(), CommandError> {
+    if checkpoint_every == Some(0) {
+        return Err(bad_input("--checkpoint-every must be at least 1"));
+    }
     let p = pipeline(scene, opts, seed)?;
+    let _lock = OutLock::acquire(out)?;
     let t0 = std::time::Instant::now();
-    let run = run_online(&p, opts, episodes, out, resume)?;
+    let run = run_online(&p, opts, episodes, out, resume, checkpoint_every)?;
     let recs = &run.records;
     let all = ConditionGroup { name: ONLINE.into(), records: recs.iter().collect() };
     let n = recs.len();
@@ -239,10 +265,16 @@ pub fn learn(
     };
     let hist = [ConditionGroup { name: ONLINE.into(), records: recs.iter().collect() }];
     let curve = [ConditionGroup { name: ONLINE.into(), records: recs.iter().collect() }];
-    let timing = timing_summary(recs, t0.elapsed().as_secs_f64());
-    let summary =
-        write_reports(out, &[all, first, last], &hist, &curve, &scene.metrics, timing, Some(learner_summary(&run.cue)))
-            .map_err(run_err)?;
+    let timing = timing_summary(&recs[run.resumed..], t0.elapsed().as_secs_f64());
+    let summary = write_reports(
+        out,
+        &[all, first, last],
+        &hist,
+        &curve,
+        &scene.metrics,
+        timing,
+        Some(learner_summary(&run.cue)),
+    )?;
     write_features_png(&p, &run.cue, &run.examples, out)?;
     print_summary(&summary, out);
     Ok(())
@@ -258,6 +290,7 @@ pub fn compare(
     out: &Path,
 ) -> Result<(), CommandError> {
     let p = pipeline(scene, opts, seed)?;
+    let _lock = OutLock::acquire(out)?;
     let summary = super::compare::run_compare(&p, opts, train, test, out)?;
     print_summary(&summary, out);
     Ok(())
@@ -283,7 +316,7 @@ pub fn render(
         crate::render::contact_sheet(&images, (count as f64).sqrt().ceil() as u32)
     };
     ensure_parent(out)?;
-    write_png_atomic(out, &img).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
+    write_png_atomic(out, &img)?;
     emit!("wrote {} ({}x{})", out.display(), img.width(), img.height());
     Ok(())
 }
@@ -291,10 +324,9 @@ pub fn render(
 /// `preshape gallery`: the reference pictures of `renders/`.
 pub fn gallery(scene: &Scene, opts: &RunOptions, seed: u64, out: &Path) -> Result<(), CommandError> {
     let p = pipeline(scene, opts, seed)?;
-    std::fs::create_dir_all(out).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
-    let save_gray = |name: &str, img: &GrayImage| {
-        write_png_atomic(&out.join(name), img).map_err(|e| run_err(format!("{}: {e}", out.join(name).display())))
-    };
+    ensure_dir(out)?;
+    let _lock = OutLock::acquire(out)?;
+    let save_gray = |name: &str, img: &GrayImage| write_png_atomic(&out.join(name), img);
     for cat in Category::ALL {
         save_gray(&format!("{cat}.png"), &p.trial(Phase::Train.key(0), Some(cat)).image)?;
     }
@@ -307,32 +339,33 @@ pub fn gallery(scene: &Scene, opts: &RunOptions, seed: u64, out: &Path) -> Resul
         let o = &g.outcome;
         let pic = grasp_picture(&trial.image, p.renderer.camera(), &trial.object, &o.contacts, o.final_azimuth);
         let name = format!("grasp_{cat}.png");
-        write_png_atomic(&out.join(&name), &pic).map_err(run_err)?;
+        write_png_atomic(&out.join(&name), &pic)?;
     }
     let trial = p.trial(Phase::Train.key(2), Some(Category::Cube));
     let m = Measurements::new(&trial.image, &scene.vision).map_err(run_err)?;
-    write_png_atomic(&out.join("salient.png"), &crate::vision::draw::draw_salient(&trial.image, &m, 4))
-        .map_err(run_err)?;
+    write_png_atomic(&out.join("salient.png"), &crate::vision::draw::draw_salient(&trial.image, &m, 4))?;
     emit!("wrote the gallery into {}", out.display());
     Ok(())
 }
 
-/// `preshape features`: salient points of an image, counted and optionally drawn.
+/// `preshape features`: salient points of an image (of at most `max_pixels`
+/// pixels, checked from its header before decoding), counted and optionally drawn.
 pub fn features(
     scene: &Scene,
     _opts: &RunOptions,
     image: &Path,
+    max_pixels: u64,
     out: Option<&Path>,
     json: bool,
 ) -> Result<(), CommandError> {
-    let img = image::open(image).map_err(|e| bad_input(format!("{}: {e}", image.display())))?.to_luma8();
+    let img = load_image(image, max_pixels)?;
     let m = Measurements::new(&img, &scene.vision).map_err(|e| bad_input(format!("{}: {e}", image.display())))?;
     use crate::vision::SalientKind;
     let counts = [SalientKind::Edgel, SalientKind::Blob, SalientKind::Corner].map(|k| m.count(k));
     if let Some(path) = out {
         ensure_parent(path)?;
         let pic = crate::vision::draw::draw_salient(&img, &m, 4);
-        write_png_atomic(path, &pic).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
+        write_png_atomic(path, &pic)?;
     }
     if json {
         let v = serde_json::json!({

@@ -9,7 +9,6 @@ use super::commands::{run_err, CommandError, RunOptions};
 use super::episode::{Phase, Pipeline, Trial};
 use super::haptic::BLIND;
 use super::online::{learner_summary, run_online, OnlineRun, EXAMPLES, ONLINE};
-use super::output::JsonlWriter;
 use super::parallel::ordered_par_map;
 use super::progress::bar;
 use super::record::EpisodeRecord;
@@ -48,11 +47,10 @@ pub fn run_compare(
     out: &Path,
 ) -> Result<Summary, CommandError> {
     let t0 = Instant::now();
-    let OnlineRun { mut cue, records: train_records, examples } = run_online(p, opts, train, out, false)?;
+    let OnlineRun { mut cue, records: train_records, examples, mut log, .. } =
+        run_online(p, opts, train, out, false, None)?;
     cue.learner.set_frozen(true);
-    // The on-line log already holds the training episodes; append the test phase to it.
-    let mut log =
-        JsonlWriter::resume(&out.join("episodes.jsonl"), file_len(&out.join("episodes.jsonl"))?).map_err(run_err)?;
+    // The on-line log already holds the training episodes; the test phase is appended to it.
     let pb = bar(test, "test", opts.quiet);
     let mut test_recs: Vec<EpisodeRecord> = Vec::with_capacity(4 * test as usize);
     let mut test_images = Vec::new();
@@ -61,7 +59,7 @@ pub fn run_compare(
         |i| test_records(p, &cue, i),
         |_, (recs, trial)| {
             for r in recs {
-                log.append(&r).map_err(run_err)?;
+                log.append(&r)?;
                 test_recs.push(r);
             }
             if test_images.len() < EXAMPLES {
@@ -78,8 +76,7 @@ pub fn run_compare(
     let curves = [group(ONLINE, &train_records)];
     let all: Vec<EpisodeRecord> = train_records.iter().chain(&test_recs).cloned().collect();
     let timing = timing_summary(&all, t0.elapsed().as_secs_f64());
-    let summary = write_reports(out, &groups, &tests, &curves, &p.scene.metrics, timing, Some(learner_summary(&cue)))
-        .map_err(run_err)?;
+    let summary = write_reports(out, &groups, &tests, &curves, &p.scene.metrics, timing, Some(learner_summary(&cue)))?;
     let mut shown = test_images;
     shown.extend(examples);
     super::commands::write_features_png(p, &cue, &shown, out)?;
@@ -88,8 +85,4 @@ pub fn run_compare(
 
 fn group<'a>(name: &str, recs: &'a [EpisodeRecord]) -> ConditionGroup<'a> {
     ConditionGroup { name: name.to_string(), records: recs.iter().filter(|r| r.condition == name).collect() }
-}
-
-fn file_len(path: &Path) -> Result<u64, CommandError> {
-    std::fs::metadata(path).map(|m| m.len()).map_err(run_err)
 }

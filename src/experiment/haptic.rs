@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::commands::{run_err, CommandError, RunOptions};
 use super::episode::{Phase, Pipeline};
-use super::output::JsonlWriter;
+use super::output::{ensure_dir, JsonlWriter};
 use super::parallel::ordered_par_map;
 use super::progress::bar;
 use super::record::EpisodeRecord;
@@ -34,8 +34,8 @@ pub fn blind_records(p: &Pipeline<'_>, phase: Phase, episode: u64) -> Result<Vec
 /// Runs `episodes` blind episodes and writes every output file into `out`.
 pub fn run_haptic(p: &Pipeline<'_>, opts: &RunOptions, episodes: u64, out: &Path) -> Result<Summary, CommandError> {
     let t0 = Instant::now();
-    std::fs::create_dir_all(out).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
-    let mut log = JsonlWriter::create(&out.join("episodes.jsonl")).map_err(run_err)?;
+    ensure_dir(out)?;
+    let mut log = JsonlWriter::create(&out.join("episodes.jsonl"))?;
     let pb = bar(episodes, "haptic", opts.quiet);
     let mut records: Vec<EpisodeRecord> = Vec::with_capacity(2 * episodes as usize);
     ordered_par_map(
@@ -43,7 +43,7 @@ pub fn run_haptic(p: &Pipeline<'_>, opts: &RunOptions, episodes: u64, out: &Path
         |i| blind_records(p, Phase::Train, i),
         |_, recs| {
             for r in recs {
-                log.append(&r).map_err(run_err)?;
+                log.append(&r)?;
                 records.push(r);
             }
             pb.inc(1);
@@ -59,5 +59,5 @@ pub fn run_haptic(p: &Pipeline<'_>, opts: &RunOptions, episodes: u64, out: &Path
         })
         .collect();
     let timing = timing_summary(&records, t0.elapsed().as_secs_f64());
-    write_reports(out, &groups, &groups, &[], &p.scene.metrics, timing, None).map_err(run_err)
+    Ok(write_reports(out, &groups, &groups, &[], &p.scene.metrics, timing, None)?)
 }

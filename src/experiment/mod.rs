@@ -6,6 +6,7 @@ pub mod episode;
 pub mod figures;
 pub mod haptic;
 pub mod histogram;
+pub mod inputs;
 pub mod metrics;
 pub mod online;
 pub mod output;

@@ -2,6 +2,18 @@
 //! every grasp executed with the learner's recommendation, blind when it has
 //! none, and learned from. Checkpointed so an interrupted run can resume and
 //! end exactly as an uninterrupted one.
+//!
+//! Crash safety. `learner.json` (the checkpoint) records how many lines of
+//! `episodes.jsonl` it covers, with their byte length and hash; it is replaced
+//! atomically and only after the lines it covers were written. A fresh run
+//! writes a checkpoint of 0 episodes *before* it truncates the log. So whenever
+//! the process is killed, the checkpoint on disk covers a prefix of the log
+//! (the log may hold more, torn or not), and `--resume` cuts the log back to that
+//! prefix in place and replays, deterministically, the episodes after it. A log
+//! shorter than its checkpoint, or one whose covered lines changed, cannot come
+//! from a kill and is refused. The checkpoint also records the run's identity —
+//! seed, a fingerprint of the resolved scene (after `--set`) and of the hand
+//! model — and a resume under another identity is refused, naming what differs.
 
 use std::path::Path;
 
@@ -10,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use super::commands::{bad_input, run_err, CommandError, RunOptions};
 use super::episode::{Phase, Pipeline};
-use super::output::{read_jsonl, write_json_atomic, JsonlWriter};
+use super::output::{ensure_dir, fingerprint, read_jsonl_prefix, write_json_atomic, JsonlWriter, LogHash, LogPrefix};
 use super::progress::bar;
 use super::record::EpisodeRecord;
 use crate::cue::{Cue, VisionSpace, VisualCue};
@@ -21,25 +33,114 @@ use crate::vision::Feature;
 /// The condition name of on-line learning episodes.
 pub const ONLINE: &str = "online";
 
-/// Least wall time between two checkpoints of the learner (s). Checkpoint
-/// timing does not affect results: a resumed run repeats, deterministically,
-/// every episode after the last checkpoint.
+/// Least wall time between two checkpoints of the learner (s) when no
+/// `--checkpoint-every` is given. Checkpoint timing does not affect results: a
+/// resumed run repeats, deterministically, every episode after the last checkpoint.
 const CHECKPOINT_SECONDS: f64 = 2.0;
 
 /// How many trailing images are kept as examples for `features.png`.
 pub const EXAMPLES: usize = 24;
 
-/// `learner.json`: the learner's complete state after `episodes_done` episodes.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Checkpoint {
-    /// The run seed the state belongs to.
+/// The checkpoint format written by this version.
+pub const CHECKPOINT_VERSION: u32 = 2;
+
+/// Who a run is: what a resume must match.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunIdentity {
+    /// The run seed.
     pub seed: u64,
     /// The scene's name.
     pub scene: String,
-    /// Episodes already learned from (and logged).
+    /// FNV-1a hash of the resolved scene's canonical JSON serialisation.
+    pub scene_fingerprint: String,
+    /// The resolved scene (after `--set`), to name the keys that differ.
+    pub scene_values: serde_json::Value,
+    /// Where the hand model came from.
+    pub hand: String,
+    /// FNV-1a hash of the parsed hand model's JSON serialisation.
+    pub hand_fingerprint: String,
+}
+
+impl RunIdentity {
+    /// The identity of a pipeline's run.
+    pub fn of(p: &Pipeline<'_>) -> Result<Self, CommandError> {
+        let scene_values = serde_json::to_value(p.scene).map_err(run_err)?;
+        let scene_text = serde_json::to_string(&scene_values).map_err(run_err)?;
+        let hand_text = serde_json::to_string(&p.hand.robot).map_err(run_err)?;
+        Ok(Self {
+            seed: p.seed,
+            scene: p.scene.name.clone(),
+            scene_fingerprint: fingerprint(scene_text.as_bytes()),
+            scene_values,
+            hand: p.hand.source.clone(),
+            hand_fingerprint: fingerprint(hand_text.as_bytes()),
+        })
+    }
+}
+
+/// `learner.json`: the learner's complete state after `episodes_done` episodes.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Checkpoint<L = VisualLearner<Feature>> {
+    /// The format version ([`CHECKPOINT_VERSION`]).
+    pub version: u32,
+    /// The run this state belongs to.
+    #[serde(flatten)]
+    pub identity: RunIdentity,
+    /// Episodes already learned from.
     pub episodes_done: u64,
+    /// Lines of `episodes.jsonl` the state covers.
+    pub log_lines: u64,
+    /// Their length in bytes.
+    pub log_bytes: u64,
+    /// Their FNV-1a hash.
+    pub log_hash: String,
     /// The learner.
-    pub learner: VisualLearner<Feature>,
+    pub learner: L,
+}
+
+/// Why a run cannot be resumed (exit code 2).
+#[derive(Debug, thiserror::Error)]
+pub enum ResumeError {
+    /// The checkpoint cannot be read or is not one.
+    #[error("--resume: {file}: {reason}")]
+    Unreadable {
+        /// `learner.json`.
+        file: String,
+        /// Why.
+        reason: String,
+    },
+    /// The state belongs to another run.
+    #[error("--resume: {out} was made with {what}")]
+    Mismatch {
+        /// The output folder.
+        out: String,
+        /// What differs.
+        what: String,
+    },
+    /// The run would get shorter.
+    #[error("--resume: {out} already holds {done} episodes; --episodes {asked} would shrink the run")]
+    Shrink {
+        /// The output folder.
+        out: String,
+        /// Episodes in the state.
+        done: u64,
+        /// Episodes asked for.
+        asked: u64,
+    },
+    /// Log and checkpoint disagree in a way no interruption produces.
+    #[error("--resume: {log}: {reason}")]
+    Inconsistent {
+        /// `episodes.jsonl`.
+        log: String,
+        /// What disagrees.
+        reason: String,
+    },
+}
+
+impl From<ResumeError> for CommandError {
+    fn from(e: ResumeError) -> Self {
+        bad_input(e)
+    }
 }
 
 /// The result of an on-line run.
@@ -48,8 +149,12 @@ pub struct OnlineRun {
     pub cue: VisualCue,
     /// All on-line episodes, in order (including resumed ones).
     pub records: Vec<EpisodeRecord>,
+    /// How many of `records` were loaded from an earlier run (not run by this process).
+    pub resumed: usize,
     /// The last few overhead images, for drawing learned features.
     pub examples: Vec<GrayImage>,
+    /// The episode log, open for appending.
+    pub log: JsonlWriter,
 }
 
 /// A new visual cue for the pipeline's scene and camera.
@@ -59,56 +164,150 @@ pub fn new_cue(p: &Pipeline<'_>) -> Result<VisualCue, CommandError> {
     Ok(VisualCue::new(space, learner))
 }
 
-fn save(p: &Pipeline<'_>, out: &Path, cue: &VisualCue, done: u64) -> Result<(), CommandError> {
-    let cp =
-        Checkpoint { seed: p.seed, scene: p.scene.name.clone(), episodes_done: done, learner: cue.learner.clone() };
-    write_json_atomic(&out.join("learner.json"), &cp).map_err(run_err)
+fn save(out: &Path, id: &RunIdentity, cue: &VisualCue, done: u64, log: &LogPrefix) -> Result<(), CommandError> {
+    let cp = Checkpoint {
+        version: CHECKPOINT_VERSION,
+        identity: id.clone(),
+        episodes_done: done,
+        log_lines: log.lines,
+        log_bytes: log.bytes,
+        log_hash: log.hash.hex(),
+        learner: &cue.learner,
+    };
+    Ok(write_json_atomic(&out.join("learner.json"), &cp)?)
+}
+
+/// Dotted keys of `a` and `b` whose values differ, each with both values.
+fn differences(a: &serde_json::Value, b: &serde_json::Value, key: &str, out: &mut Vec<String>) {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+            for k in keys {
+                let sub = if key.is_empty() { k.clone() } else { format!("{key}.{k}") };
+                differences(x.get(k).unwrap_or(&Value::Null), y.get(k).unwrap_or(&Value::Null), &sub, out);
+            }
+        }
+        _ if a != b => out.push(format!("{key} = {a} there, {b} now")),
+        _ => {}
+    }
+}
+
+fn check_identity(cp: &RunIdentity, now: &RunIdentity, out: &Path) -> Result<(), ResumeError> {
+    let mismatch = |what: String| ResumeError::Mismatch { out: out.display().to_string(), what };
+    if cp.seed != now.seed {
+        return Err(mismatch(format!("--seed {}, not {}", cp.seed, now.seed)));
+    }
+    if cp.scene_fingerprint != now.scene_fingerprint {
+        let mut diffs = Vec::new();
+        differences(&cp.scene_values, &now.scene_values, "", &mut diffs);
+        let shown = diffs.len().min(6);
+        let more = if diffs.len() > shown { format!(" and {} more", diffs.len() - shown) } else { String::new() };
+        let list =
+            if diffs.is_empty() { "its recorded values are damaged".to_string() } else { diffs[..shown].join("; ") };
+        return Err(mismatch(format!(
+            "another scene (\"{}\" there, \"{}\" now, with --set applied): {list}{more}",
+            cp.scene, now.scene
+        )));
+    }
+    if cp.hand_fingerprint != now.hand_fingerprint {
+        return Err(mismatch(format!("another hand model ({} there, {} now)", cp.hand, now.hand)));
+    }
+    Ok(())
+}
+
+/// Reads and checks the state in `out` for a resume to `episodes` episodes;
+/// returns it with the log's covered records and prefix.
+fn load_state(
+    out: &Path,
+    id: &RunIdentity,
+    episodes: u64,
+) -> Result<(Checkpoint, Vec<EpisodeRecord>, LogPrefix), CommandError> {
+    let learner_path = out.join("learner.json");
+    let log_path = out.join("episodes.jsonl");
+    let unreadable = |reason: String| ResumeError::Unreadable { file: learner_path.display().to_string(), reason };
+    let text = std::fs::read_to_string(&learner_path).map_err(|e| unreadable(e.to_string()))?;
+    let version: serde_json::Value = serde_json::from_str(&text).map_err(|e| unreadable(e.to_string()))?;
+    match version.get("version").and_then(serde_json::Value::as_u64) {
+        Some(v) if v == CHECKPOINT_VERSION as u64 => {}
+        v => {
+            return Err(unreadable(format!(
+                "checkpoint format {} is not {CHECKPOINT_VERSION} (written by another preshape version); start afresh without --resume",
+                v.map_or("unknown".into(), |v| v.to_string())
+            ))
+            .into())
+        }
+    }
+    let cp: Checkpoint = serde_json::from_value(version).map_err(|e| unreadable(e.to_string()))?;
+    check_identity(&cp.identity, id, out)?;
+    if episodes < cp.episodes_done {
+        return Err(
+            ResumeError::Shrink { out: out.display().to_string(), done: cp.episodes_done, asked: episodes }.into()
+        );
+    }
+    let inconsistent = |reason: String| ResumeError::Inconsistent { log: log_path.display().to_string(), reason };
+    if cp.log_lines != cp.episodes_done {
+        return Err(unreadable(format!("covers {} log lines for {} episodes", cp.log_lines, cp.episodes_done)).into());
+    }
+    let (records, prefix) = if cp.log_lines == 0 && !log_path.exists() {
+        (Vec::new(), LogPrefix { lines: 0, bytes: 0, hash: LogHash::new() })
+    } else {
+        read_jsonl_prefix::<EpisodeRecord>(&log_path, cp.log_lines)?
+    };
+    if prefix.lines < cp.log_lines {
+        return Err(inconsistent(format!(
+            "holds {} complete episodes, but learner.json covers {}",
+            prefix.lines, cp.log_lines
+        ))
+        .into());
+    }
+    if prefix.bytes != cp.log_bytes || prefix.hash.hex() != cp.log_hash {
+        return Err(inconsistent(format!(
+            "its first {} episodes are not those learner.json covers (edited, or written by another run)",
+            cp.log_lines
+        ))
+        .into());
+    }
+    if let Some((i, _)) =
+        records.iter().enumerate().find(|(i, r)| r.condition != ONLINE || r.episode != *i as u64 || r.seed != id.seed)
+    {
+        return Err(inconsistent(format!("line {} is not on-line episode {i} of seed {}", i + 1, id.seed)).into());
+    }
+    Ok((cp, records, prefix))
 }
 
 /// Runs episodes `0..episodes` of on-line learning, logging to `out/episodes.jsonl`
-/// and checkpointing to `out/learner.json`; with `resume`, continues from them.
+/// and checkpointing to `out/learner.json` (every `checkpoint_every` episodes, or
+/// every few seconds when `None`, and at the end); with `resume`, continues from
+/// them. The caller holds the folder's lock.
 pub fn run_online(
     p: &Pipeline<'_>,
     opts: &RunOptions,
     episodes: u64,
     out: &Path,
     resume: bool,
+    checkpoint_every: Option<u64>,
 ) -> Result<OnlineRun, CommandError> {
-    std::fs::create_dir_all(out).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
+    ensure_dir(out)?;
     let log_path = out.join("episodes.jsonl");
-    let learner_path = out.join("learner.json");
-    let (mut cue, mut records, mut log) = if resume && !learner_path.exists() {
-        // Killed before the first checkpoint: nothing to keep.
-        (new_cue(p)?, Vec::new(), JsonlWriter::create(&log_path).map_err(run_err)?)
-    } else if resume {
-        let text = std::fs::read_to_string(&learner_path)
-            .map_err(|e| bad_input(format!("--resume: {}: {e}", learner_path.display())))?;
-        let cp: Checkpoint =
-            serde_json::from_str(&text).map_err(|e| bad_input(format!("--resume: {}: {e}", learner_path.display())))?;
-        if cp.seed != p.seed {
-            return Err(bad_input(format!(
-                "--resume: {} was made with --seed {}, not {}",
-                out.display(),
-                cp.seed,
-                p.seed
-            )));
-        }
-        let (mut logged, _) = read_jsonl::<EpisodeRecord>(&log_path).unwrap_or_default();
-        logged.retain(|r| r.condition == ONLINE);
-        if (logged.len() as u64) < cp.episodes_done {
-            return Err(bad_input(format!("--resume: {} holds fewer episodes than learner.json", log_path.display())));
-        }
-        // Episodes logged after the last checkpoint are run again (deterministically).
-        logged.truncate(cp.episodes_done as usize);
-        let mut log = JsonlWriter::create(&log_path).map_err(run_err)?;
-        for r in &logged {
-            log.append(r).map_err(run_err)?;
-        }
+    let id = RunIdentity::of(p)?;
+    let (mut cue, mut records, mut log) = if resume && out.join("learner.json").exists() {
+        let (cp, records, prefix) = load_state(out, &id, episodes)?;
+        let log = if prefix.lines == 0 && !log_path.exists() {
+            JsonlWriter::create(&log_path)?
+        } else {
+            JsonlWriter::resume(&log_path, &prefix)?
+        };
         let mut cue = new_cue(p)?;
         cue.learner = cp.learner;
-        (cue, logged, log)
+        (cue, records, log)
     } else {
-        (new_cue(p)?, Vec::new(), JsonlWriter::create(&log_path).map_err(run_err)?)
+        // A fresh run (or a resume killed before its first checkpoint): the
+        // checkpoint of nothing goes first, so an old state can never be paired
+        // with the new log.
+        let cue = new_cue(p)?;
+        save(out, &id, &cue, 0, &LogPrefix { lines: 0, bytes: 0, hash: LogHash::new() })?;
+        (cue, Vec::new(), JsonlWriter::create(&log_path)?)
     };
     let start = records.len() as u64;
     let mut last_save = std::time::Instant::now();
@@ -121,23 +320,27 @@ pub fn run_online(
         let grasp = p.grasp(&trial, &decision.preshape).map_err(run_err)?;
         let learn_ms = cue.observe(&view, &decision, &grasp.observation(), &mut p.rng(trial.key, Stage::Learn));
         let record = p.record(ONLINE, i, &trial, &decision, &grasp, learn_ms);
-        log.append(&record).map_err(run_err)?;
+        log.append(&record)?;
         records.push(record);
-        if i + 1 == episodes || last_save.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS {
-            save(p, out, &cue, i + 1)?;
+        let due = match checkpoint_every {
+            Some(n) => (i + 1) % n.max(1) == 0,
+            None => last_save.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS,
+        };
+        if i + 1 == episodes || due {
+            save(out, &id, &cue, i + 1, &log.prefix())?;
             last_save = std::time::Instant::now();
         }
         pb.inc(1);
     }
     pb.finish_and_clear();
     if start == episodes {
-        save(p, out, &cue, episodes)?;
+        save(out, &id, &cue, episodes, &log.prefix())?;
     }
     // Re-rendered (deterministically) so a resumed run shows the same examples.
     let examples = (episodes.saturating_sub(EXAMPLES as u64)..episodes)
         .map(|i| p.trial(Phase::Train.key(i), None).image)
         .collect();
-    Ok(OnlineRun { cue, records, examples })
+    Ok(OnlineRun { cue, records, resumed: start as usize, examples, log })
 }
 
 /// `summary.json`'s `learner` entry: the size of both feature sets.
@@ -148,4 +351,18 @@ pub fn learner_summary(cue: &VisualCue) -> serde_json::Value {
         "features3": cue.learner.features(FingerClass::Three).len(),
         "episodes": cue.learner.episodes,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn differences_name_the_dotted_keys() {
+        let a = serde_json::json!({"render": {"width": 64, "noise_sigma": 0.02}, "name": "x"});
+        let b = serde_json::json!({"render": {"width": 64, "noise_sigma": 0.03}, "name": "x"});
+        let mut d = Vec::new();
+        differences(&a, &b, "", &mut d);
+        assert_eq!(d, vec!["render.noise_sigma = 0.02 there, 0.03 now"]);
+    }
 }

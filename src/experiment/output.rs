@@ -1,136 +1,423 @@
-//! Writing results: atomic whole files, and the per-episode JSON-lines log.
+//! Writing results: atomic whole files, the per-episode JSON-lines log, and the
+//! lock that keeps two runs out of one output folder.
 //!
-//! Whole files go to a temporary name beside the target and are renamed into
-//! place, so an interrupted run never leaves a half-written file. The episode
-//! log is appended and flushed line by line; on resume a torn last line (from
-//! a kill mid-write) is dropped.
+//! Whole files go to a fresh temporary name beside the target (created
+//! exclusively, removed again on any failure) and are renamed into place, so an
+//! interrupted run never leaves a half-written file. Nothing but a regular file
+//! is ever replaced: a symlink, FIFO, device node or directory at an output
+//! path is refused. The episode log is appended and flushed line by line.
+//! Every error names the path it concerns.
 
 use std::fs::{self, File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufRead, BufReader, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-/// Writes `bytes` to `path` atomically (temporary file + rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+/// The name of the lock file in an output folder.
+pub const LOCK_FILE: &str = ".preshape.lock";
+
+/// Why an output could not be written; always names the path.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// Something other than a regular file is in the way.
+    #[error("{}: is {kind}, not a regular file; refusing to replace it", path.display())]
+    NotRegular {
+        /// The output path.
+        path: PathBuf,
+        /// What is there ("a symlink", "a FIFO", …).
+        kind: &'static str,
+    },
+    /// The output folder exists but is not a directory.
+    #[error("{}: is not a directory", path.display())]
+    NotADirectory {
+        /// The folder.
+        path: PathBuf,
+    },
+    /// Another run holds the folder's lock.
+    #[error("{}: the output folder is in use by another preshape run (PID {pid})", path.display())]
+    Locked {
+        /// The folder.
+        path: PathBuf,
+        /// The holder's process id as written in the lock file ("unknown" if unreadable).
+        pid: String,
+    },
+    /// An operating-system error.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The path concerned.
+        path: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// The content could not be encoded.
+    #[error("{}: cannot encode: {reason}", path.display())]
+    Encode {
+        /// The output path.
+        path: PathBuf,
+        /// The encoder's reason.
+        reason: String,
+    },
+}
+
+impl OutputError {
+    /// An I/O error at `path`.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        Self::Io { path: path.to_path_buf(), source }
+    }
+
+    /// Whether the error lies in the output location the user chose (exit code 2:
+    /// not a regular file, not a directory, locked, not writable) rather than in
+    /// the run (exit code 1: disk full, I/O failure).
+    pub fn is_bad_input(&self) -> bool {
+        use std::io::ErrorKind as K;
+        match self {
+            Self::NotRegular { .. } | Self::NotADirectory { .. } | Self::Locked { .. } => true,
+            Self::Io { source, .. } => matches!(
+                source.kind(),
+                K::PermissionDenied | K::ReadOnlyFilesystem | K::NotADirectory | K::IsADirectory | K::InvalidFilename
+            ),
+            Self::Encode { .. } => false,
+        }
+    }
+}
+
+fn describe(ft: fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if ft.is_symlink() {
+        "a symlink"
+    } else if ft.is_dir() {
+        "a directory"
+    } else if ft.is_fifo() {
+        "a FIFO"
+    } else if ft.is_char_device() {
+        "a character device"
+    } else if ft.is_block_device() {
+        "a block device"
+    } else if ft.is_socket() {
+        "a socket"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// Succeeds when nothing is at `path` or a regular file is (never following a symlink).
+pub fn check_replaceable(path: &Path) -> Result<(), OutputError> {
+    match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_file() => Ok(()),
+        Ok(m) => Err(OutputError::NotRegular { path: path.to_path_buf(), kind: describe(m.file_type()) }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(OutputError::io(path, e)),
+    }
+}
+
+/// Creates the folder `dir` (and its parents) if needed; it must end up a directory.
+pub fn ensure_dir(dir: &Path) -> Result<(), OutputError> {
+    if dir.as_os_str().is_empty() {
+        return Ok(());
+    }
+    match fs::metadata(dir) {
+        Ok(m) if m.is_dir() => return Ok(()),
+        Ok(_) => return Err(OutputError::NotADirectory { path: dir.to_path_buf() }),
+        Err(_) => {}
+    }
+    fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))
+}
+
+/// Creates the parent folder of the file `path` if needed.
+pub fn ensure_parent(path: &Path) -> Result<(), OutputError> {
+    match path.parent() {
+        Some(d) => ensure_dir(d),
+        None => Ok(()),
+    }
+}
+
+/// Writes `bytes` to `path` atomically (exclusive temporary file, fsync, rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    check_replaceable(path)?;
     let tmp = temp_name(path);
-    {
-        let mut f = File::create(&tmp)?;
+    let result = (|| {
+        let mut f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
-    }
-    fs::rename(&tmp, path)
+        fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        OutputError::io(path, e)
+    })
 }
 
 /// Serialises `value` as pretty JSON into `path`, atomically.
-pub fn write_json_atomic(path: &Path, value: &impl Serialize) -> std::io::Result<()> {
-    let mut text = serde_json::to_vec_pretty(value).map_err(std::io::Error::other)?;
+pub fn write_json_atomic(path: &Path, value: &impl Serialize) -> Result<(), OutputError> {
+    let mut text = serde_json::to_vec_pretty(value)
+        .map_err(|e| OutputError::Encode { path: path.to_path_buf(), reason: e.to_string() })?;
     text.push(b'\n');
     write_atomic(path, &text)
 }
 
 /// Saves a PNG atomically.
-pub fn write_png_atomic<P, C>(path: &Path, img: &image::ImageBuffer<P, C>) -> std::io::Result<()>
+pub fn write_png_atomic<P, C>(path: &Path, img: &image::ImageBuffer<P, C>) -> Result<(), OutputError>
 where
     P: image::PixelWithColorType,
     [P::Subpixel]: image::EncodableLayout,
     C: std::ops::Deref<Target = [P::Subpixel]>,
 {
     let mut bytes = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png).map_err(std::io::Error::other)?;
+    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .map_err(|e| OutputError::Encode { path: path.to_path_buf(), reason: e.to_string() })?;
     write_atomic(path, &bytes)
 }
 
 fn temp_name(path: &Path) -> PathBuf {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    path.with_file_name(format!(".{name}.{}.{n}.tmp", std::process::id()))
+}
+
+/// An exclusive advisory lock on an output folder, held until dropped (or the
+/// process ends). The lock file holds the holder's PID.
+#[derive(Debug)]
+pub struct OutLock {
+    _file: File,
+}
+
+impl OutLock {
+    /// Creates `dir` if needed and takes its lock, or fails naming the holder's PID.
+    pub fn acquire(dir: &Path) -> Result<Self, OutputError> {
+        ensure_dir(dir)?;
+        let path = dir.join(LOCK_FILE);
+        check_replaceable(&path)?;
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| OutputError::io(&path, e))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => {
+                let mut pid = String::new();
+                let _ = file.read_to_string(&mut pid);
+                let pid = pid.trim();
+                let pid = if pid.is_empty() { "unknown".to_string() } else { pid.to_string() };
+                return Err(OutputError::Locked { path: dir.to_path_buf(), pid });
+            }
+            Err(fs::TryLockError::Error(e)) => return Err(OutputError::io(&path, e)),
+        }
+        let write_pid = |f: &mut File| -> std::io::Result<()> {
+            f.set_len(0)?;
+            f.seek(SeekFrom::Start(0))?;
+            writeln!(f, "{}", std::process::id())?;
+            f.flush()
+        };
+        write_pid(&mut file).map_err(|e| OutputError::io(&path, e))?;
+        Ok(Self { _file: file })
+    }
 }
 
 /// An append-only JSON-lines file, flushed after every record.
 pub struct JsonlWriter {
     file: File,
+    path: PathBuf,
+    bytes: u64,
+    lines: u64,
+    hash: LogHash,
 }
 
 impl JsonlWriter {
     /// Creates (truncating) the log at `path`.
-    pub fn create(path: &Path) -> std::io::Result<Self> {
-        Ok(Self { file: File::create(path)? })
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        check_replaceable(path)?;
+        let file = File::create(path).map_err(|e| OutputError::io(path, e))?;
+        Ok(Self { file, path: path.to_path_buf(), bytes: 0, lines: 0, hash: LogHash::new() })
     }
 
-    /// Opens the log at `path` for appending after `keep_bytes` valid bytes
-    /// (anything after them, such as a torn line, is cut off).
-    pub fn resume(path: &Path, keep_bytes: u64) -> std::io::Result<Self> {
-        let file = OpenOptions::new().write(true).open(path)?;
-        file.set_len(keep_bytes)?;
-        let mut file = OpenOptions::new().append(true).open(path)?;
-        file.flush()?;
-        Ok(Self { file })
+    /// Opens the log at `path` for appending after its first `prefix.bytes` bytes
+    /// (anything after them, such as a torn line or episodes the checkpoint does
+    /// not cover, is cut off in place).
+    pub fn resume(path: &Path, prefix: &LogPrefix) -> Result<Self, OutputError> {
+        check_replaceable(path)?;
+        let io = |e| OutputError::io(path, e);
+        let file = OpenOptions::new().write(true).open(path).map_err(io)?;
+        file.set_len(prefix.bytes).map_err(io)?;
+        let file = OpenOptions::new().append(true).open(path).map_err(io)?;
+        Ok(Self { file, path: path.to_path_buf(), bytes: prefix.bytes, lines: prefix.lines, hash: prefix.hash })
     }
 
     /// Appends one record as a line and flushes it to the OS.
-    pub fn append(&mut self, record: &impl Serialize) -> std::io::Result<()> {
-        let mut line = serde_json::to_vec(record).map_err(std::io::Error::other)?;
+    pub fn append(&mut self, record: &impl Serialize) -> Result<(), OutputError> {
+        let mut line = serde_json::to_vec(record)
+            .map_err(|e| OutputError::Encode { path: self.path.clone(), reason: e.to_string() })?;
         line.push(b'\n');
-        self.file.write_all(&line)?;
-        self.file.flush()
+        self.file.write_all(&line).map_err(|e| OutputError::io(&self.path, e))?;
+        self.file.flush().map_err(|e| OutputError::io(&self.path, e))?;
+        self.bytes += line.len() as u64;
+        self.lines += 1;
+        self.hash.update(&line);
+        Ok(())
+    }
+
+    /// What the log holds so far.
+    pub fn prefix(&self) -> LogPrefix {
+        LogPrefix { lines: self.lines, bytes: self.bytes, hash: self.hash }
     }
 }
 
-/// Reads the complete records of a JSON-lines file and the byte length they
-/// occupy; a final line that is incomplete or unparsable is ignored.
-pub fn read_jsonl<T: DeserializeOwned>(path: &Path) -> std::io::Result<(Vec<T>, u64)> {
-    let mut reader = BufReader::new(File::open(path)?);
-    let (mut records, mut valid) = (Vec::new(), 0u64);
-    let mut line = String::new();
-    loop {
+/// A 64-bit FNV-1a hash, streamed (stable across platforms and releases).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LogHash(u64);
+
+impl LogHash {
+    /// The hash of nothing.
+    pub fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+
+    /// Adds `bytes`.
+    pub fn update(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+
+    /// The hash as 16 hex digits.
+    pub fn hex(&self) -> String {
+        format!("{:016x}", self.0)
+    }
+}
+
+impl Default for LogHash {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The FNV-1a hash of `bytes`, as 16 hex digits.
+pub fn fingerprint(bytes: &[u8]) -> String {
+    let mut h = LogHash::new();
+    h.update(bytes);
+    h.hex()
+}
+
+/// The first `lines` complete lines of a log: their byte length and hash.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LogPrefix {
+    /// Complete lines.
+    pub lines: u64,
+    /// Their length in bytes.
+    pub bytes: u64,
+    /// Their hash.
+    pub hash: LogHash,
+}
+
+/// Reads up to `max_lines` complete lines of the JSON-lines file at `path`,
+/// parsed, with the prefix they occupy; stops early at a torn or unparsable line.
+pub fn read_jsonl_prefix<T: DeserializeOwned>(path: &Path, max_lines: u64) -> Result<(Vec<T>, LogPrefix), OutputError> {
+    let io = |e| OutputError::io(path, e);
+    let mut reader = BufReader::new(File::open(path).map_err(io)?);
+    let mut records = Vec::new();
+    let mut prefix = LogPrefix { lines: 0, bytes: 0, hash: LogHash::new() };
+    let mut line = Vec::new();
+    while prefix.lines < max_lines {
         line.clear();
-        let n = reader.read_line(&mut line)?;
-        if n == 0 || !line.ends_with('\n') {
+        let n = reader.read_until(b'\n', &mut line).map_err(io)?;
+        if n == 0 || line.last() != Some(&b'\n') {
             break;
         }
-        match serde_json::from_str(line.trim_end()) {
+        match serde_json::from_slice(&line) {
             Ok(r) => records.push(r),
             Err(_) => break,
         }
-        valid += n as u64;
+        prefix.lines += 1;
+        prefix.bytes += n as u64;
+        prefix.hash.update(&line);
     }
-    Ok((records, valid))
+    Ok((records, prefix))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn temp_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("preshape-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     #[test]
     fn jsonl_round_trip_drops_a_torn_last_line() {
-        let dir = std::env::temp_dir().join(format!("preshape-jsonl-{}", std::process::id()));
-        fs::create_dir_all(&dir).unwrap();
+        let dir = temp_dir("jsonl");
         let path = dir.join("e.jsonl");
         let mut w = JsonlWriter::create(&path).unwrap();
         for i in 0..3u32 {
             w.append(&i).unwrap();
         }
+        let written = w.prefix();
         drop(w);
         let mut f = OpenOptions::new().append(true).open(&path).unwrap();
         f.write_all(b"{\"torn").unwrap();
-        let (recs, valid) = read_jsonl::<u32>(&path).unwrap();
+        let (recs, prefix) = read_jsonl_prefix::<u32>(&path, u64::MAX).unwrap();
         assert_eq!(recs, vec![0, 1, 2]);
-        let mut w = JsonlWriter::resume(&path, valid).unwrap();
+        assert_eq!(prefix, written);
+        let mut w = JsonlWriter::resume(&path, &prefix).unwrap();
         w.append(&3u32).unwrap();
-        let (recs, _) = read_jsonl::<u32>(&path).unwrap();
+        let (recs, _) = read_jsonl_prefix::<u32>(&path, u64::MAX).unwrap();
         assert_eq!(recs, vec![0, 1, 2, 3]);
+        let (recs, p2) = read_jsonl_prefix::<u32>(&path, 2).unwrap();
+        assert_eq!((recs, p2.lines, p2.bytes), (vec![0, 1], 2, 4));
         fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn atomic_write_leaves_no_temporary() {
-        let dir = std::env::temp_dir().join(format!("preshape-atomic-{}", std::process::id()));
-        fs::create_dir_all(&dir).unwrap();
+        let dir = temp_dir("atomic");
         let path = dir.join("s.json");
         write_json_atomic(&path, &vec![1, 2]).unwrap();
         assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
         assert_eq!(fs::read_to_string(&path).unwrap().trim(), "[\n  1,\n  2\n]");
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn symlinks_and_directories_are_not_replaced() {
+        let dir = temp_dir("notreg");
+        let target = dir.join("target.txt");
+        fs::write(&target, "keep").unwrap();
+        let link = dir.join("link.json");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let e = write_atomic(&link, b"x").unwrap_err();
+        assert!(matches!(e, OutputError::NotRegular { kind: "a symlink", .. }), "{e}");
+        assert!(e.is_bad_input());
+        assert_eq!(fs::read_to_string(&target).unwrap(), "keep");
+        let sub = dir.join("sub");
+        fs::create_dir(&sub).unwrap();
+        assert!(matches!(write_atomic(&sub, b"x").unwrap_err(), OutputError::NotRegular { .. }));
+        // Only the two files and the folder: no temporary left behind.
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 3);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_second_lock_names_the_holder() {
+        let dir = temp_dir("lock");
+        let held = OutLock::acquire(&dir).unwrap();
+        let e = OutLock::acquire(&dir).unwrap_err();
+        assert!(e.to_string().contains(&format!("PID {}", std::process::id())), "{e}");
+        drop(held);
+        OutLock::acquire(&dir).unwrap();
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn fnv_hash_is_the_reference_value() {
+        // FNV-1a 64 of "a" (reference value from the FNV specification).
+        assert_eq!(fingerprint(b"a"), "af63dc4c8601ec8c");
     }
 }

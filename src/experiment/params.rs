@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError};
 
 /// How outcomes are classified in summaries and histograms.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -28,9 +28,9 @@ impl MetricsParams {
     /// Checks every range; keys are relative to `metrics`.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("good_mu0", self.good_mu0, 0.0, 10.0)?;
-        check_range("long_probes", self.long_probes as f64, 1.0, 1000.0)?;
+        check_int_range("long_probes", self.long_probes as u64, 1, 1000)?;
         check_range("max_object_shift", self.max_object_shift, 0.0, 0.2)?;
-        check_range("curve_window", self.curve_window as f64, 1.0, 100_000.0)
+        check_int_range("curve_window", self.curve_window as u64, 1, 100_000)
     }
 }
 

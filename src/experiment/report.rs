@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::curve::{curve_csv, curve_panels, learning_curve};
 use super::histogram::histograms_csv;
 use super::metrics::{summarize, Figures};
-use super::output::{write_atomic, write_json_atomic, write_png_atomic};
+use super::output::{write_atomic, write_json_atomic, write_png_atomic, OutputError};
 use super::params::MetricsParams;
 use super::plot::{histograms_png, learning_curve_png};
 use super::record::EpisodeRecord;
@@ -85,7 +85,7 @@ pub fn write_reports(
     metrics: &MetricsParams,
     timing: TimingSummary,
     learner: Option<serde_json::Value>,
-) -> std::io::Result<Summary> {
+) -> Result<Summary, OutputError> {
     let conditions: BTreeMap<String, Figures> =
         groups.iter().map(|g| (g.name.clone(), summarize(&g.records, metrics))).collect();
     let summary = Summary { conditions, timing, learner };
@@ -93,14 +93,18 @@ pub fn write_reports(
     let hist_groups: Vec<(String, Vec<&EpisodeRecord>)> =
         hist_groups.iter().map(|g| (g.name.clone(), g.records.clone())).collect();
     write_atomic(&out.join("histograms.csv"), histograms_csv(&hist_groups).as_bytes())?;
-    let png = histograms_png(&hist_groups).map_err(std::io::Error::other)?;
-    write_png_atomic(&out.join("histograms.png"), &png)?;
+    let path = out.join("histograms.png");
+    let png =
+        histograms_png(&hist_groups).map_err(|e| OutputError::Encode { path: path.clone(), reason: e.to_string() })?;
+    write_png_atomic(&path, &png)?;
     if !curve_groups.is_empty() {
         let curves: Vec<_> =
             curve_groups.iter().map(|g| (g.name.clone(), learning_curve(&g.records, metrics))).collect();
         write_atomic(&out.join("learning_curve.csv"), curve_csv(&curves).as_bytes())?;
-        let png = learning_curve_png(&curve_panels(&curves, metrics.curve_window)).map_err(std::io::Error::other)?;
-        write_png_atomic(&out.join("learning_curve.png"), &png)?;
+        let path = out.join("learning_curve.png");
+        let png = learning_curve_png(&curve_panels(&curves, metrics.curve_window))
+            .map_err(|e| OutputError::Encode { path: path.clone(), reason: e.to_string() })?;
+        write_png_atomic(&path, &png)?;
     }
     Ok(summary)
 }

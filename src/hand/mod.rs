@@ -5,6 +5,7 @@ pub mod kinematics;
 pub mod model;
 pub mod params;
 pub mod sensor;
+pub mod urdf_check;
 
 pub use contact::{FingerId, SensedContact, THUMB};
 pub use fingertips::{Approach, Fingertips, MotionError, Placement};

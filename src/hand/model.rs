@@ -1,11 +1,12 @@
-//! The hand model: the URDF read, checked for the structure the kinematics and the
-//! grasp controller rely on, and the finger geometry extracted from it.
-
-use std::path::Path;
+//! The hand model: the URDF validated ([`super::urdf_check`]), checked for the
+//! structure the kinematics and the grasp controller rely on, and the finger
+//! geometry extracted from it. Reading the file is the caller's business
+//! (`experiment::inputs::load_hand`): this module touches no files.
 
 use rapier3d_urdf::urdf_rs::{self, Geometry, JointType, Robot};
 
 use super::kinematics::FingerGeometry;
+use super::urdf_check;
 use crate::params::ParamError;
 
 /// Number of fingers of the Stanford/JPL hand.
@@ -84,19 +85,14 @@ impl HandModel {
             .expect("the embedded URDF is checked by the tests")
     }
 
-    /// Reads and checks a URDF file.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, HandError> {
-        let path = path.as_ref();
-        let file = path.display().to_string();
-        let text =
-            std::fs::read_to_string(path).map_err(|e| HandError::Io { file: file.clone(), reason: e.to_string() })?;
-        Self::from_urdf_str(&text, &file)
-    }
-
-    /// Parses and checks URDF text; `source` names it in errors.
+    /// Validates, parses and checks URDF text; `source` names it in errors. The
+    /// raw text is checked against the limits of [`urdf_check`] before it is
+    /// parsed, and every number and the link tree after.
     pub fn from_urdf_str(text: &str, source: &str) -> Result<Self, HandError> {
+        urdf_check::scan_xml(text, source)?;
         let robot = urdf_rs::read_from_string(text)
             .map_err(|e| HandError::Xml { file: source.to_string(), reason: e.to_string() })?;
+        urdf_check::check_robot(&robot, PALM_LINK, source)?;
         let checker = Checker { file: source, robot: &robot };
         checker.structure()?;
         let mut fingers = Vec::with_capacity(NUM_FINGERS);
@@ -301,7 +297,5 @@ mod tests {
         let no_tip = DEFAULT_URDF.replace("<link name=\"f2_tip\">", "<link name=\"f2_tap\">");
         let e = HandModel::from_urdf_str(&no_tip, "no_tip.urdf").unwrap_err();
         assert!(e.to_string().contains("no_tip.urdf") && e.to_string().contains("f2_tip"), "{e}");
-        let e = HandModel::from_file("/nonexistent/hand.urdf").unwrap_err();
-        assert!(matches!(e, HandError::Io { .. }));
     }
 }

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_non_negative, check_positive, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError};
 
 /// Online learner settings (ALGORITHMS.md §7 defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -148,27 +148,28 @@ impl LearnerParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("t_delta_theta_start_deg", self.t_delta_theta_start_deg, 0.1, 180.0)?;
         check_range("t_delta_theta_end_deg", self.t_delta_theta_end_deg, 0.1, self.t_delta_theta_start_deg)?;
-        check_positive("t_delta_theta_tau", self.t_delta_theta_tau)?;
-        check_range("k_max", self.k_max as f64, 1.0, 20.0)?;
-        check_range("restarts", self.restarts as f64, 1.0, 100.0)?;
+        check_range("t_delta_theta_tau", self.t_delta_theta_tau, 1e-3, 1e7)?;
+        check_int_range("k_max", self.k_max as u64, 1, 20)?;
+        check_int_range("restarts", self.restarts as u64, 1, 100)?;
         check_range("kappa_max", self.kappa_max, 1.0, 1e5)?;
-        check_non_negative("min_component_points", self.min_component_points)?;
+        check_range("min_component_points", self.min_component_points, 0.0, 1e4)?;
         check_range("ksd_confidence", self.ksd_confidence, 0.0, 10.0)?;
-        check_range("instance_cap", self.instance_cap as f64, 10.0, 1e6)?;
-        check_range("feature_cap", self.feature_cap as f64, 2.0, 1e5)?;
-        check_range("prune_period", self.prune_period as f64, 1.0, 1e9)?;
-        check_non_negative("prune_min_age", self.prune_min_age as f64)?;
+        check_int_range("instance_cap", self.instance_cap as u64, 10, 1_000_000)?;
+        check_int_range("feature_cap", self.feature_cap as u64, 2, 100_000)?;
+        check_int_range("prune_period", self.prune_period, 1, 1_000_000_000)?;
+        check_int_range("prune_min_age", self.prune_min_age, 0, 1_000_000_000)?;
         check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
-        check_non_negative("mu0_poor", self.mu0_poor)?;
-        check_non_negative("mu0_good", self.mu0_good)?;
-        check_range("quality_neighbours", self.quality_neighbours as f64, 1.0, 1e6)?;
+        // μ0 is a friction coefficient: values beyond 100 mean nothing physically.
+        check_range("mu0_poor", self.mu0_poor, 0.0, 100.0)?;
+        check_range("mu0_good", self.mu0_good, 0.0, 100.0)?;
+        check_int_range("quality_neighbours", self.quality_neighbours as u64, 1, 1_000_000)?;
         check_range("explore_start", self.explore_start, 0.0, 1.0)?;
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
-        check_positive("explore_tau", self.explore_tau)?;
+        check_range("explore_tau", self.explore_tau, 1e-3, 1e7)?;
         check_range("reselect_growth", self.reselect_growth, 1.0, 100.0)?;
         check_range("mode_half_window_deg", self.mode_half_window_deg, 1.0, 180.0)?;
-        check_range("warm_iterations", self.warm_iterations as f64, 1.0, 10_000.0)?;
-        check_non_negative("reselect_below", self.reselect_below as f64)?;
+        check_int_range("warm_iterations", self.warm_iterations as u64, 1, 10_000)?;
+        check_int_range("reselect_below", self.reselect_below as u64, 0, 1_000_000)?;
         Ok(())
     }
 
@@ -206,7 +207,11 @@ mod tests {
         assert!(p.t_delta_theta(10_000) < 10.01f64.to_radians());
         let bad = LearnerParams { t_delta_theta_end_deg: 30.0, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "t_delta_theta_end_deg");
-        let bad = LearnerParams { k_max: 0, ..p };
+        let bad = LearnerParams { k_max: 0, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "k_max");
+        let bad = LearnerParams { mu0_poor: 1e308, ..p.clone() };
+        assert_eq!(bad.validate().unwrap_err().key, "mu0_poor");
+        let bad = LearnerParams { reselect_below: usize::MAX, ..p };
+        assert_eq!(bad.validate().unwrap_err().key, "reselect_below");
     }
 }

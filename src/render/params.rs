@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_positive, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError};
 
 /// Camera, lighting, table and sensor-model settings of the overhead renderer (ALGORITHMS.md §5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -71,11 +71,14 @@ impl Default for RenderParams {
     }
 }
 
+/// Most camera rays per image (width × height × supersample²): 4096² rays.
+pub const MAX_CAMERA_RAYS: u64 = 4096 * 4096;
+
 impl RenderParams {
     /// Checks every range; keys are relative to `render`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("width", self.width as f64, 16.0, 4096.0)?;
-        check_range("height", self.height as f64, 16.0, 4096.0)?;
+        check_int_range("width", self.width as u64, 16, 4096)?;
+        check_int_range("height", self.height as u64, 16, 4096)?;
         check_range("noise_sigma", self.noise_sigma, 0.0, 0.5)?;
         check_range("light_azimuth_deg", self.light_azimuth_deg, -360.0, 360.0)?;
         let el = self.light_elevation_deg;
@@ -88,7 +91,14 @@ impl RenderParams {
         check_range("light_elevation_deg", el, 5.0, 90.0)?;
         check_range("table_extent_m", self.table_extent_m, 0.02, 2.0)?;
         check_range("camera_height_m", self.camera_height_m, 0.15, 10.0)?;
-        check_range("supersample", self.supersample as f64, 1.0, 8.0)?;
+        check_int_range("supersample", self.supersample as u64, 1, 8)?;
+        let rays = self.width as u64 * self.height as u64 * (self.supersample as u64).pow(2);
+        if rays > MAX_CAMERA_RAYS {
+            return Err(ParamError::new(
+                "supersample",
+                format!("width x height x supersample^2 = {rays} camera rays per image, more than {MAX_CAMERA_RAYS}"),
+            ));
+        }
         check_range("blur_sigma", self.blur_sigma, 0.0, 5.0)?;
         check_range("ambient", self.ambient, 0.0, 1.0)?;
         check_range("light_intensity", self.light_intensity, 0.0, 2.0)?;
@@ -100,7 +110,6 @@ impl RenderParams {
         }
         check_range("table_albedo", self.table_albedo, 0.0, 1.0)?;
         check_range("texture_amplitude", self.texture_amplitude, 0.0, 0.5)?;
-        check_positive("texture_scale_m", self.texture_scale_m)?;
         check_range("texture_scale_m", self.texture_scale_m, 0.002, 0.5)?;
         check_range("area_light_radius_deg", self.area_light_radius_deg, 0.0, 20.0)?;
         if self.light_elevation_deg - self.area_light_radius_deg <= 0.0 {
@@ -112,7 +121,7 @@ impl RenderParams {
                 ),
             ));
         }
-        check_range("area_light_samples", self.area_light_samples as f64, 1.0, 64.0)
+        check_int_range("area_light_samples", self.area_light_samples as u64, 1, 64)
     }
 
     /// Unit vector from the table toward the (centre of the) light, world frame.

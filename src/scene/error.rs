@@ -29,8 +29,8 @@ pub enum SceneError {
         /// What is wrong.
         problem: String,
     },
-    /// A value is out of range or inconsistent.
-    #[error("{file}: {key}: {problem}")]
+    /// A value is out of range, inconsistent or of the wrong shape.
+    #[error("{}", invalid_message(file, key, problem, *set))]
     Invalid {
         /// The scene file.
         file: String,
@@ -38,5 +38,15 @@ pub enum SceneError {
         key: String,
         /// What is wrong.
         problem: String,
+        /// Whether a `--set` override gave the value.
+        set: bool,
     },
+}
+
+fn invalid_message(file: &str, key: &str, problem: &str, set: bool) -> String {
+    if set {
+        format!("--set {key}: {problem} (scene {file})")
+    } else {
+        format!("{file}: {key}: {problem}")
+    }
 }

@@ -1,9 +1,13 @@
 //! Scene files: the typed, validated schema, the embedded default, and `--set` overrides.
+//!
+//! This module parses text; reading a scene file is `experiment::inputs::load_scene`.
 pub mod error;
 pub mod overrides;
 pub mod schema;
+pub mod shape;
 
-use toml::Table;
+use serde::Deserialize;
+use toml::{Table, Value};
 
 pub use error::SceneError;
 pub use schema::Scene;
@@ -14,41 +18,57 @@ pub const DEFAULT_SCENE: &str = include_str!("../../scenes/default.toml");
 /// The name the embedded default scene is reported under.
 pub const DEFAULT_SCENE_NAME: &str = "<embedded scenes/default.toml>";
 
+/// The fully defaulted scene as a TOML table: the schema keys and shapes are checked against.
+pub fn schema_table() -> Table {
+    match Value::try_from(Scene::default()) {
+        Ok(Value::Table(t)) => t,
+        // The default scene is plain data (numbers, strings, booleans, tables, arrays).
+        _ => unreachable!("the default scene serialises to a table"),
+    }
+}
+
 /// Parses scene text (from `file`, for messages), applies `KEY=VALUE`
-/// overrides, types and validates it.
+/// overrides in order, types and validates it.
+///
+/// Errors blame their origin: the file (with line and column where the parser
+/// has them) for the text, `--set KEY` for an override that is malformed, names
+/// no key or has the wrong type or shape, and the key (marked as set by
+/// `--set` where it was) for a value out of range.
 pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<Scene, SceneError> {
     let parse_err = |e: toml::de::Error| SceneError::Parse { file: file.to_string(), message: e.to_string() };
     let mut tree: Table = toml::from_str(text).map_err(parse_err)?;
-    let schema = Table::try_from(Scene::default()).expect("the default scene serialises to a table");
+    let schema = schema_table();
+    shape::check(&Value::Table(tree.clone()), &Value::Table(schema.clone()), "")
+        .map_err(|(key, problem)| SceneError::Invalid { file: file.to_string(), key, problem, set: false })?;
+    // Type the text itself so parse errors carry line and column.
+    let mut scene: Scene = toml::from_str(text).map_err(parse_err)?;
+    let mut set_keys = Vec::with_capacity(overrides.len());
     for assignment in overrides {
         let (key, value) = overrides::parse_assignment(assignment)?;
         overrides::apply(&mut tree, &schema, &key, value)?;
+        scene = Scene::deserialize(Value::Table(tree.clone()))
+            .map_err(|e| SceneError::Override { key: key.clone(), problem: e.message().to_string() })?;
+        set_keys.push(key);
     }
-    // Without overrides, type the text itself so parse errors carry line and column.
-    let scene: Scene = if overrides.is_empty() {
-        toml::from_str(text).map_err(parse_err)?
-    } else {
-        toml::Value::Table(tree).try_into().map_err(parse_err)?
-    };
-    scene.validate().map_err(|e| SceneError::Invalid { file: file.to_string(), key: e.key, problem: e.problem })?;
+    scene.validate().map_err(|e| {
+        let set = set_keys
+            .iter()
+            .any(|k| e.key == *k || e.key.starts_with(&format!("{k}.")) || e.key.starts_with(&format!("{k}[")));
+        SceneError::Invalid { file: file.to_string(), key: e.key, problem: e.problem, set }
+    })?;
     Ok(scene)
-}
-
-/// Loads the scene at `path`, or the embedded default when `path` is `None`.
-pub fn load(path: Option<&std::path::Path>, overrides: &[String]) -> Result<Scene, SceneError> {
-    match path {
-        None => load_str(DEFAULT_SCENE, DEFAULT_SCENE_NAME, overrides),
-        Some(p) => {
-            let file = p.display().to_string();
-            let text = std::fs::read_to_string(p).map_err(|source| SceneError::Read { file: file.clone(), source })?;
-            load_str(&text, &file, overrides)
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn load(path: Option<&std::path::Path>, overrides: &[String]) -> Result<Scene, SceneError> {
+        match path {
+            None => load_str(DEFAULT_SCENE, DEFAULT_SCENE_NAME, overrides),
+            Some(p) => load_str(&std::fs::read_to_string(p).unwrap(), &p.display().to_string(), overrides),
+        }
+    }
 
     #[test]
     fn default_scene_loads_and_validates() {
@@ -80,5 +100,42 @@ mod tests {
         assert!(err.contains("bad.toml") && err.contains("width"), "{err}");
         let err = load_str("[objects.mix]\ncube = -1.0\n", "bad.toml", &[]).unwrap_err().to_string();
         assert!(err.contains("objects.mix.cube"), "{err}");
+    }
+
+    #[test]
+    fn positional_tables_and_long_arrays_are_rejected() {
+        for (text, key) in [
+            ("[objects]\nmix = [0.0, 0.0, 1.0]\n", "objects.mix"),
+            ("render = [64, 64]\n", "render"),
+            ("[objects]\nalbedo_range = [0.5, 0.6, 0.7, \"x\"]\n", "objects.albedo_range"),
+        ] {
+            let err = load_str(text, "shape.toml", &[]).unwrap_err().to_string();
+            assert!(err.contains("shape.toml") && err.contains(key), "{text}: {err}");
+        }
+        let err = load(None, &["render=[64, 64]".into()]).unwrap_err().to_string();
+        assert!(err.starts_with("--set render"), "{err}");
+    }
+
+    #[test]
+    fn override_type_errors_blame_the_override() {
+        let err = load(None, &["render.width=1.5".into()]).unwrap_err().to_string();
+        assert!(err.starts_with("--set render.width:") && !err.contains("default.toml"), "{err}");
+        let err = load(None, &["objects.mix={cube = 1.0, cone = 1.0}".into()]).unwrap_err().to_string();
+        assert!(err.starts_with("--set objects.mix:") && err.contains("cone"), "{err}");
+        let err = load(None, &["render.width=8".into()]).unwrap_err().to_string();
+        assert!(err.contains("--set") && err.contains("render.width"), "{err}");
+    }
+
+    #[test]
+    fn a_partial_mix_override_keeps_the_other_default_weights() {
+        let s = load_str("name = \"bare\"\n", "bare.toml", &["objects.mix.cube=2".into()]).unwrap();
+        assert_eq!((s.objects.mix.cube, s.objects.mix.triangle, s.objects.mix.cylinder), (2.0, 1.0, 1.0));
+        // A mix the scene states lists its categories: absent ones weigh 0.
+        let root = env!("CARGO_MANIFEST_DIR");
+        let p = std::path::Path::new(root).join("scenes/piater2001.toml");
+        let s = load(Some(&p), &["objects.mix.cube=2".into()]).unwrap();
+        assert_eq!((s.objects.mix.cube, s.objects.mix.triangle, s.objects.mix.cylinder), (2.0, 1.0, 0.0));
+        let err = load(None, &["objects.mix={cube = 0.0}".into()]).unwrap_err().to_string();
+        assert!(err.contains("objects.mix"), "{err}");
     }
 }

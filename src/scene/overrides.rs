@@ -23,7 +23,14 @@ pub fn parse_assignment(text: &str) -> Result<(String, Value), SceneError> {
 }
 
 /// Sets `key` (dotted) in `tree` to `value`. The key must exist in `schema`
-/// (the fully defaulted scene), so a misspelt key is an error, not a silent no-op.
+/// (the fully defaulted scene), so a misspelt key is an error, not a silent no-op,
+/// and the value must have the schema's shape there (a table where it has a table,
+/// an array of its length where it has an array).
+///
+/// A section the tree lacks is first filled with its defaults from `schema`, so
+/// setting one key of it keeps the defaults of the others (`--set
+/// objects.mix.cube=2` on a scene without a mix keeps triangles and cylinders at
+/// their default weight 1, where an empty table would have given them 0).
 pub fn apply(tree: &mut Table, schema: &Table, key: &str, value: Value) -> Result<(), SceneError> {
     let parts: Vec<&str> = key.split('.').collect();
     let unknown = |at: &str| SceneError::Override { key: key.to_string(), problem: format!("no scene key `{at}`") };
@@ -39,6 +46,10 @@ pub fn apply(tree: &mut Table, schema: &Table, key: &str, value: Value) -> Resul
                     problem: "is a section; set one of its keys".into(),
                 });
             }
+            super::shape::check(&value, expected, key).map_err(|(at, problem)| SceneError::Override {
+                key: key.into(),
+                problem: if at == key { problem } else { format!("{at}: {problem}") },
+            })?;
             node.insert(part.to_string(), value);
             return Ok(());
         }
@@ -46,7 +57,8 @@ pub fn apply(tree: &mut Table, schema: &Table, key: &str, value: Value) -> Resul
             key: key.into(),
             problem: format!("`{here}` is a value, not a section"),
         })?;
-        let entry = node.entry(part.to_string()).or_insert_with(|| Value::Table(Table::new()));
+        let defaults = schema_node.clone();
+        let entry = node.entry(part.to_string()).or_insert_with(|| Value::Table(defaults));
         node = entry.as_table_mut().ok_or_else(|| SceneError::Override {
             key: key.into(),
             problem: format!("`{here}` is a value in the scene file, not a section"),

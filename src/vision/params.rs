@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_positive, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError};
 
 /// Feature-space settings (dissertation ch. 3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -70,12 +70,27 @@ impl VisionParams {
         check_range("blob_threshold", self.blob_threshold, 0.0, 1.0)?;
         check_range("corner_threshold", self.corner_threshold, 0.0, 1.0)?;
         check_range("min_contrast", self.min_contrast, 0.0, 1.0)?;
-        check_range("max_edgels", self.max_edgels as f64, 1.0, 1e6)?;
-        check_range("max_texels", self.max_texels as f64, 1.0, 1e6)?;
+        check_int_range("max_edgels", self.max_edgels as u64, 1, 1_000_000)?;
+        check_int_range("max_texels", self.max_texels as u64, 1, 1_000_000)?;
+        // Pixel distances: the largest image is 4096 px wide (render.width).
         check_range("border_margin", self.border_margin, 0.0, 1e3)?;
-        check_positive("compound_radius", self.compound_radius)?;
+        check_range("compound_radius", self.compound_radius, 0.5, 4096.0)?;
         check_range("compound_min_distance", self.compound_min_distance, 0.0, self.compound_radius)?;
         check_range("texel_probability", self.texel_probability, 0.0, 1.0)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_absurd_values_are_named() {
+        VisionParams::default().validate().unwrap();
+        let p = VisionParams { compound_radius: 1e308, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().key, "compound_radius");
+        let p = VisionParams { max_edgels: 0, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().key, "max_edgels");
     }
 }

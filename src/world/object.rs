@@ -11,7 +11,7 @@ use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::parry::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
-use super::object_params::{ObjectParams, TRUNCATE_SIGMAS};
+use super::object_params::{CategoryMix, ObjectParams, TRUNCATE_SIGMAS};
 use crate::rng::truncated_normal;
 
 /// The three object categories of the experiments.
@@ -42,6 +42,36 @@ impl Category {
     /// Parses a category name.
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+impl CategoryMix {
+    /// The category of a uniform draw `u` ∈ [0, 1): category i with probability
+    /// wᵢ / Σw. The weights are first divided by the largest one, so the sum lies
+    /// in [1, 3] whatever their magnitude (1e308 + 1e308 would overflow; a lone
+    /// subnormal weight would be lost against rounding), and a category of weight
+    /// 0 is never chosen, not even when rounding puts `u·Σw` at the very end.
+    /// Weights must be finite and non-negative with one positive (validated).
+    pub fn choose(&self, u: f64) -> Category {
+        let raw = [self.cube, self.triangle, self.cylinder];
+        let max = raw.iter().copied().fold(0.0, f64::max);
+        if !(max > 0.0 && max.is_finite()) {
+            return Category::Cube; // unreachable for a validated mix
+        }
+        let w = raw.map(|x| x / max);
+        let x = u * w.iter().sum::<f64>();
+        let mut acc = 0.0;
+        let mut last = Category::Cube;
+        for (cat, wi) in Category::ALL.into_iter().zip(w) {
+            if wi > 0.0 {
+                acc += wi;
+                if x < acc {
+                    return cat;
+                }
+                last = cat;
+            }
+        }
+        last
     }
 }
 
@@ -97,16 +127,7 @@ pub struct GroundTruth {
 impl ObjectSpec {
     /// Draws a category by `params.mix` and then an object of it.
     pub fn sample(params: &ObjectParams, rng: &mut impl RngExt) -> Self {
-        let m = &params.mix;
-        let total = m.cube + m.triangle + m.cylinder;
-        let u = rng.random::<f64>() * total;
-        let category = if u < m.cube {
-            Category::Cube
-        } else if u < m.cube + m.triangle || m.cylinder <= 0.0 {
-            Category::Triangle
-        } else {
-            Category::Cylinder
-        };
+        let category = params.mix.choose(rng.random::<f64>());
         Self::sample_category(params, category, rng)
     }
 
@@ -319,6 +340,24 @@ mod tests {
             for (n, m) in gt.face_normals.iter().zip(&gt.face_midpoints) {
                 assert!(n[0] * (m[0] - o.center[0]) + n[1] * (m[1] - o.center[1]) > 0.0);
             }
+        }
+    }
+
+    #[test]
+    fn the_mix_is_exact_for_extreme_weights() {
+        let mix = |cube, triangle, cylinder| CategoryMix { cube, triangle, cylinder };
+        let below_one = 1.0 - f64::EPSILON / 2.0;
+        // The largest draw never lands on a category of weight 0.
+        assert_eq!(mix(1.0, 1.0, 0.0).choose(below_one), Category::Triangle);
+        assert_eq!(mix(1.0, 0.0, 0.0).choose(below_one), Category::Cube);
+        assert_eq!(mix(0.0, 1.0, 0.0).choose(0.0), Category::Triangle);
+        assert_eq!(mix(5e-324, 0.0, 0.0).choose(0.7), Category::Cube);
+        let m = mix(1e308, 1e308, 0.0);
+        assert_eq!((m.choose(0.25), m.choose(0.75)), (Category::Cube, Category::Triangle));
+        // The default weights choose as the plain cumulative sum does (results unchanged).
+        let m = mix(1.0, 1.0, 1.0);
+        for (u, c) in [(0.3, Category::Cube), (0.5, Category::Triangle), (0.7, Category::Cylinder)] {
+            assert_eq!(m.choose(u), c);
         }
     }
 

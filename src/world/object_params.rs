@@ -6,12 +6,18 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_non_negative, check_positive, check_range, ParamError};
+use crate::params::{check_non_negative, check_range, ParamError};
 
 /// How many standard deviations either side of the mean a distribution keeps.
 pub const TRUNCATE_SIGMAS: f64 = 3.0;
 
-/// Relative weights of the object categories (`objects.mix`).
+/// Relative weights of the object categories (`objects.mix`): any finite,
+/// non-negative numbers, at least one positive; a category is drawn with
+/// probability weight / sum (computed after dividing by the largest weight, so
+/// neither huge nor subnormal weights lose a category). A mix a scene states
+/// lists its categories: an absent one weighs 0. Without a mix, or when `--set
+/// objects.mix.KEY=…` sets one weight of a scene that states none, the others
+/// keep the default weight 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CategoryMix {
@@ -129,8 +135,8 @@ impl ObjectParams {
         for (k, w) in [("mix.cube", m.cube), ("mix.triangle", m.triangle), ("mix.cylinder", m.cylinder)] {
             check_non_negative(k, w)?;
         }
-        if m.cube + m.triangle + m.cylinder <= 0.0 {
-            return Err(ParamError::new("mix", "at least one category needs a positive weight"));
+        if m.cube.max(m.triangle).max(m.cylinder) <= 0.0 {
+            return Err(ParamError::new("mix", "at least one category needs a positive weight (all are 0)"));
         }
         // The hand reaches around prisms of roughly 30–70 mm (robots/ URDF comments).
         check_range("height_mean", self.height_mean, 0.02, 0.09)?;
@@ -150,7 +156,6 @@ impl ObjectParams {
         check_range("triangle.max_angle_deg", self.triangle.max_angle_deg, 60.0, 90.0)?;
         check_range("cylinder.radius_mean", self.cylinder.radius_mean, 0.015, 0.033)?;
         check_range("cylinder.radius_std", self.cylinder.radius_std, 0.0, 0.004)?;
-        check_positive("height_mean", self.height_mean)?;
         Ok(())
     }
 }
