@@ -112,55 +112,142 @@ fn without_timing(mut v: Vec<serde_json::Value>) -> Vec<serde_json::Value> {
     v
 }
 
-#[test]
-fn a_killed_learn_run_resumes_to_the_uninterrupted_result() {
-    let n = "14";
-    let full = out_dir("learn-full");
-    run(&["learn", "--episodes", n, "--seed", "3", "--out", full.to_str().unwrap()]);
+/// The log's lines with their `timing_ms` object cut out, as bytes.
+fn log_without_timing(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .map(|l| {
+            let start = l.find("\"timing_ms\":{").expect("every record has timing_ms");
+            let end = start + l[start..].find('}').unwrap() + 1;
+            format!("{}{}", &l[..start], &l[end..])
+        })
+        .collect()
+}
 
-    let part = out_dir("learn-part");
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Episodes the checkpoint in `dir` covers (0 while there is none).
+fn checkpointed(dir: &Path) -> u64 {
+    std::fs::read_to_string(dir.join("learner.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["episodes_done"].as_u64())
+        .unwrap_or(0)
+}
+
+/// Starts `learn` with `args` into `dir` and SIGKILLs it once `ready(dir)` holds.
+fn learn_killed_when(args: &[&str], dir: &Path, ready: impl Fn(&Path) -> bool) {
     let mut child = bin()
-        .args(["learn", "--episodes", n, "--seed", "3", "--quiet", "--out", part.to_str().unwrap()])
+        .args(["learn", "--quiet"])
+        .args(args)
+        .arg("--out")
+        .arg(dir)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    // Kill it once a few episodes are logged (or whenever it ends on its own).
-    let log = part.join("episodes.jsonl");
-    for _ in 0..600 {
-        let logged = std::fs::read_to_string(&log).map(|t| t.lines().count()).unwrap_or(0);
-        if logged >= 5 || child.try_wait().unwrap().is_some() {
+    for _ in 0..6000 {
+        if ready(dir) || child.try_wait().unwrap().is_some() {
             break;
         }
-        std::thread::sleep(std::time::Duration::from_millis(20));
+        std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let _ = child.kill();
+    let _ = child.kill(); // SIGKILL
     let _ = child.wait();
-    run(&["learn", "--episodes", n, "--seed", "3", "--resume", "--out", part.to_str().unwrap()]);
+}
 
-    assert_eq!(without_timing(lines(&full.join("episodes.jsonl"))), without_timing(lines(&log)));
-    let learner = |d: &Path| {
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(d.join("learner.json")).unwrap()).unwrap();
-        v["learner"].clone()
-    };
-    assert_eq!(learner(&full), learner(&part));
+#[test]
+fn a_killed_learn_run_resumes_to_the_uninterrupted_result() {
+    let args = ["--episodes", "14", "--seed", "3", "--checkpoint-every", "3"];
+    let full = out_dir("learn-full");
+    run(&[&["learn"][..], &args, &["--out", full.to_str().unwrap()]].concat());
+
+    let part = out_dir("learn-part");
+    learn_killed_when(&args, &part, |d| checkpointed(d) >= 3);
+    let at_kill = checkpointed(&part);
+    assert!(at_kill >= 3, "killed before the first checkpoint");
+    run(&[&["learn"][..], &args, &["--resume", "--out", part.to_str().unwrap()]].concat());
+
+    assert_eq!(log_without_timing(&full.join("episodes.jsonl")), log_without_timing(&part.join("episodes.jsonl")));
+    assert_eq!(json(&full.join("learner.json"))["learner"], json(&part.join("learner.json"))["learner"]);
+    // The resumed process's timing covers only the episodes it ran.
+    assert_eq!(json(&part.join("summary.json"))["timing"]["episodes"].as_u64(), Some(14 - at_kill));
+    assert_eq!(json(&full.join("summary.json"))["timing"]["episodes"].as_u64(), Some(14));
+
+    // A resume to the same length runs nothing and changes nothing.
+    run(&[&["learn"][..], &args, &["--resume", "--out", part.to_str().unwrap()]].concat());
+    assert_eq!(log_without_timing(&full.join("episodes.jsonl")), log_without_timing(&part.join("episodes.jsonl")));
+    assert_eq!(json(&part.join("summary.json"))["timing"]["episodes"].as_u64(), Some(0));
     let _ = std::fs::remove_dir_all(&full);
     let _ = std::fs::remove_dir_all(&part);
 }
 
 #[test]
-fn resume_with_another_seed_is_bad_input() {
-    let out = out_dir("learn-seed");
-    run(&["learn", "--episodes", "2", "--seed", "1", "--out", out.to_str().unwrap()]);
-    let res = bin()
-        .args(["learn", "--episodes", "4", "--seed", "2", "--resume", "--quiet", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(res.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&res.stderr).contains("--seed 1"));
+fn a_killed_fresh_run_into_an_old_folder_does_not_poison_the_resume() {
+    let reference = out_dir("fresh-ref");
+    run(&["learn", "--episodes", "8", "--seed", "4", "--out", reference.to_str().unwrap()]);
+    let dir = out_dir("fresh-old");
+    // An old, complete run of another length in the folder…
+    run(&["learn", "--episodes", "3", "--seed", "4", "--out", dir.to_str().unwrap()]);
+    // …then a fresh run into it, killed after it logged episodes but before any checkpoint of them.
+    let log = dir.join("episodes.jsonl");
+    learn_killed_when(&["--episodes", "8", "--seed", "4", "--checkpoint-every", "1000"], &dir, |_| {
+        std::fs::read_to_string(&log).is_ok_and(|t| t.lines().count() >= 4)
+    });
+    assert_eq!(checkpointed(&dir), 0, "the fresh run's checkpoint of nothing replaces the old state");
+    run(&["learn", "--episodes", "8", "--seed", "4", "--resume", "--out", dir.to_str().unwrap()]);
+    assert_eq!(log_without_timing(&reference.join("episodes.jsonl")), log_without_timing(&log));
+    let _ = std::fs::remove_dir_all(&reference);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn resume_err(dir: &Path, args: &[&str]) -> String {
+    let res = bin().args(["learn", "--resume", "--quiet", "--out"]).arg(dir).args(args).output().unwrap();
+    assert_eq!(res.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&res.stderr));
+    String::from_utf8_lossy(&res.stderr).into_owned()
+}
+
+#[test]
+fn resume_under_another_identity_or_a_shorter_run_is_bad_input() {
+    let out = out_dir("learn-identity");
+    run(&["learn", "--episodes", "3", "--seed", "1", "--out", out.to_str().unwrap()]);
+    let err = resume_err(&out, &["--episodes", "4", "--seed", "2"]);
+    assert!(err.contains("--seed 1, not 2"), "{err}");
+    let err = resume_err(&out, &["--episodes", "4", "--seed", "1", "--set", "render.noise_sigma=0.03"]);
+    assert!(err.contains("another scene") && err.contains("render.noise_sigma = 0.02 there, 0.03 now"), "{err}");
+    let piater = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/piater2001.toml");
+    let err = resume_err(&out, &["--episodes", "4", "--seed", "1", "--scene", piater]);
+    assert!(err.contains("\"default\" there, \"piater2001\" now") && err.contains("objects.mix.cylinder"), "{err}");
+    let urdf = std::env::temp_dir().join(format!("preshape-e2e-{}-other.urdf", std::process::id()));
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/stanford_jpl_hand.urdf")).unwrap();
+    std::fs::write(&urdf, text.replacen("<mass value=\"0.3\"/>", "<mass value=\"0.31\"/>", 1)).unwrap();
+    let err = resume_err(&out, &["--episodes", "4", "--seed", "1", "--urdf", urdf.to_str().unwrap()]);
+    assert!(err.contains("another hand model"), "{err}");
+    let err = resume_err(&out, &["--episodes", "2", "--seed", "1"]);
+    assert!(err.contains("already holds 3 episodes") && err.contains("shrink"), "{err}");
+
+    // A log cut below its checkpoint, or edited, is no interrupted run: refused, not replayed.
+    let log = out.join("episodes.jsonl");
+    let text = std::fs::read_to_string(&log).unwrap();
+    let first_two: String = text.lines().take(2).map(|l| format!("{l}\n")).collect();
+    std::fs::write(&log, &first_two).unwrap();
+    let err = resume_err(&out, &["--episodes", "4", "--seed", "1"]);
+    assert!(
+        err.contains("episodes.jsonl") && err.contains("holds 2 complete episodes") && err.contains("covers 3"),
+        "{err}"
+    );
+    std::fs::write(&log, text.replacen("\"seed\":1", "\"seed\":1 ", 1)).unwrap();
+    let err = resume_err(&out, &["--episodes", "4", "--seed", "1"]);
+    assert!(err.contains("not those learner.json covers"), "{err}");
+    // A damaged checkpoint.
+    std::fs::write(&log, &text).unwrap();
+    std::fs::write(out.join("learner.json"), "{\"version\": 2, \"seed\": ").unwrap();
+    let err = resume_err(&out, &["--episodes", "4", "--seed", "1"]);
+    assert!(err.contains("learner.json"), "{err}");
     let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&urdf);
 }
 
 #[test]

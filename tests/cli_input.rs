@@ -91,3 +91,63 @@ fn a_closed_stdout_pipe_ends_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+#[test]
+fn an_image_over_the_pixel_limit_is_refused_from_its_header() {
+    // 4000 x 4000 black pixels: a small file (it compresses to kilobytes) that decodes to 16 MP.
+    let dir = std::env::temp_dir().join(format!("preshape-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let big = dir.join("black_4000.png");
+    image::GrayImage::new(4000, 4000).save(&big).unwrap();
+    let t = std::time::Instant::now();
+    let (code, err) = preshape(&["features", "--image", big.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("black_4000.png") && err.contains("4000x4000") && err.contains("--max-pixels"), "{err}");
+    assert!(t.elapsed() < std::time::Duration::from_secs(5), "took {:?}", t.elapsed());
+
+    // The limit is a flag: a small image passes the default and fails a tighter limit.
+    let small = dir.join("black_64.png");
+    image::GrayImage::new(64, 64).save(&small).unwrap();
+    let (code, err) = preshape(&["features", "--image", small.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = preshape(&["features", "--image", small.to_str().unwrap(), "--max-pixels", "4095"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("black_64.png") && err.contains("4096 pixels"), "{err}");
+    let (code, _) = preshape(&["features", "--image", small.to_str().unwrap(), "--max-pixels", "0"]);
+    assert_eq!(code, 2);
+    // A directory where the image should be.
+    let (code, err) = preshape(&["features", "--image", dir.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn scene_shapes_are_strict_and_overrides_are_blamed_for_their_own_errors() {
+    for (name, text, key) in [
+        ("mix_array.toml", "[objects]\nmix = [0.0, 0.0, 1.0]\n", "objects.mix"),
+        ("render_array.toml", "render = [64, 64]\n", "render"),
+        ("albedo_long.toml", "[objects]\nalbedo_range = [0.5, 0.6, 0.7, \"x\"]\n", "objects.albedo_range"),
+    ] {
+        let p = temp_file(name, text);
+        let (code, err) = preshape(&["render", "--scene", p.to_str().unwrap(), "--out", "/tmp/x.png"]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(name) && err.contains(key), "{err}");
+    }
+    let p = temp_file("plain.toml", "name = \"plain\"\n");
+    let (code, err) =
+        preshape(&["render", "--scene", p.to_str().unwrap(), "--set", "render.width=1.5", "--out", "/tmp/x.png"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--set render.width") && !err.contains("plain.toml:"), "{err}");
+    for set in [
+        "learner.mu0_poor=1e308",
+        "vision.compound_radius=1e308",
+        "objects.mix={cube = 0.0}",
+        "objects.mix=[1.0, 1.0, 1.0]",
+        "render.width=5000",
+        "learner.prune_min_age=-1",
+    ] {
+        let (code, err) = preshape(&["render", "--set", set, "--out", "/tmp/x.png"]);
+        assert_eq!(code, 2, "{set}: {err}");
+        let key = set.split('=').next().unwrap();
+        assert!(err.contains(&format!("--set {key}")), "{set}: {err}");
+    }
+}

@@ -17,6 +17,8 @@ use super::record::EpisodeRecord;
 /// Per-episode median stage times and the run's throughput.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct TimingSummary {
+    /// Grasp episodes this process ran (after `--resume`, not those it loaded).
+    pub episodes: usize,
     /// Wall-clock time of the whole run (s).
     pub wall_s: f64,
     /// Grasp episodes (over all conditions) per second of wall time.
@@ -53,10 +55,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Median stage times over `records` (each stage over the episodes that ran it:
-/// blind and oracle grasps spend nothing on vision) and throughput over `wall_s`.
+/// blind and oracle grasps spend nothing on vision) and throughput over `wall_s`;
+/// `records` are the episodes this process ran.
 pub fn timing_summary(records: &[EpisodeRecord], wall_s: f64) -> TimingSummary {
     let col = |f: fn(&EpisodeRecord) -> f64| median(records.iter().map(f).filter(|&t| t > 0.0).collect());
     TimingSummary {
+        episodes: records.len(),
         wall_s,
         episodes_per_s: if wall_s > 0.0 { records.len() as f64 / wall_s } else { 0.0 },
         render_ms: col(|r| r.timing_ms.render),
