@@ -18,7 +18,10 @@ fn salient_overlay_marks_every_point() {
     let m = Measurements::new(&img, &VisionParams::default()).unwrap();
     let out = draw_salient(&img, &m, 3);
     assert_eq!((out.width(), out.height()), (384, 384));
-    for p in m.salient_points().iter().filter(|p| p.kind == SalientKind::Edgel) {
+    let edgels: Vec<_> = m.salient_points().iter().filter(|p| p.kind == SalientKind::Edgel).collect();
+    // A triangle's three edges give many edgels; an empty list would make the loop below vacuous.
+    assert!(edgels.len() >= 10, "only {} edgels on a triangle", edgels.len());
+    for p in edgels {
         // The segment passes through the edgel's centre.
         let (x, y) = ((p.x + 0.5) * 3.0 - 0.5, (p.y + 0.5) * 3.0 - 0.5);
         let near = (-1i64..=1).any(|dy| {
@@ -40,6 +43,8 @@ fn feature_overlay_joins_its_primitives() {
     let best = f.evaluate(&m).unwrap();
     let places = f.placements(&m, best.reference);
     let out = draw_feature(&img, &f, &m, 2);
+    // An edgel pair expanded at least once: the feature has links to check.
+    assert!(places.len() >= 2, "the feature has {} placed primitives", places.len());
     for w in places.windows(2) {
         // The midpoint of every link is drawn.
         let mid = [(w[0].position[0] + w[1].position[0]) / 2.0, (w[0].position[1] + w[1].position[1]) / 2.0];

@@ -1,11 +1,13 @@
 //! Figures of the haptic controller on the geometric hand, printed for the
-//! report (`cargo test --release --test haptics_report -- --ignored --nocapture`).
-//! Not an assertion test: the structure is asserted in `haptics_geometric.rs`.
+//! report (`cargo run --release --example haptics_report`; `EPS_TOL=0.05` sets
+//! the controller's ε tolerance). A report, not a test: the structure is
+//! asserted in `tests/haptics_geometric.rs`.
 
 use preshape::haptics::{run_grasp, ControllerParams, FingerSet, GeometricHand, GeometricHandParams};
 use preshape::rng::{stream, Stage};
 use preshape::world::{Category, ObjectParams, ObjectSpec};
 
+#[path = "../tests/haptics_support/mod.rs"]
 mod haptics_support;
 use haptics_support::blind_plan;
 
@@ -27,9 +29,7 @@ fn row(label: &str, mus: &[f64], probes: &mut [u32]) {
     );
 }
 
-#[test]
-#[ignore]
-fn report() {
+fn main() {
     let op = ObjectParams::default();
     let mut cp = ControllerParams::default();
     if let Some(t) = std::env::var("EPS_TOL").ok().and_then(|s| s.parse().ok()) {
