@@ -469,7 +469,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
         update_absent(cls, &p);
         self.episodes += 1;
-        if self.episodes % p.prune_period == 0 {
+        if self.episodes.is_multiple_of(p.prune_period) {
             for c in self.classes.iter_mut() {
                 report.pruned += prune(&mut c.features, &p, self.episodes);
                 update_absent(c, &p);
