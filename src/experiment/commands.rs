@@ -44,6 +44,9 @@ pub enum CommandError {
     /// An input image could not be used (bad input).
     #[error(transparent)]
     Image(#[from] ImageInputError),
+    /// `learn --resume` does not match the state in `--out` (bad input).
+    #[error(transparent)]
+    Resume(#[from] super::online::ResumeError),
     /// An output could not be written: bad input when the location is unusable
     /// (not a regular file or directory, locked, not writable), a failed run otherwise.
     #[error(transparent)]
@@ -60,7 +63,7 @@ impl CommandError {
     /// The process exit code: 2 for bad input, 1 for a failed run.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Scene(_) | Self::Hand(_) | Self::Image(_) | Self::BadInput(_) => 2,
+            Self::Scene(_) | Self::Hand(_) | Self::Image(_) | Self::Resume(_) | Self::BadInput(_) => 2,
             Self::Output(e) if e.is_bad_input() => 2,
             Self::Output(_) | Self::Run(_) => 1,
         }

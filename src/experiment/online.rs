@@ -137,12 +137,6 @@ pub enum ResumeError {
     },
 }
 
-impl From<ResumeError> for CommandError {
-    fn from(e: ResumeError) -> Self {
-        bad_input(e)
-    }
-}
-
 /// The result of an on-line run.
 pub struct OnlineRun {
     /// The trained cue.

@@ -216,7 +216,22 @@ impl OutLock {
             f.flush()
         };
         write_pid(&mut file).map_err(|e| OutputError::io(&path, e))?;
+        remove_stale_temporaries(dir);
         Ok(Self { _file: file })
+    }
+}
+
+/// Removes the temporaries a killed run left in `dir` (regular files named
+/// `.NAME.PID.N.tmp`); only called while holding the folder's lock, so no
+/// other run is writing them.
+fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        if name.starts_with('.') && name.ends_with(".tmp") && e.file_type().is_ok_and(|t| t.is_file()) {
+            let _ = fs::remove_file(e.path());
+        }
     }
 }
 
@@ -407,7 +422,9 @@ mod tests {
     #[test]
     fn a_second_lock_names_the_holder() {
         let dir = temp_dir("lock");
+        fs::write(dir.join(".summary.json.1.0.tmp"), "torn").unwrap();
         let held = OutLock::acquire(&dir).unwrap();
+        assert!(!dir.join(".summary.json.1.0.tmp").exists(), "a killed run's temporary is cleaned up");
         let e = OutLock::acquire(&dir).unwrap_err();
         assert!(e.to_string().contains(&format!("PID {}", std::process::id())), "{e}");
         drop(held);

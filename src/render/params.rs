@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_int_range, check_range, ParamError};
+use crate::params::{check_int_range, check_positive, check_range, ParamError};
 
 /// Camera, lighting, table and sensor-model settings of the overhead renderer (ALGORITHMS.md §5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -110,6 +110,7 @@ impl RenderParams {
         }
         check_range("table_albedo", self.table_albedo, 0.0, 1.0)?;
         check_range("texture_amplitude", self.texture_amplitude, 0.0, 0.5)?;
+        check_positive("texture_scale_m", self.texture_scale_m)?;
         check_range("texture_scale_m", self.texture_scale_m, 0.002, 0.5)?;
         check_range("area_light_radius_deg", self.area_light_radius_deg, 0.0, 20.0)?;
         if self.light_elevation_deg - self.area_light_radius_deg <= 0.0 {
