@@ -68,6 +68,15 @@ fn a_symlink_or_device_at_an_output_path_is_refused_and_left_alone() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("learner.json") && err.contains("symlink"), "{err}");
     assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
+    // One written only at the end (summary.json) is found before the run starts.
+    let out = d.join("learn2");
+    std::fs::create_dir_all(&out).unwrap();
+    std::os::unix::fs::symlink(&target, out.join("summary.json")).unwrap();
+    let res = bin().args(["learn", "--episodes", "50", "--quiet", "--out"]).arg(&out).output().unwrap();
+    let (code, err) = code_and_err(&res);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("summary.json") && err.contains("symlink"), "{err}");
+    assert!(!out.join("episodes.jsonl").exists(), "the run started before its outputs were checked");
 
     // A device node: /dev/full is a character device, never replaced.
     let (code, err) = render_to(Path::new("/dev/full"));

@@ -9,7 +9,7 @@ use super::episode::{finger_set, Phase, Pipeline};
 use super::figures::{features_sheet, grasp_picture};
 use super::inputs::{load_hand, load_image, ImageInputError};
 use super::online::{learner_summary, run_online, ONLINE};
-use super::output::{ensure_dir, ensure_parent, write_png_atomic, OutLock, OutputError};
+use super::output::{ensure_dir, ensure_parent, write_png_atomic, OutLock, OutputError, RUN_FILES};
 use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
 use crate::cue::{Decision, Preshape, VisualCue};
 use crate::hand::HandError;
@@ -212,7 +212,7 @@ fn print_summary(summary: &Summary, out: &Path) {
 /// `preshape haptic`.
 pub fn haptic(scene: &Scene, opts: &RunOptions, episodes: u64, seed: u64, out: &Path) -> Result<(), CommandError> {
     let p = pipeline(scene, opts, seed)?;
-    let _lock = OutLock::acquire(out)?;
+    let _lock = OutLock::acquire_for(out, &RUN_FILES)?;
     let summary = super::haptic::run_haptic(&p, opts, episodes, out)?;
     print_summary(&summary, out);
     Ok(())
@@ -255,7 +255,7 @@ pub fn learn(
         return Err(bad_input("--checkpoint-every must be at least 1"));
     }
     let p = pipeline(scene, opts, seed)?;
-    let _lock = OutLock::acquire(out)?;
+    let _lock = OutLock::acquire_for(out, &RUN_FILES)?;
     let t0 = std::time::Instant::now();
     let run = run_online(&p, opts, episodes, out, resume, checkpoint_every)?;
     let recs = &run.records;
@@ -293,7 +293,7 @@ pub fn compare(
     out: &Path,
 ) -> Result<(), CommandError> {
     let p = pipeline(scene, opts, seed)?;
-    let _lock = OutLock::acquire(out)?;
+    let _lock = OutLock::acquire_for(out, &RUN_FILES)?;
     let summary = super::compare::run_compare(&p, opts, train, test, out)?;
     print_summary(&summary, out);
     Ok(())
@@ -328,7 +328,12 @@ pub fn render(
 pub fn gallery(scene: &Scene, opts: &RunOptions, seed: u64, out: &Path) -> Result<(), CommandError> {
     let p = pipeline(scene, opts, seed)?;
     ensure_dir(out)?;
-    let _lock = OutLock::acquire(out)?;
+    let names: Vec<String> = Category::ALL
+        .iter()
+        .flat_map(|c| [format!("{c}.png"), format!("grasp_{c}.png")])
+        .chain(["contact_sheet.png".into(), "salient.png".into()])
+        .collect();
+    let _lock = OutLock::acquire_for(out, &names.iter().map(String::as_str).collect::<Vec<_>>())?;
     let save_gray = |name: &str, img: &GrayImage| write_png_atomic(&out.join(name), img);
     for cat in Category::ALL {
         save_gray(&format!("{cat}.png"), &p.trial(Phase::Train.key(0), Some(cat)).image)?;

@@ -18,6 +18,18 @@ use serde::Serialize;
 /// The name of the lock file in an output folder.
 pub const LOCK_FILE: &str = ".preshape.lock";
 
+/// The files `haptic`, `learn` and `compare` write into their output folder.
+pub const RUN_FILES: [&str; 8] = [
+    "episodes.jsonl",
+    "learner.json",
+    "summary.json",
+    "histograms.csv",
+    "histograms.png",
+    "learning_curve.csv",
+    "learning_curve.png",
+    "features.png",
+];
+
 /// Why an output could not be written; always names the path.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
@@ -186,6 +198,16 @@ pub struct OutLock {
 }
 
 impl OutLock {
+    /// Takes the lock of `dir` ([`OutLock::acquire`]) and checks, before any
+    /// work, that each of `files` in it is absent or a regular file.
+    pub fn acquire_for(dir: &Path, files: &[&str]) -> Result<Self, OutputError> {
+        let lock = Self::acquire(dir)?;
+        for f in files {
+            check_replaceable(&dir.join(f))?;
+        }
+        Ok(lock)
+    }
+
     /// Creates `dir` if needed and takes its lock, or fails naming the holder's PID.
     pub fn acquire(dir: &Path) -> Result<Self, OutputError> {
         ensure_dir(dir)?;
