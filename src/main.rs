@@ -33,9 +33,22 @@ struct Common {
     /// Hand model (URDF); without it the embedded robots/stanford_jpl_hand.urdf is used.
     #[arg(long, global = true, value_name = "FILE")]
     urdf: Option<PathBuf>,
-    /// Worker threads (default: all cores).
-    #[arg(long, global = true, value_name = "N")]
-    threads: Option<usize>,
+    /// Worker threads, 1 to 1024 (default: all cores).
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
+}
+
+/// The most episodes (or test objects) a run takes: far more than any
+/// experiment needs (10⁷ grasps are days of compute), few enough that a typo
+/// cannot ask for an impossible run.
+const MAX_EPISODES: u64 = 10_000_000;
+
+fn episodes(s: &str) -> Result<u64, String> {
+    let n: u64 = s.parse().map_err(|e| format!("{e}"))?;
+    if n > MAX_EPISODES {
+        return Err(format!("at most {MAX_EPISODES}, got {n}"));
+    }
+    Ok(n)
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -80,8 +93,8 @@ enum Command {
     },
     /// Blind two- and three-finger grasps of the same objects (conditions haptic2, haptic3).
     Haptic {
-        /// Number of objects.
-        #[arg(long, default_value_t = 120)]
+        /// Number of objects (at most 10,000,000).
+        #[arg(long, default_value_t = 120, value_parser = episodes)]
         episodes: u64,
         /// Run seed.
         #[arg(long, default_value_t = 1)]
@@ -92,8 +105,8 @@ enum Command {
     },
     /// On-line learning from empty feature sets (Algorithm 6.2, condition online).
     Learn {
-        /// Number of episodes.
-        #[arg(long, default_value_t = 400)]
+        /// Number of episodes (at most 10,000,000).
+        #[arg(long, default_value_t = 400, value_parser = episodes)]
         episodes: u64,
         /// Run seed.
         #[arg(long, default_value_t = 1)]
@@ -110,11 +123,11 @@ enum Command {
     },
     /// On-line training, then haptic2 / haptic3 / cued / oracle on the same test objects.
     Compare {
-        /// On-line training episodes.
-        #[arg(long, default_value_t = 300)]
+        /// On-line training episodes (at most 10,000,000).
+        #[arg(long, default_value_t = 300, value_parser = episodes)]
         train: u64,
-        /// Test objects (each grasped under every condition).
-        #[arg(long, default_value_t = 200)]
+        /// Test objects, each grasped under every condition (at most 10,000,000).
+        #[arg(long, default_value_t = 200, value_parser = episodes)]
         test: u64,
         /// Run seed.
         #[arg(long, default_value_t = 1)]
@@ -131,8 +144,8 @@ enum Command {
         /// Run seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Number of images; more than one are laid out as a contact sheet.
-        #[arg(long, default_value_t = 1)]
+        /// Number of images (1 to 1024); more than one are laid out as a contact sheet.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1024))]
         count: u32,
         /// Output PNG.
         #[arg(long, value_name = "PNG")]
@@ -182,10 +195,10 @@ fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
     let c = cli.common;
     let scene = inputs::load_scene(c.scene.as_deref(), &c.set)?;
     if let Some(n) = c.threads {
-        if n == 0 {
-            return Err(CommandError::BadInput("--threads must be at least 1".into()));
-        }
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| CommandError::Run(e.to_string()))?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build_global()
+            .map_err(|e| CommandError::Run(e.to_string()))?;
     }
     let opts = RunOptions { quiet: c.quiet, urdf: c.urdf };
     match cli.command {

@@ -151,3 +151,22 @@ fn scene_shapes_are_strict_and_overrides_are_blamed_for_their_own_errors() {
         assert!(err.contains(&format!("--set {key}")), "{set}: {err}");
     }
 }
+
+#[test]
+fn counts_that_cannot_be_run_are_refused_up_front() {
+    // Each of these allocated or spawned far beyond the machine and aborted.
+    for args in [
+        &["haptic", "--episodes", "100000000000000", "--out", "/tmp/preshape-never"][..],
+        &["compare", "--train", "0", "--test", "10000000000000000", "--out", "/tmp/preshape-never"],
+        &["learn", "--episodes", "18446744073709551615", "--out", "/tmp/preshape-never"],
+        &["render", "--count", "4000000000", "--out", "/tmp/preshape-never.png"],
+        &["render", "--threads", "100000", "--out", "/tmp/preshape-never.png"],
+        &["render", "--threads", "0", "--out", "/tmp/preshape-never.png"],
+        &["learn", "--checkpoint-every", "0", "--out", "/tmp/preshape-never"],
+    ] {
+        let (code, err) = preshape(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    assert!(!std::path::Path::new("/tmp/preshape-never").exists());
+}

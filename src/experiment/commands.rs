@@ -299,6 +299,9 @@ pub fn compare(
     Ok(())
 }
 
+/// The most images `render --count` lays out (all are held in memory).
+pub const MAX_RENDER_COUNT: u32 = 1024;
+
 /// `preshape render`: one image, or `count` images as a contact sheet.
 pub fn render(
     scene: &Scene,
@@ -308,8 +311,8 @@ pub fn render(
     count: u32,
     out: &Path,
 ) -> Result<(), CommandError> {
-    if count == 0 {
-        return Err(bad_input("--count must be at least 1"));
+    if !(1..=MAX_RENDER_COUNT).contains(&count) {
+        return Err(bad_input(format!("--count must be in [1, {MAX_RENDER_COUNT}], got {count}")));
     }
     let p = pipeline(scene, opts, seed)?;
     let images: Vec<GrayImage> = (0..count as u64).map(|i| p.trial(Phase::Train.key(i), object).image).collect();

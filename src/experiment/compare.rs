@@ -52,7 +52,7 @@ pub fn run_compare(
     cue.learner.set_frozen(true);
     // The on-line log already holds the training episodes; the test phase is appended to it.
     let pb = bar(test, "test", opts.quiet);
-    let mut test_recs: Vec<EpisodeRecord> = Vec::with_capacity(4 * test as usize);
+    let mut test_recs: Vec<EpisodeRecord> = Vec::with_capacity(4 * test.min(1 << 16) as usize);
     let mut test_images = Vec::new();
     ordered_par_map(
         0..test,

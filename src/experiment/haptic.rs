@@ -37,7 +37,7 @@ pub fn run_haptic(p: &Pipeline<'_>, opts: &RunOptions, episodes: u64, out: &Path
     ensure_dir(out)?;
     let mut log = JsonlWriter::create(&out.join("episodes.jsonl"))?;
     let pb = bar(episodes, "haptic", opts.quiet);
-    let mut records: Vec<EpisodeRecord> = Vec::with_capacity(2 * episodes as usize);
+    let mut records: Vec<EpisodeRecord> = Vec::with_capacity(2 * episodes.min(1 << 16) as usize);
     ordered_par_map(
         0..episodes,
         |i| blind_records(p, Phase::Train, i),
