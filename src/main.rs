@@ -33,9 +33,22 @@ struct Common {
     /// Hand model (URDF); without it the embedded robots/stanford_jpl_hand.urdf is used.
     #[arg(long, global = true, value_name = "FILE")]
     urdf: Option<PathBuf>,
-    /// Worker threads (default: all cores).
-    #[arg(long, global = true, value_name = "N")]
-    threads: Option<usize>,
+    /// Worker threads, 1 to 1024 (default: all cores).
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
+}
+
+/// The most episodes (or test objects) a run takes: far more than any
+/// experiment needs (10⁷ grasps are days of compute), few enough that a typo
+/// cannot ask for an impossible run.
+const MAX_EPISODES: u64 = 10_000_000;
+
+fn episodes(s: &str) -> Result<u64, String> {
+    let n: u64 = s.parse().map_err(|e| format!("{e}"))?;
+    if n > MAX_EPISODES {
+        return Err(format!("at most {MAX_EPISODES}, got {n}"));
+    }
+    Ok(n)
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -80,8 +93,8 @@ enum Command {
     },
     /// Blind two- and three-finger grasps of the same objects (conditions haptic2, haptic3).
     Haptic {
-        /// Number of objects.
-        #[arg(long, default_value_t = 120)]
+        /// Number of objects (at most 10,000,000).
+        #[arg(long, default_value_t = 120, value_parser = episodes)]
         episodes: u64,
         /// Run seed.
         #[arg(long, default_value_t = 1)]
@@ -92,8 +105,8 @@ enum Command {
     },
     /// On-line learning from empty feature sets (Algorithm 6.2, condition online).
     Learn {
-        /// Number of episodes.
-        #[arg(long, default_value_t = 400)]
+        /// Number of episodes (at most 10,000,000).
+        #[arg(long, default_value_t = 400, value_parser = episodes)]
         episodes: u64,
         /// Run seed.
         #[arg(long, default_value_t = 1)]
@@ -101,17 +114,20 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out/learn")]
         out: PathBuf,
-        /// Continue an interrupted run in --out.
+        /// Continue an interrupted run in --out (same scene, --set, --urdf and seed).
         #[arg(long)]
         resume: bool,
+        /// Checkpoint the learner every N episodes (default: every 2 s of wall time).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+        checkpoint_every: Option<u64>,
     },
     /// On-line training, then haptic2 / haptic3 / cued / oracle on the same test objects.
     Compare {
-        /// On-line training episodes.
-        #[arg(long, default_value_t = 300)]
+        /// On-line training episodes (at most 10,000,000).
+        #[arg(long, default_value_t = 300, value_parser = episodes)]
         train: u64,
-        /// Test objects (each grasped under every condition).
-        #[arg(long, default_value_t = 200)]
+        /// Test objects, each grasped under every condition (at most 10,000,000).
+        #[arg(long, default_value_t = 200, value_parser = episodes)]
         test: u64,
         /// Run seed.
         #[arg(long, default_value_t = 1)]
@@ -128,8 +144,8 @@ enum Command {
         /// Run seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Number of images; more than one are laid out as a contact sheet.
-        #[arg(long, default_value_t = 1)]
+        /// Number of images (1 to 1024); more than one are laid out as a contact sheet.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1024))]
         count: u32,
         /// Output PNG.
         #[arg(long, value_name = "PNG")]
@@ -150,6 +166,10 @@ enum Command {
         /// Input image (PNG, converted to grayscale).
         #[arg(long, value_name = "PNG")]
         image: PathBuf,
+        /// Refuse images of more pixels (width x height, read from the header before decoding).
+        #[arg(long, value_name = "N", default_value_t = preshape::experiment::inputs::DEFAULT_MAX_PIXELS,
+              value_parser = clap::value_parser!(u64).range(1..))]
+        max_pixels: u64,
         /// Draw the salient points into this PNG.
         #[arg(long, value_name = "PNG")]
         out: Option<PathBuf>,
@@ -163,26 +183,22 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(preshape::experiment::CommandError::BadInput(msg)) => {
-            eprintln!("preshape: error: {msg}");
-            ExitCode::from(2)
-        }
         Err(e) => {
             eprintln!("preshape: error: {e}");
-            ExitCode::from(1)
+            ExitCode::from(e.exit_code())
         }
     }
 }
 
 fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
-    use preshape::experiment::{commands, CommandError, RunOptions};
+    use preshape::experiment::{commands, inputs, CommandError, RunOptions};
     let c = cli.common;
-    let scene = preshape::scene::load(c.scene.as_deref(), &c.set).map_err(|e| CommandError::BadInput(e.to_string()))?;
+    let scene = inputs::load_scene(c.scene.as_deref(), &c.set)?;
     if let Some(n) = c.threads {
-        if n == 0 {
-            return Err(CommandError::BadInput("--threads must be at least 1".into()));
-        }
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| CommandError::Run(e.to_string()))?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build_global()
+            .map_err(|e| CommandError::Run(e.to_string()))?;
     }
     let opts = RunOptions { quiet: c.quiet, urdf: c.urdf };
     match cli.command {
@@ -190,12 +206,16 @@ fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
             commands::grasp(&scene, &opts, object.into(), fingers, azimuth, seed, json, render.as_deref())
         }
         Command::Haptic { episodes, seed, out } => commands::haptic(&scene, &opts, episodes, seed, &out),
-        Command::Learn { episodes, seed, out, resume } => commands::learn(&scene, &opts, episodes, seed, &out, resume),
+        Command::Learn { episodes, seed, out, resume, checkpoint_every } => {
+            commands::learn(&scene, &opts, episodes, seed, &out, resume, checkpoint_every)
+        }
         Command::Compare { train, test, seed, out } => commands::compare(&scene, &opts, train, test, seed, &out),
         Command::Render { object, seed, count, out } => {
             commands::render(&scene, &opts, object.map(Into::into), seed, count, &out)
         }
         Command::Gallery { out, seed } => commands::gallery(&scene, &opts, seed, &out),
-        Command::Features { image, out, json } => commands::features(&scene, &opts, &image, out.as_deref(), json),
+        Command::Features { image, max_pixels, out, json } => {
+            commands::features(&scene, &opts, &image, max_pixels, out.as_deref(), json)
+        }
     }
 }
