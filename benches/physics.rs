@@ -99,7 +99,7 @@ fn bench(c: &mut Criterion) {
             let out = run_grasp(&mut w, &plan, &cp);
             let lift = (out.contacts.len() == fingers.count()).then(|| w.lift_test(2.0));
             steps += w.steps();
-            held += lift.is_some_and(|l| l.held) as u64;
+            held += lift.as_ref().is_some_and(|l| l.held) as u64;
             n += 1;
             lift
         })

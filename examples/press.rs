@@ -367,7 +367,7 @@ fn print_table(v: &Value) {
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    let scene = preshape::scene::load(None, &args.overrides)?;
+    let scene = preshape::experiment::inputs::load_scene(None, &args.overrides)?;
     let set = match args.fingers {
         2 => FingerSet::Pair01,
         3 => FingerSet::Triple,

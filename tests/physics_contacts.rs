@@ -12,7 +12,7 @@ use preshape::world::{Category, GraspWorld};
 
 #[test]
 fn fingertips_barely_penetrate_and_reported_contacts_lie_on_the_surface() {
-    let scene = preshape::scene::load(None, &["hand.sensor_noise=false".to_string()]).unwrap();
+    let scene = preshape::experiment::inputs::load_scene(None, &["hand.sensor_noise=false".to_string()]).unwrap();
     let p = Pipeline::new(&scene, 23).unwrap();
     let (mut penetration, mut surface_gap) = (Vec::new(), Vec::new());
     let mut grasps = 0;

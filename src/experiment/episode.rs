@@ -210,7 +210,10 @@ impl<'a> Pipeline<'a> {
             converged: o.converged,
             held: grasp.lift.as_ref().map(|l| l.held),
             mu_lift: grasp.mu_lift,
-            lift_predicted: grasp.lift.as_ref().map(|_| grasp.mu_lift.is_some_and(|m| m < self.scene.hand.fingertip_friction)),
+            lift_predicted: grasp
+                .lift
+                .as_ref()
+                .map(|_| grasp.mu_lift.is_some_and(|m| m < self.scene.hand.fingertip_friction)),
             penetration_mm: grasp.lift.as_ref().map(|l| l.penetration * 1e3),
             lift_rotation_deg: grasp.lift.as_ref().map(|l| l.rotation.to_degrees()),
             lift_slip_mm: grasp.lift.as_ref().map(|l| l.slip * 1e3),

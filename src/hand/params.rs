@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_positive, check_range, ParamError};
+use crate::params::{check_range, ParamError};
 
 /// Parameters of the simulated hand, its motors and its fingertip sensors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -172,10 +172,10 @@ impl HandParams {
         check_range("arm_turn_rate", self.arm_turn_rate, 0.1, 100.0)?;
         check_range("settle_time", self.settle_time, 0.0, 1.0)?;
         check_range("probe_retract", self.probe_retract, 0.0005, 0.02)?;
-        check_positive("motor_stiffness", self.motor_stiffness)?;
-        check_positive("press_stiffness", self.press_stiffness)?;
+        check_range("motor_stiffness", self.motor_stiffness, 1e-3, 1e3)?;
+        check_range("press_stiffness", self.press_stiffness, 1e-3, 1e3)?;
         check_range("motor_damping", self.motor_damping, 0.0, 10.0)?;
-        check_positive("motor_max_torque", self.motor_max_torque)?;
+        check_range("motor_max_torque", self.motor_max_torque, 1e-3, 100.0)?;
         check_range("dt", self.dt, 1e-4, 0.005)?;
         check_range("solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
         check_range("contact_frequency", self.contact_frequency, 1.0, 1e5)?;
@@ -190,9 +190,9 @@ impl HandParams {
         check_range("hold_time", self.hold_time, 0.0, 5.0)?;
         check_range("grip_tangential_stiffness", self.grip_tangential_stiffness, 0.0, 1e5)?;
         check_range("grip_tangential_damping", self.grip_tangential_damping, 0.0, 100.0)?;
-        check_positive("grip_motor_stiffness", self.grip_motor_stiffness)?;
+        check_range("grip_motor_stiffness", self.grip_motor_stiffness, 1e-3, 1e3)?;
         check_range("grip_motor_damping", self.grip_motor_damping, 0.0, 10.0)?;
-        check_positive("max_slip", self.max_slip)
+        check_range("max_slip", self.max_slip, 1e-5, 0.1)
     }
 }
 

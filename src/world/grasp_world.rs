@@ -165,7 +165,7 @@ impl GraspWorld {
         ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
         ip.num_solver_iterations = params.solver_iterations;
         ip.contact_recycling = false; // sensors read fresh manifolds every step
-        // Stiff contacts (see `HandParams::contact_frequency` and the module doc).
+                                      // Stiff contacts (see `HandParams::contact_frequency` and the module doc).
         let zeta = params.contact_damping_ratio as f32;
         ip.contact_softness = SpringCoefficients::new(params.contact_frequency as f32, zeta);
         ip.static_contact_softness = SpringCoefficients::new(params.static_contact_frequency as f32, zeta);

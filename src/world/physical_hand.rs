@@ -174,7 +174,8 @@ impl GraspWorld {
         let limit = p.travel_limit.min(dist_axis);
         let reach = self.reachable_along(i, start, dir, limit, self.target(i));
         // Speed profile only: where the fingertip sphere would first meet the object.
-        let slow_from = self.tip_time_of_impact(start, dir, reach).map_or(reach, |t| (t - p.slowdown_distance).max(0.0));
+        let slow_from =
+            self.tip_time_of_impact(start, dir, reach).map_or(reach, |t| (t - p.slowdown_distance).max(0.0));
         let time = slow_from / p.move_speed + (reach - slow_from) / p.approach_speed + p.max_approach_time;
         let mut s = 0.0;
         for _ in 0..(time / p.dt).ceil() as usize {
@@ -339,8 +340,11 @@ impl GraspWorld {
         let (pose0, palm0) = (self.object_pose(), self.palm_pose());
         // The object's material points under the fingertips: how far each ends up from its
         // fingertip's contact is the slip of that contact in the grip.
-        let material: Vec<(FingerId, Vector)> =
-            grip.iter().zip(&outcome.grip).map(|((i, ..), c)| (*i, pose0.inverse_transform_point(v3(c.position)))).collect();
+        let material: Vec<(FingerId, Vector)> = grip
+            .iter()
+            .zip(&outcome.grip)
+            .map(|((i, ..), c)| (*i, pose0.inverse_transform_point(v3(c.position))))
+            .collect();
         let lift_steps = n(p.lift_time).max(1);
         for k in 1..=lift_steps {
             // A smooth (cosine) velocity profile: a sudden start would demand an inertial
@@ -503,7 +507,12 @@ impl Fingertips for GraspWorld {
         for s in smooth_steps(time, p.dt) {
             let at = |a: f64, b: f64| a + (b - a) * s;
             let azimuth = palm0.azimuth + turn * s;
-            self.move_palm(PalmPose { x: at(palm0.x, palm.x), y: at(palm0.y, palm.y), z: at(palm0.z, palm.z), azimuth });
+            self.move_palm(PalmPose {
+                x: at(palm0.x, palm.x),
+                y: at(palm0.y, palm.y),
+                z: at(palm0.z, palm.z),
+                azimuth,
+            });
             for i in 0..NUM_FINGERS {
                 self.command(i, [0, 1, 2].map(|j| at(start[i][j], swung[i][j])));
             }
