@@ -53,7 +53,8 @@ try:
     import numpy as np
     import mujoco
 except ImportError as err:  # pragma: no cover - depends on the machine
-    print(f"press.py: {err.name or err} is not installed; run tools/crosscheck/install.sh", file=sys.stderr)
+    print(f"press.py: the Python package {err.name or err} is not installed (the cross-check needs mujoco and "
+          "numpy); run tools/crosscheck/install.sh", file=sys.stderr)
     sys.exit(2)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -121,7 +122,7 @@ class Scene:
             name="table", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.5, 0.5, 0.01],
             contype=TABLE_BITS, conaffinity=HAND_BITS, condim=3, solref=self.solref, solimp=self.solimp,
         )
-        arm = world.add_body(name="arm", mocap=True, pos=palm_pos, quat=palm_quat)
+        world.add_body(name="arm", mocap=True, pos=palm_pos, quat=palm_quat)
         weld = spec.add_equality(
             type=mujoco.mjtEq.mjEQ_WELD, name1="arm", name2="palm", objtype=mujoco.mjtObj.mjOBJ_BODY,
             solref=self.solref, solimp=self.solimp,
@@ -130,7 +131,6 @@ class Scene:
         # quaternion), torque scale 1. Stated in full: MjSpec's default equality data is a
         # connect's, whose anchor (0, 1, 0) would weld the palm through a 1 m lever.
         weld.data = [0.0] * 10 + [1.0] + [0.0] * (len(weld.data) - 11)
-        del arm
         cube_rep = report["cube"]
         side, height = cube_rep["side"], cube_rep["height"]
         cube = world.add_body(name="cube", pos=cube_rep["pose_start"]["position"],
@@ -150,18 +150,20 @@ class Scene:
         motor = report["motor"]
         for f in report["fingers"]:
             i = f["finger"]
-            for k, jname in enumerate(JOINTS):
+            for jname in JOINTS:
                 act = spec.add_actuator(name=f"f{i}_{jname}_motor", target=f"f{i}_{jname}",
                                         trntype=mujoco.mjtTrn.mjTRN_JOINT)
                 act.set_to_position(kp=f["stiffness"], kv=motor["damping"])
                 act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
                 act.forcerange = [-motor["max_torque"], motor["max_torque"]]
-                del k
         self.spec = spec
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
         m = self.model
-        name = lambda obj, n: mujoco.mj_name2id(m, obj, n)  # noqa: E731
+
+        def name(obj, n: str) -> int:
+            return mujoco.mj_name2id(m, obj, n)
+
         self.palm_body = name(mujoco.mjtObj.mjOBJ_BODY, "palm")
         self.cube_body = name(mujoco.mjtObj.mjOBJ_BODY, "cube")
         self.cube_geom = name(mujoco.mjtObj.mjOBJ_GEOM, "cube")
@@ -386,7 +388,9 @@ def run_lift(scene: Scene) -> dict:
             for k, a in enumerate(scene.act[i]):
                 d.ctrl[a] = q[k] + tau[k] / km
 
-    steps = lambda t: round(t / dt)  # noqa: E731
+    def steps(t: float) -> int:
+        return round(t / dt)
+
     squeeze = max(1, steps(lp["squeeze_time"]))
     for k in range(1, squeeze + 1):
         grip_all(k / squeeze)

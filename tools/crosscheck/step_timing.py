@@ -7,12 +7,14 @@ For the two-finger press (thumb and finger 1) and the three-finger press on the 
 * rapier: `cargo run --release --example press -- --time-steps N --repeats R --json`, which
   settles the press for 0.2 s and then times N steps per repeat (median of the repeats);
 * MuJoCo: the scene of `press.py` (same URDF, state, gains, dt; implicitfast, Newton, elliptic
-  cones) built from the press report, settled for the same 0.2 s, then N steps per repeat with
+  cones) built from the press report, each repeat from the reported state, settled for the same
+  0.2 s, then N steps with
   `mujoco.mj_step(model, data, nstep=N)` (one call, no Python in the loop), on one thread
   (MuJoCo steps single-threaded unless a thread pool is installed, and none is here).
 
-Prints µs per world step for both and the ratio rapier / MuJoCo. Both run one after the other in
-this process's machine; other load on the machine inflates both, so the load average is printed.
+Prints µs per world step for both (median and fastest repeat) and the ratios rapier / MuJoCo. Both
+run one after the other on this machine; other load inflates both and unevenly, so the load
+average is printed, and on a busy machine the fastest repeats are the fairer comparison.
 
 Usage:
     python3 tools/crosscheck/step_timing.py [--steps 2000] [--repeats 5] [--fingers 2 3] [--set KEY=VALUE ...]
@@ -45,20 +47,22 @@ def time_rapier(fingers: int, steps: int, repeats: int, overrides: list[str]) ->
 
 
 def time_mujoco(report: dict, steps: int, repeats: int, settle_time: float = 0.2) -> dict:
-    """µs per mj_step of the press scene built from `report`, after `settle_time` seconds."""
+    """µs per mj_step of the press scene built from `report`. Each repeat starts from the reported
+    state and settles for `settle_time` seconds first: MuJoCo's soft friction lets the cube creep
+    on the table, and over tens of seconds of pressing the thumb of the three-finger press lets go."""
     scene = press.Scene(report, None, press.DEFAULT_SOLIMP, "elliptic", 1.0)
     m, d = scene.model, scene.data
-    mujoco.mj_step(m, d, nstep=max(1, round(settle_time / report["dt"])))
     per_step, iters, nefc = [], [], []
     for _ in range(max(1, repeats)):
+        scene.reset()
+        mujoco.mj_step(m, d, nstep=max(1, round(settle_time / report["dt"])))
         t0 = time.perf_counter()
         mujoco.mj_step(m, d, nstep=steps)
         per_step.append((time.perf_counter() - t0) * 1e6 / steps)
         iters.append(int(d.solver_niter[0]))
         nefc.append(int(d.nefc))
-    touching = all(scene.contact(i) is not None for i in report["fingers_pressing"])
-    if not touching:
-        raise RuntimeError("a fingertip lost contact in MuJoCo while the steps were timed")
+        if not all(scene.contact(i) is not None for i in report["fingers_pressing"]):
+            raise RuntimeError("a fingertip lost contact in MuJoCo while the steps were timed")
     return {"us_per_step": per_step, "us_per_step_median": statistics.median(per_step),
             "solver_iterations_last_step": iters, "constraint_rows": nefc, "nv": m.nv}
 
@@ -77,22 +81,24 @@ def main() -> int:
         report = press.run_preshape(k, args.overrides)
         mj = time_mujoco(report, args.steps, args.repeats)
         ratio = rapier["us_per_step_median"] / mj["us_per_step_median"]
-        rows.append((k, rapier, mj, ratio))
-        results.append({"fingers": k, "rapier": rapier, "mujoco": mj, "ratio": ratio})
+        ratio_min = min(rapier["us_per_step"]) / min(mj["us_per_step"])
+        rows.append((k, rapier, mj, ratio, ratio_min))
+        results.append({"fingers": k, "rapier": rapier, "mujoco": mj, "ratio_median": ratio, "ratio_min": ratio_min})
     load = os.getloadavg()
     print(f"{args.steps} steps x {args.repeats} repeats per simulator, dt {rows[0][1]['dt']} s, one thread each; "
           f"MuJoCo {mujoco.__version__}; load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} "
           f"on {os.cpu_count()} cores")
-    print(f"{'fingers':>7} {'rapier us/step':>15} {'(range)':>15} {'MuJoCo us/step':>15} {'(range)':>15} "
-          f"{'rapier/MuJoCo':>14}")
-    for k, r, m, ratio in rows:
-        rr = f"{min(r['us_per_step']):.1f}-{max(r['us_per_step']):.1f}"
-        mr = f"{min(m['us_per_step']):.1f}-{max(m['us_per_step']):.1f}"
-        print(f"{k:>7} {r['us_per_step_median']:>15.1f} {rr:>15} {m['us_per_step_median']:>15.1f} {mr:>15} "
-              f"{ratio:>14.1f}")
+    print("µs per world step, median (fastest-slowest repeat); ratio rapier / MuJoCo of the medians and of "
+          "the fastest repeats")
+    print(f"{'fingers':>7} {'rapier':>24} {'MuJoCo':>24} {'ratio (median)':>15} {'ratio (fastest)':>16}")
+    for k, r, m, ratio, ratio_min in rows:
+        rr = f"{r['us_per_step_median']:.1f} ({min(r['us_per_step']):.1f}-{max(r['us_per_step']):.1f})"
+        mr = f"{m['us_per_step_median']:.1f} ({min(m['us_per_step']):.1f}-{max(m['us_per_step']):.1f})"
+        print(f"{k:>7} {rr:>24} {mr:>24} {ratio:>15.1f} {ratio_min:>16.1f}")
     print(f"rapier: {rows[0][1]['solver_iterations']} solver iterations; MuJoCo: Newton, "
-          f"{', '.join(str(m['solver_iterations_last_step'][-1]) for _, _, m, _ in rows)} iterations and "
-          f"{', '.join(str(m['constraint_rows'][-1]) for _, _, m, _ in rows)} constraint rows in the last step")
+          f"{', '.join(str(m['solver_iterations_last_step'][-1]) for _, _, m, _, _ in rows)} iterations and "
+          f"{', '.join(str(m['constraint_rows'][-1]) for _, _, m, _, _ in rows)} constraint rows in the last step "
+          f"({', '.join(str(k) for k, *_ in rows)} fingers)")
     if args.json_out:
         with open(args.json_out, "w", encoding="utf-8") as fh:
             json.dump(results, fh)
