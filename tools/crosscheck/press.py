@@ -112,9 +112,7 @@ class Scene:
         for g in spec.geoms:
             g.contype, g.conaffinity, g.condim = 0, TABLE_BITS, 3
             g.solref, g.solimp = self.solref, self.solimp
-            if g.parent.name.endswith("_tip"):
-                g.name = g.parent.name + "_geom"
-            elif not g.name:
+            if not g.name:  # the URDF's geoms are unnamed; the pairs below name the fingertips'
                 g.name = g.parent.name + "_geom"
 
         world = spec.worldbody
