@@ -25,9 +25,11 @@
   With link lengths 50 + 40 mm (the real hand's phalanges are of this order) a fingertip centre
   reaches every point 10-90 mm from its flexion axis, i.e. horizontal radii 5-55 mm from the palm
   axis at contact height at the azimuths the controller uses (thumb 0 +-60 deg, finger 1 90-180
-  deg +-40, finger 2 240 +-40 deg). The abduction range of +-95 deg is wider than the real hand's:
+  deg +-40, finger 2 240 +-40 deg). The abduction range of +-149 deg is wider than the real hand's:
   it lets the finger plane face any direction (with the fingertip either side of the base), which
-  the two-finger grasp with finger 1 at 180 deg and the probing motions need.
+  the two-finger grasp with finger 1 at 180 deg and the probing motions need: with +-95 deg,
+  finger 1 works at the edge of its range there, and a probe that crosses it would have to swing
+  the finger onto the other IK branch, across the object (every motion is simulated).
   The "elbow" (joint 3) is kept outward (flex2 >= 0): the proximal link leans outward, clearing the
   object's top edge, and the distal link curls back in toward the contact.
 
@@ -95,7 +97,7 @@
       <geometry><sphere radius="0.008"/></geometry>
     </collision>
   </link>
-  <!-- Joint 1 (abduction): vertical axis, +-95 deg. -->
+  <!-- Joint 1 (abduction): vertical axis, +-149 deg. -->
   <joint name="f0_abduction" type="revolute">
     <parent link="palm"/>
     <child link="f0_knuckle"/>
@@ -175,7 +177,7 @@
       <geometry><sphere radius="0.008"/></geometry>
     </collision>
   </link>
-  <!-- Joint 1 (abduction): vertical axis, +-95 deg. -->
+  <!-- Joint 1 (abduction): vertical axis, +-149 deg. -->
   <joint name="f1_abduction" type="revolute">
     <parent link="palm"/>
     <child link="f1_knuckle"/>
@@ -255,7 +257,7 @@
       <geometry><sphere radius="0.008"/></geometry>
     </collision>
   </link>
-  <!-- Joint 1 (abduction): vertical axis, +-95 deg. -->
+  <!-- Joint 1 (abduction): vertical axis, +-149 deg. -->
   <joint name="f2_abduction" type="revolute">
     <parent link="palm"/>
     <child link="f2_knuckle"/>

@@ -81,17 +81,17 @@ fn every_reproducer_exits_2_naming_file_element_and_problem() {
         ("zero_axis", once(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 0"/>"#), vec!["f0_abduction", "<axis>"]),
         (
             "infinite_limits",
-            once(r#"lower="-1.66" upper="1.66""#, r#"lower="-inf" upper="inf""#),
+            once(r#"lower="-2.6" upper="2.6""#, r#"lower="-inf" upper="inf""#),
             vec!["f0_abduction", "<limit> lower", "inf"],
         ),
         (
             "limits_exclude_zero",
-            once(r#"lower="-1.66" upper="1.66""#, r#"lower="0.5" upper="1.66""#),
+            once(r#"lower="-2.6" upper="2.6""#, r#"lower="0.5" upper="2.6""#),
             vec!["f0_abduction", "excludes 0"],
         ),
         (
             "inverted_limits",
-            once(r#"lower="-1.66" upper="1.66""#, r#"lower="1.66" upper="-1.66""#),
+            once(r#"lower="-2.6" upper="2.6""#, r#"lower="2.6" upper="-2.6""#),
             vec!["f0_abduction", "above upper"],
         ),
         (
