@@ -187,16 +187,11 @@ impl GraspWorld {
                 }
             }
             self.step();
-            if let Some(c) = self.exact_contact(i) {
-                if c.force > p.touch_force {
-                    self.press(i, &c, c.normal, p.hold_force, p.press_stiffness);
-                    return Ok(Approach::Touch(self.report(c)));
-                }
-            }
-            if self.link_force(Some(i)) > p.touch_force {
-                // The phalanx, not the fingertip, met the object: stop where the finger is.
-                self.command(i, self.joint_angles(i));
-                return Ok(Approach::Miss { travel: s });
+            match self.guard(i) {
+                Some(Moved::Touched(c)) => return Ok(Approach::Touch(c)),
+                // The phalanx, not the fingertip, met the object: the finger stopped there.
+                Some(_) => return Ok(Approach::Miss { travel: s }),
+                None => {}
             }
         }
         Ok(Approach::Miss { travel: s })
@@ -228,21 +223,30 @@ impl GraspWorld {
         for q in path {
             self.command(i, q);
             self.step();
-            if !guarded {
-                continue;
-            }
-            if let Some(c) = self.exact_contact(i) {
-                if c.force > p.touch_force {
-                    self.press(i, &c, c.normal, p.hold_force, p.press_stiffness);
-                    return Ok(Moved::Touched(self.report(c)));
+            if guarded {
+                if let Some(end) = self.guard(i) {
+                    return Ok(end);
                 }
-            }
-            if self.link_force(Some(i)) > p.touch_force {
-                self.command(i, self.joint_angles(i));
-                return Ok(Moved::Blocked);
             }
         }
         Ok(Moved::Arrived)
+    }
+
+    /// The guard of a moving finger `i` after a step: its fingertip senses the touch force
+    /// (the finger then presses with `hold_force`; the noisy reading is returned), or one of its
+    /// phalanges presses on the object (the finger stops where it is); `None` otherwise.
+    fn guard(&mut self, i: FingerId) -> Option<Moved> {
+        let p = &self.params;
+        let (touch, hold, stiffness) = (p.touch_force, p.hold_force, p.press_stiffness);
+        if let Some(c) = self.exact_contact(i).filter(|c| c.force > touch) {
+            self.press(i, &c, c.normal, hold, stiffness);
+            return Some(Moved::Touched(self.report(c)));
+        }
+        if self.link_force(Some(i)) > touch {
+            self.command(i, self.joint_angles(i));
+            return Some(Moved::Blocked);
+        }
+        None
     }
 
     /// Steps for `HandParams::settle_time` with the current targets.
