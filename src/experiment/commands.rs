@@ -152,6 +152,7 @@ pub fn grasp(
             "slip_mm": l.slip * 1e3,
             "rotation_deg": l.rotation.to_degrees(),
             "penetration_mm": l.penetration * 1e3,
+            "grip_force_held_n": l.grip_force_held,
             "grip": l.grip,
             "center_of_mass": l.center_of_mass,
             "load_n": l.load,

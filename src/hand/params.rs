@@ -57,6 +57,13 @@ pub struct HandParams {
     pub dt: f64,
     /// Constraint-solver iterations per step (rapier's substeps of its soft TGS solver).
     pub solver_iterations: usize,
+    /// rapier's PGS iterations inside each solver iteration (`num_internal_pgs_iterations`).
+    /// With rapier's default of 1 (and 2 solver iterations), friction at a loaded, sticking
+    /// contact creeps: three-finger grasps that the static prediction says hold slid a median
+    /// 0.8 mm over the lift and hold, hiding the 0.5–2 mm slips of grasps that truly lack
+    /// friction. With 4 the creep is about 0.1–0.2 mm, as with 8 solver iterations, at no
+    /// measurable extra cost (the substeps, not the PGS sweeps, recompute the multibody).
+    pub internal_pgs_iterations: usize,
     /// Natural frequency of the contact constraints (Hz), rapier's `contact_softness`. rapier's
     /// default (30 Hz, ζ = 10) is tuned for piles and lets an 8 mm fingertip sink ~3 mm into a
     /// prism at a 2 N grip. Measured at a 2 N grip with whole-hand contact (noise off, 54 grasps
@@ -101,9 +108,10 @@ pub struct HandParams {
     pub grip_motor_damping: f64,
     /// Lift test: the largest slip of the object in the grip that still counts as held (m): the
     /// distance between a contact's material point on the object at lift start and that
-    /// fingertip's contact at the end. 3 mm allows for the grip's tangential compliance and the
-    /// fingertips' rolling (measured: grasps predicted to hold slip a median 0.6–1.1 mm at a 2 N grip, 1.7–1.9 mm at 4 N), so
-    /// "held" means held without sliding, the outcome `mu_lift` predicts.
+    /// fingertip's contact at the end. 2 mm allows for the fingertips' rolling and the solver's
+    /// residual creep (measured, piater2001 seed 1, μ_sim 0.8: grasps predicted to hold moved a
+    /// median 0.2 mm in three-finger grasps and 1.0 mm in two-finger grasps, which swing about
+    /// their contact axis), so "held" means held without sliding, the outcome `mu_lift` predicts.
     pub max_slip: f64,
 }
 
@@ -130,6 +138,7 @@ impl Default for HandParams {
             motor_max_torque: 0.5,
             dt: 0.002,
             solver_iterations: 2,
+            internal_pgs_iterations: 4,
             contact_frequency: 1000.0,
             contact_damping_ratio: 1.0,
             static_contact_frequency: 2000.0,
@@ -145,7 +154,7 @@ impl Default for HandParams {
             grip_tangential_damping: 4.0,
             grip_motor_stiffness: 1.0,
             grip_motor_damping: 0.002,
-            max_slip: 0.003,
+            max_slip: 0.002,
         }
     }
 }
@@ -178,6 +187,7 @@ impl HandParams {
         check_range("motor_max_torque", self.motor_max_torque, 1e-3, 100.0)?;
         check_range("dt", self.dt, 1e-4, 0.005)?;
         check_range("solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
+        check_range("internal_pgs_iterations", self.internal_pgs_iterations as f64, 1.0, 64.0)?;
         check_range("contact_frequency", self.contact_frequency, 1.0, 1e5)?;
         check_range("contact_damping_ratio", self.contact_damping_ratio, 0.0, 100.0)?;
         check_range("static_contact_frequency", self.static_contact_frequency, 1.0, 1e5)?;

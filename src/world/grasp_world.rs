@@ -164,6 +164,7 @@ impl GraspWorld {
         ip.dt = params.dt as f32;
         ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
         ip.num_solver_iterations = params.solver_iterations;
+        ip.num_internal_pgs_iterations = params.internal_pgs_iterations;
         ip.contact_recycling = false; // sensors read fresh manifolds every step
                                       // Stiff contacts (see `HandParams::contact_frequency` and the module doc).
         let zeta = params.contact_damping_ratio as f32;

@@ -48,6 +48,9 @@ pub struct LiftOutcome {
     pub rotation: f64,
     /// Largest fingertip penetration into the object during the hold (m).
     pub penetration: f64,
+    /// Mean normal force (N) the gripping fingertips exerted during the hold (0 where a contact
+    /// was lost): how well the grip realised its commanded force.
+    pub grip_force_held: f64,
     /// The gripping fingertip contacts at lift start (exact readings, re-sensed after the
     /// squeeze), each with its commanded normal force as `force`.
     pub grip: Vec<SensedContact>,
@@ -87,7 +90,8 @@ impl GraspWorld {
         None
     }
 
-    /// Distance (m) from a fingertip sphere centred at `p` to the object (negative: penetrating).
+    /// Distance (m) from a fingertip sphere centred at `p` to the object (0 when touching or
+    /// penetrating; [`Self::tip_penetration`] measures the depth).
     pub fn tip_clearance(&self, p: [f64; 3]) -> f64 {
         let Some(co) = self.physics.colliders.get(self.object_collider) else { return f64::INFINITY };
         let ball = Ball::new(self.model.tip_radius as f32);
@@ -334,6 +338,7 @@ impl GraspWorld {
             slip: 0.0,
             rotation: 0.0,
             penetration: 0.0,
+            grip_force_held: 0.0,
             grip: contacts,
             center_of_mass,
             load,
@@ -359,14 +364,18 @@ impl GraspWorld {
             grip_all(self, 1.0);
             self.step();
         }
+        let (mut held_force, mut held_samples) = (0.0, 0usize);
         for _ in 0..n(p.hold_time) {
             self.move_palm(PalmPose { z: palm0.z + p.lift_height, ..palm0 });
             grip_all(self, 1.0);
             self.step();
             for (i, ..) in &grip {
                 outcome.penetration = outcome.penetration.max(self.tip_penetration(self.tip_position(*i)));
+                held_force += self.exact_contact(*i).map_or(0.0, |c| c.force);
+                held_samples += 1;
             }
         }
+        outcome.grip_force_held = held_force / held_samples.max(1) as f64;
         let pose1 = self.object_pose();
         let centre = pose1 * pose0.inverse_transform_point(v3(outcome.center_of_mass));
         outcome.rise = centre.z as f64 - outcome.center_of_mass[2];
