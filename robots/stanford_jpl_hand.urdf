@@ -33,8 +33,15 @@
   The "elbow" (joint 3) is kept outward (flex2 >= 0): the proximal link leans outward, clearing the
   object's top edge, and the distal link curls back in toward the contact.
 
-  Masses: light aluminium phalanges (25 g, 15 g, 8 g tip) and a 5 g knuckle; inertias are those of
-  solid capsules/spheres of the collision sizes. The palm (300 g) is kinematic: the arm places it.
+  Masses: light aluminium phalanges (25 g, 15 g, 8 g tip) and a 5 g knuckle. Inertias: each
+  phalanx's is that of a solid cylinder of its collision radius over the link's length (50 mm
+  joint to joint, 40 mm from joint 3 to the fingertip centre), the tip's and knuckle's those of
+  solid spheres, the palm's that of its plate. The palm (300 g) is kinematic: the arm places it.
+
+  Standard URDF only (box, cylinder, sphere): ROS's check_urdf accepts the file. Each phalanx
+  collides as a capsule, written as a cylinder plus a sphere at each end of its segment (same
+  radius; URDF cylinders lie along the link's z axis). rapier3d-urdf makes one collider of each
+  <collision>, all on the link's body; their union is exactly the capsule.
 -->
 <robot name="stanford_jpl_hand">
   <!-- Palm: 90 x 90 x 16 mm plate whose underside is 2 mm above the finger bases (z = 0). -->
@@ -61,7 +68,12 @@
     </inertial>
   </link>
   <link name="f0_proximal">
-    <!-- Proximal phalanx: 50 mm joint-to-joint, capsule of radius 6 mm, 25 g. -->
+    <!-- Proximal phalanx: 50 mm joint-to-joint, capsule of radius 6 mm, 25 g. The capsule's
+         segment runs z = -6 to -44 mm, so the solid spans the 50 mm from joint 2 to joint 3.
+         Standard URDF has no capsule: the collision is a 6 mm cylinder along the link's z axis
+         over the 38 mm segment plus a 6 mm sphere at each end of it, whose union is exactly the
+         capsule. Inertia unchanged from the capsule model (a solid 6 mm cylinder over the
+         50 mm). -->
     <inertial>
       <origin xyz="0 0 -0.025" rpy="0 0 0"/>
       <mass value="0.025"/>
@@ -69,12 +81,25 @@
     </inertial>
     <collision>
       <origin xyz="0 0 -0.025" rpy="0 0 0"/>
-      <geometry><capsule radius="0.006" length="0.038"/></geometry>
+      <geometry><cylinder radius="0.006" length="0.038"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.006"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.044" rpy="0 0 0"/>
+      <geometry><sphere radius="0.006"/></geometry>
     </collision>
   </link>
   <link name="f0_distal">
     <!-- Distal phalanx: 40 mm from joint 3 to the fingertip centre, capsule of radius 5.5 mm
-         (thinner than the tip sphere, so only the sphere touches a face ahead of it), 15 g. -->
+         (thinner than the tip sphere, so only the sphere touches a face ahead of it), 15 g.
+         The capsule's segment runs z = -5 to -30 mm: the solid spans z = +0.5 to -35.5 mm and
+         ends inside the fingertip sphere (centre z = -40 mm, radius 8 mm). As standard URDF
+         geometry: a 5.5 mm cylinder along z over the 25 mm segment plus a 5.5 mm sphere at each
+         end of it, whose union is exactly the capsule. Inertia unchanged from the capsule model
+         (a solid 5.5 mm cylinder over the 40 mm from joint 3 to the fingertip centre). -->
     <inertial>
       <origin xyz="0 0 -0.020" rpy="0 0 0"/>
       <mass value="0.015"/>
@@ -82,7 +107,15 @@
     </inertial>
     <collision>
       <origin xyz="0 0 -0.0175" rpy="0 0 0"/>
-      <geometry><capsule radius="0.0055" length="0.025"/></geometry>
+      <geometry><cylinder radius="0.0055" length="0.025"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0055"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.030" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0055"/></geometry>
     </collision>
   </link>
   <link name="f0_tip">
@@ -141,7 +174,12 @@
     </inertial>
   </link>
   <link name="f1_proximal">
-    <!-- Proximal phalanx: 50 mm joint-to-joint, capsule of radius 6 mm, 25 g. -->
+    <!-- Proximal phalanx: 50 mm joint-to-joint, capsule of radius 6 mm, 25 g. The capsule's
+         segment runs z = -6 to -44 mm, so the solid spans the 50 mm from joint 2 to joint 3.
+         Standard URDF has no capsule: the collision is a 6 mm cylinder along the link's z axis
+         over the 38 mm segment plus a 6 mm sphere at each end of it, whose union is exactly the
+         capsule. Inertia unchanged from the capsule model (a solid 6 mm cylinder over the
+         50 mm). -->
     <inertial>
       <origin xyz="0 0 -0.025" rpy="0 0 0"/>
       <mass value="0.025"/>
@@ -149,12 +187,25 @@
     </inertial>
     <collision>
       <origin xyz="0 0 -0.025" rpy="0 0 0"/>
-      <geometry><capsule radius="0.006" length="0.038"/></geometry>
+      <geometry><cylinder radius="0.006" length="0.038"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.006"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.044" rpy="0 0 0"/>
+      <geometry><sphere radius="0.006"/></geometry>
     </collision>
   </link>
   <link name="f1_distal">
     <!-- Distal phalanx: 40 mm from joint 3 to the fingertip centre, capsule of radius 5.5 mm
-         (thinner than the tip sphere, so only the sphere touches a face ahead of it), 15 g. -->
+         (thinner than the tip sphere, so only the sphere touches a face ahead of it), 15 g.
+         The capsule's segment runs z = -5 to -30 mm: the solid spans z = +0.5 to -35.5 mm and
+         ends inside the fingertip sphere (centre z = -40 mm, radius 8 mm). As standard URDF
+         geometry: a 5.5 mm cylinder along z over the 25 mm segment plus a 5.5 mm sphere at each
+         end of it, whose union is exactly the capsule. Inertia unchanged from the capsule model
+         (a solid 5.5 mm cylinder over the 40 mm from joint 3 to the fingertip centre). -->
     <inertial>
       <origin xyz="0 0 -0.020" rpy="0 0 0"/>
       <mass value="0.015"/>
@@ -162,7 +213,15 @@
     </inertial>
     <collision>
       <origin xyz="0 0 -0.0175" rpy="0 0 0"/>
-      <geometry><capsule radius="0.0055" length="0.025"/></geometry>
+      <geometry><cylinder radius="0.0055" length="0.025"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0055"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.030" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0055"/></geometry>
     </collision>
   </link>
   <link name="f1_tip">
@@ -221,7 +280,12 @@
     </inertial>
   </link>
   <link name="f2_proximal">
-    <!-- Proximal phalanx: 50 mm joint-to-joint, capsule of radius 6 mm, 25 g. -->
+    <!-- Proximal phalanx: 50 mm joint-to-joint, capsule of radius 6 mm, 25 g. The capsule's
+         segment runs z = -6 to -44 mm, so the solid spans the 50 mm from joint 2 to joint 3.
+         Standard URDF has no capsule: the collision is a 6 mm cylinder along the link's z axis
+         over the 38 mm segment plus a 6 mm sphere at each end of it, whose union is exactly the
+         capsule. Inertia unchanged from the capsule model (a solid 6 mm cylinder over the
+         50 mm). -->
     <inertial>
       <origin xyz="0 0 -0.025" rpy="0 0 0"/>
       <mass value="0.025"/>
@@ -229,12 +293,25 @@
     </inertial>
     <collision>
       <origin xyz="0 0 -0.025" rpy="0 0 0"/>
-      <geometry><capsule radius="0.006" length="0.038"/></geometry>
+      <geometry><cylinder radius="0.006" length="0.038"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.006" rpy="0 0 0"/>
+      <geometry><sphere radius="0.006"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.044" rpy="0 0 0"/>
+      <geometry><sphere radius="0.006"/></geometry>
     </collision>
   </link>
   <link name="f2_distal">
     <!-- Distal phalanx: 40 mm from joint 3 to the fingertip centre, capsule of radius 5.5 mm
-         (thinner than the tip sphere, so only the sphere touches a face ahead of it), 15 g. -->
+         (thinner than the tip sphere, so only the sphere touches a face ahead of it), 15 g.
+         The capsule's segment runs z = -5 to -30 mm: the solid spans z = +0.5 to -35.5 mm and
+         ends inside the fingertip sphere (centre z = -40 mm, radius 8 mm). As standard URDF
+         geometry: a 5.5 mm cylinder along z over the 25 mm segment plus a 5.5 mm sphere at each
+         end of it, whose union is exactly the capsule. Inertia unchanged from the capsule model
+         (a solid 5.5 mm cylinder over the 40 mm from joint 3 to the fingertip centre). -->
     <inertial>
       <origin xyz="0 0 -0.020" rpy="0 0 0"/>
       <mass value="0.015"/>
@@ -242,7 +319,15 @@
     </inertial>
     <collision>
       <origin xyz="0 0 -0.0175" rpy="0 0 0"/>
-      <geometry><capsule radius="0.0055" length="0.025"/></geometry>
+      <geometry><cylinder radius="0.0055" length="0.025"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.005" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0055"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.030" rpy="0 0 0"/>
+      <geometry><sphere radius="0.0055"/></geometry>
     </collision>
   </link>
   <link name="f2_tip">

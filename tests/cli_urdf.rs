@@ -105,8 +105,14 @@ fn every_reproducer_exits_2_naming_file_element_and_problem() {
             vec!["palm", "<box> size[1]", "NaN"],
         ),
         (
+            "negative_cylinder",
+            once(r#"<cylinder radius="0.006" length="0.038"/>"#, r#"<cylinder radius="0.006" length="-1"/>"#),
+            vec!["f0_proximal", "<cylinder> length"],
+        ),
+        (
+            // The shipped model is standard URDF (no capsules); rapier3d-urdf reads the extension.
             "negative_capsule",
-            once(r#"<capsule radius="0.006" length="0.038"/>"#, r#"<capsule radius="0.006" length="-1"/>"#),
+            once(r#"<cylinder radius="0.006" length="0.038"/>"#, r#"<capsule radius="0.006" length="-1"/>"#),
             vec!["f0_proximal", "<capsule> length"],
         ),
         (

@@ -127,3 +127,71 @@ fn the_urdf_file_on_disk_equals_the_embedded_one() {
     .unwrap();
     assert_eq!(m.fingers, HandModel::default_model().fingers);
 }
+
+/// Each phalanx collides as a capsule written in standard URDF: a cylinder over the capsule's
+/// segment plus a sphere of the same radius at each end. Through rapier3d-urdf (one collider per
+/// `<collision>`, on the link's body; URDF cylinders lie along z, rapier's along y, which the
+/// loader turns) the union of a phalanx's colliders is exactly the capsule: the distance from
+/// any point to the nearest of them equals the distance to the capsule.
+#[test]
+fn each_phalanx_collides_as_its_capsule() {
+    use rapier3d::math::Vector;
+    use rapier3d_urdf::{UrdfLoaderOptions, UrdfRobot};
+    // (link, radius, segment ends along the link's z) of the capsules the model had as `<capsule>`.
+    let capsules = [("proximal", 0.006f32, -0.044f32, -0.006f32), ("distal", 0.0055, -0.030, -0.005)];
+    let (urdf, robot) =
+        UrdfRobot::from_str(DEFAULT_URDF, UrdfLoaderOptions::default(), std::path::Path::new(".")).unwrap();
+    let mut points = 0;
+    for i in 0..3 {
+        for (link, r, z0, z1) in capsules {
+            let name = format!("f{i}_{link}");
+            let l = urdf.links.iter().find(|l| robot.links[l.urdf_link_index].name == name).unwrap();
+            assert_eq!(l.colliders.len(), 3, "{name}: a cylinder and two spheres");
+            // A grid around the capsule in the link frame, 1 mm apart, and the points on its axis.
+            for (x, y, z) in (-12..=12)
+                .flat_map(|x| (-12..=12).map(move |y| (x, y)))
+                .flat_map(|(x, y)| (-50..=10).map(move |z| (x, y, z)))
+                .filter(|&(x, y, _)| (x % 3 == 0 && y % 3 == 0) || (x == 0 && y == 0))
+            {
+                let p = Vector::new(x as f32, y as f32, z as f32) * 1e-3;
+                let on_axis = Vector::new(0.0, 0.0, p.z.clamp(z0, z1));
+                let capsule = ((p - on_axis).length() - r).max(0.0);
+                let union = l
+                    .colliders
+                    .iter()
+                    .map(|c| c.collider.shape().distance_to_point(c.collider.position(), p, true))
+                    .fold(f32::INFINITY, f32::min);
+                assert!((union - capsule).abs() < 1e-6, "{name} at {p:?}: colliders {union} m, capsule {capsule} m");
+                points += 1;
+            }
+        }
+    }
+    assert_eq!(points, 3 * 2 * (9 * 9) * 61);
+}
+
+/// ROS's reference URDF parser (`check_urdf` of Debian's liburdfdom-tools) reads the shipped
+/// model without an error. It prints its errors yet exits 0, so its output is what is checked.
+#[test]
+fn the_shipped_urdf_passes_ros_check_urdf() {
+    use std::io::Write;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/stanford_jpl_hand.urdf");
+    let out = match std::process::Command::new("check_urdf").arg(path).output() {
+        Ok(out) => out,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            // Written to stderr directly, past the test harness's capture: the skip shows in every run.
+            let _ = writeln!(
+                std::io::stderr(),
+                "the_shipped_urdf_passes_ros_check_urdf: skipped: check_urdf not installed \
+                 (apt-get install liburdfdom-tools)"
+            );
+            return;
+        }
+        Err(e) => panic!("check_urdf did not run: {e}"),
+    };
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let all = format!("{stdout}{stderr}");
+    assert!(out.status.success(), "check_urdf exited with {}: {all}", out.status);
+    assert!(!all.to_lowercase().contains("error"), "check_urdf reports an error:\n{all}");
+    assert!(stdout.contains("Successfully Parsed XML"), "{all}");
+    assert!(stdout.contains("root Link: palm has 3 child(ren)"), "{all}");
+}

@@ -9,7 +9,7 @@
 //! else that breaks the simulation (NaN axes, inverted limits, two-parent links).
 //!
 //! The limits are generous for a hand (the shipped model has 13 links, 12 joints,
-//! 172 elements, nesting depth 5 and 13 kB) and tight enough that a hostile file
+//! 220 elements, nesting depth 5 and 18 kB) and tight enough that a hostile file
 //! fails fast:
 //!
 //! | quantity | limit |

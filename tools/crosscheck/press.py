@@ -109,11 +109,16 @@ class Scene:
         palm = spec.body("palm")
         palm.pos, palm.quat = palm_pos, palm_quat
         palm.add_freejoint(name="palm_free")
+        geoms_of = {}
         for g in spec.geoms:
             g.contype, g.conaffinity, g.condim = 0, TABLE_BITS, 3
             g.solref, g.solimp = self.solref, self.solimp
             if not g.name:  # the URDF's geoms are unnamed; the pairs below name the fingertips'
-                g.name = g.parent.name + "_geom"
+                # A phalanx has three geoms (its capsule as a cylinder and two spheres): the
+                # first of a body is BODY_geom (a fingertip's only one), the others BODY_geom_K.
+                k = geoms_of.get(g.parent.name, 0)
+                geoms_of[g.parent.name] = k + 1
+                g.name = g.parent.name + "_geom" + (f"_{k}" if k else "")
 
         world = spec.worldbody
         world.add_geom(
