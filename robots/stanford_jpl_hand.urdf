@@ -40,8 +40,9 @@
 
   Standard URDF only (box, cylinder, sphere): ROS's check_urdf accepts the file. Each phalanx
   collides as a capsule, written as a cylinder plus a sphere at each end of its segment (same
-  radius; URDF cylinders lie along the link's z axis). rapier3d-urdf makes one collider of each
-  <collision>, all on the link's body; their union is exactly the capsule.
+  radius; URDF cylinders lie along the link's z axis): their union is exactly the capsule.
+  preshape gives rapier each such triple as the one capsule (HandModel::physics_robot: rapier's
+  cylinder contacts against the prisms are not reliable); other tools read the three shapes.
 -->
 <robot name="stanford_jpl_hand">
   <!-- Palm: 90 x 90 x 16 mm plate whose underside is 2 mm above the finger bases (z = 0). -->

@@ -4,6 +4,7 @@ use preshape::hand::model::DEFAULT_URDF;
 use preshape::hand::{HandError, HandModel, HandParams};
 use preshape::rng::{stream, Stage};
 use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+use rapier3d::geometry::ShapeType;
 use rapier3d_urdf::urdf_rs::JointType;
 
 #[test]
@@ -129,10 +130,11 @@ fn the_urdf_file_on_disk_equals_the_embedded_one() {
 }
 
 /// Each phalanx collides as a capsule written in standard URDF: a cylinder over the capsule's
-/// segment plus a sphere of the same radius at each end. Through rapier3d-urdf (one collider per
-/// `<collision>`, on the link's body; URDF cylinders lie along z, rapier's along y, which the
-/// loader turns) the union of a phalanx's colliders is exactly the capsule: the distance from
-/// any point to the nearest of them equals the distance to the capsule.
+/// segment plus a sphere of the same radius at each end. Read as it is by rapier3d-urdf (one
+/// collider per `<collision>`, on the link's body; URDF cylinders lie along z, rapier's along y,
+/// which the loader turns) the union of a phalanx's colliders is exactly the capsule: the
+/// distance from any point to the nearest of them equals the distance to the capsule. (The
+/// simulation gets the capsule itself: `HandModel::physics_robot`, checked below.)
 #[test]
 fn each_phalanx_collides_as_its_capsule() {
     use rapier3d::math::Vector;
@@ -167,6 +169,33 @@ fn each_phalanx_collides_as_its_capsule() {
         }
     }
     assert_eq!(points, 3 * 2 * (9 * 9) * 61);
+}
+
+/// The world's phalanges are capsules, one collider each (the fingertips, palm, table and object
+/// aside): no cylinder reaches rapier from the shipped hand.
+#[test]
+fn the_simulated_phalanges_are_one_capsule_each() {
+    let m = HandModel::default_model();
+    let cube = ObjectSpec {
+        category: Category::Cube,
+        section: CrossSection::Polygon(vec![[-0.025, -0.025], [0.025, -0.025], [0.025, 0.025], [-0.025, 0.025]]),
+        height: 0.05,
+        center: [0.0, 0.0],
+        azimuth: 0.0,
+        albedo: 0.5,
+        density: 600.0,
+    };
+    let w = GraspWorld::new(&cube, &m, &HandParams::default(), stream(1, 0, Stage::Sensor)).unwrap();
+    let kinds: Vec<_> = w.physics.colliders.iter().map(|(_, c)| c.shape().shape_type()).collect();
+    let count = |t: ShapeType| kinds.iter().filter(|&&k| k == t).count();
+    assert_eq!(count(ShapeType::Capsule), 6, "{kinds:?}");
+    assert_eq!(count(ShapeType::Cylinder), 0, "{kinds:?}");
+    assert_eq!(count(ShapeType::Ball), 3, "{kinds:?}");
+    assert_eq!(kinds.len(), 6 + 3 + 3, "{kinds:?}"); // + palm, table, object
+    for i in 0..3 {
+        let tip = w.physics.bodies.get(w.tip_body(i)).unwrap();
+        assert_eq!(tip.colliders().len(), 1);
+    }
 }
 
 /// ROS's reference URDF parser (`check_urdf` of Debian's liburdfdom-tools) reads the shipped

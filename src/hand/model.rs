@@ -116,6 +116,68 @@ impl HandModel {
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.robot.links.iter().position(|l| l.name == name)
     }
+
+    /// The robot the physics is built from: [`Self::robot`] with every capsule written in
+    /// standard URDF — a `<cylinder>` and, in the same link, two `<sphere>`s of its radius
+    /// centred on the ends of its axis — given to rapier as the one capsule it describes (the
+    /// union is exactly that capsule). The shipped hand's phalanges are written so.
+    ///
+    /// Why not the three shapes: the same solid, but rapier 0.36's cylinder–convex-polyhedron
+    /// contact manifolds have phantom contacts. Measured on `scenes/piater2001.toml`, seed 1
+    /// (haptic2, episode 1): where the lifted prism swings past the thumb's proximal link, the
+    /// cylinder got contact points with negative depth and impulse while exactly 3.2–4.8 mm
+    /// from the prism, and pushed it (the lift's rotation went from 78 to 45 degrees); the
+    /// capsule in the same states had none. And every collider logs its own link-contact
+    /// onsets. Over 60 episodes, the three shapes turned haptic2's 44 link contacts into 211.
+    /// Links without the pattern are passed on unchanged.
+    pub fn physics_robot(&self) -> Robot {
+        let mut robot = self.robot.clone();
+        for link in &mut robot.links {
+            merge_capsules(&mut link.collision);
+        }
+        robot
+    }
+}
+
+/// Largest mismatch (m) between a sphere of a written capsule and the cylinder's radius or axis end.
+const CAPSULE_MATCH_M: f64 = 1e-9;
+
+/// Replaces each `<cylinder>` that has two `<sphere>`s of its radius centred on its axis ends
+/// (among `collision`) by one `<capsule>` of the cylinder's origin, radius and length, and drops
+/// those spheres. Every other element is kept, in order.
+fn merge_capsules(collision: &mut Vec<urdf_rs::Collision>) {
+    let mut dropped = vec![false; collision.len()];
+    for i in 0..collision.len() {
+        let Geometry::Cylinder { radius, length } = collision[i].geometry else { continue };
+        let o = &collision[i].origin;
+        let [roll, pitch, yaw] = o.rpy.0;
+        let (sr, cr) = roll.sin_cos();
+        let (sp, cp) = pitch.sin_cos();
+        let (sy, cy) = yaw.sin_cos();
+        // The cylinder's axis, the link's z turned by rpy (R = Rz(yaw) Ry(pitch) Rx(roll)).
+        let axis = [cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr];
+        let end = |s: f64| -> [f64; 3] { std::array::from_fn(|k| o.xyz.0[k] + s * 0.5 * length * axis[k]) };
+        let ends = [end(-1.0), end(1.0)];
+        let sphere_at = |p: [f64; 3], taken: &[bool]| {
+            (0..collision.len()).find(|&j| {
+                !taken[j]
+                    && matches!(collision[j].geometry, Geometry::Sphere { radius: r } if (r - radius).abs() <= CAPSULE_MATCH_M)
+                    && (0..3).all(|k| (collision[j].origin.xyz.0[k] - p[k]).abs() <= CAPSULE_MATCH_M)
+            })
+        };
+        let Some(a) = sphere_at(ends[0], &dropped) else { continue };
+        let mut taken = dropped.clone();
+        taken[a] = true;
+        let Some(b) = sphere_at(ends[1], &taken) else { continue };
+        dropped[a] = true;
+        dropped[b] = true;
+        collision[i].geometry = Geometry::Capsule { radius, length };
+    }
+    let mut k = 0;
+    collision.retain(|_| {
+        k += 1;
+        !dropped[k - 1]
+    });
 }
 
 /// Structural checks of a parsed URDF.
@@ -288,6 +350,75 @@ mod tests {
         assert!((m.tip_radius - 0.008).abs() < 1e-12);
         assert!((m.fingers[0].proximal - 0.05).abs() < 1e-12);
         assert!((m.fingers[1].base[1] - 0.015 * (120f64).to_radians().sin()).abs() < 1e-6);
+    }
+
+    fn collision(xyz: [f64; 3], rpy: [f64; 3], geometry: Geometry) -> urdf_rs::Collision {
+        urdf_rs::Collision {
+            name: None,
+            origin: urdf_rs::Pose { xyz: urdf_rs::Vec3(xyz), rpy: urdf_rs::Vec3(rpy) },
+            geometry,
+        }
+    }
+
+    #[test]
+    fn a_cylinder_with_spheres_on_its_axis_ends_becomes_a_capsule() {
+        let (cyl, ball) = (Geometry::Cylinder { radius: 0.01, length: 0.04 }, Geometry::Sphere { radius: 0.01 });
+        let box_ = Geometry::Box { size: urdf_rs::Vec3([0.01; 3]) };
+        // Along x (pitch 90 deg turns z onto x), the spheres listed before the cylinder, a box kept.
+        let turn = [0.0, std::f64::consts::FRAC_PI_2, 0.0];
+        let mut c = vec![
+            collision([0.03, 0.0, 0.1], [0.0; 3], ball.clone()),
+            collision([0.0, 0.0, 0.5], [0.0; 3], box_.clone()),
+            collision([-0.01, 0.0, 0.1], [0.0; 3], ball.clone()),
+            collision([0.01, 0.0, 0.1], turn, cyl.clone()),
+        ];
+        merge_capsules(&mut c);
+        assert_eq!(c.len(), 2, "{c:?}");
+        assert!(matches!(c[0].geometry, Geometry::Box { .. }));
+        assert!(matches!(c[1].geometry, Geometry::Capsule { radius, length } if radius == 0.01 && length == 0.04));
+        assert_eq!(c[1].origin.rpy.0, turn);
+        // A sphere off the axis end, or of another radius: nothing is merged.
+        for odd in [
+            collision([0.0, 0.0, 0.0205], [0.0; 3], ball.clone()),
+            collision([0.0, 0.0, 0.02], [0.0; 3], Geometry::Sphere { radius: 0.011 }),
+        ] {
+            let mut c = vec![
+                collision([0.0; 3], [0.0; 3], cyl.clone()),
+                collision([0.0, 0.0, -0.02], [0.0; 3], ball.clone()),
+                odd,
+            ];
+            merge_capsules(&mut c);
+            assert_eq!(c.len(), 3);
+            assert!(matches!(c[0].geometry, Geometry::Cylinder { .. }));
+        }
+    }
+
+    #[test]
+    fn the_shipped_phalanges_reach_the_physics_as_capsules() {
+        let m = HandModel::default_model();
+        let physics = m.physics_robot();
+        for (link, shipped) in physics.links.iter().zip(&m.robot.links) {
+            let expected = match link.name.rsplit('_').next() {
+                Some("proximal") => Some((0.006, 0.038, -0.025)),
+                Some("distal") => Some((0.0055, 0.025, -0.0175)),
+                _ => None,
+            };
+            match expected {
+                Some((r, l, z)) => {
+                    assert_eq!(shipped.collision.len(), 3, "{}", link.name);
+                    assert_eq!(link.collision.len(), 1, "{}", link.name);
+                    let c = &link.collision[0];
+                    assert!(
+                        matches!(c.geometry, Geometry::Capsule { radius, length } if radius == r && length == l),
+                        "{}: {:?}",
+                        link.name,
+                        c.geometry
+                    );
+                    assert_eq!(c.origin.xyz.0, [0.0, 0.0, z]);
+                }
+                None => assert_eq!(link.collision.len(), shipped.collision.len(), "{}", link.name),
+            }
+        }
     }
 
     #[test]

@@ -196,7 +196,8 @@ impl GraspWorld {
             shift: palm_pose.pose(),
             ..UrdfLoaderOptions::default()
         };
-        let urdf = UrdfRobot::from_robot(&model.robot, options, Path::new("."));
+        // Capsules written in standard URDF reach rapier as capsules (see `HandModel::physics_robot`).
+        let urdf = UrdfRobot::from_robot(&model.physics_robot(), options, Path::new("."));
         let link_pos = |name: &str, urdf: &UrdfRobot| -> Result<usize, HandError> {
             let idx = model.link_index(name);
             urdf.links.iter().position(|l| Some(l.urdf_link_index) == idx).ok_or_else(|| HandError::Model {
