@@ -13,7 +13,7 @@ pub use visual::VisualCue;
 
 use crate::rng::PreshapeRng;
 
-/// A source of pre-shapes (SYSTEM.md, "The pre-shape sources").
+/// A source of pre-shapes (docs/design.md, "The pre-shape sources").
 ///
 /// `recommend` takes `&self` so a frozen source can serve many episodes in
 /// parallel; what it must remember for learning travels in the decision's context.

@@ -1,4 +1,4 @@
-//! Summary figures of a set of episodes (SYSTEM.md, `summary.json`).
+//! Summary figures of a set of episodes (docs/design.md, `summary.json`).
 
 use std::collections::BTreeMap;
 

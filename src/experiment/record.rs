@@ -1,4 +1,4 @@
-//! One episode's record, as written to `episodes.jsonl` (SYSTEM.md, Outputs).
+//! One episode's record, as written to `episodes.jsonl` (docs/design.md, Outputs).
 
 use serde::{Deserialize, Serialize};
 

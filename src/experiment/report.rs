@@ -1,5 +1,5 @@
 //! The files every experiment ends with: `summary.json`, `histograms.csv/.png`,
-//! `learning_curve.csv/.png` (SYSTEM.md, Outputs).
+//! `learning_curve.csv/.png` (docs/design.md, Outputs).
 
 use std::collections::BTreeMap;
 use std::path::Path;

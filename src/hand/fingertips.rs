@@ -1,5 +1,5 @@
 //! The motion primitives a grasp controller commands, behind one trait
-//! (ALGORITHMS.md §2): pre-shape, guarded approach, probe, re-sense.
+//! (docs/algorithms.md §2): pre-shape, guarded approach, probe, re-sense.
 //!
 //! The physical hand in rapier implements it; so does an exact geometric
 //! hand used in tests to check the controller against closed forms.

@@ -1,5 +1,5 @@
 //! Finger kinematics: forward kinematics and the analytic inverse (yaw + planar two-link)
-//! of one 3-joint finger, in the palm frame (ALGORITHMS.md §2).
+//! of one 3-joint finger, in the palm frame (docs/algorithms.md §2).
 //!
 //! A finger is a vertical abduction axis (joint 1) at its base, followed by two parallel
 //! horizontal flexion axes (joints 2 and 3) whose plane the abduction swings. The knuckle

@@ -12,13 +12,13 @@ pub struct HandParams {
     pub fingertip_friction: f64,
     /// Whether the fingertip sensors add noise (off for exact tests).
     pub sensor_noise: bool,
-    /// Standard deviation of the sensed contact point, per axis (m); ALGORITHMS.md §2: ~1 mm.
+    /// Standard deviation of the sensed contact point, per axis (m); docs/algorithms.md §2: ~1 mm.
     pub noise_position: f64,
-    /// Standard deviation of the sensed normal's direction (degrees); ALGORITHMS.md §2: ~3°.
+    /// Standard deviation of the sensed normal's direction (degrees); docs/algorithms.md §2: ~3°.
     pub noise_normal_deg: f64,
-    /// Relative standard deviation of the sensed normal force; ALGORITHMS.md §2: ~5 %.
+    /// Relative standard deviation of the sensed normal force; docs/algorithms.md §2: ~5 %.
     pub noise_force: f64,
-    /// Normal force that ends a guarded approach (N), f_touch. ALGORITHMS.md §2 says ≈0.2 N and
+    /// Normal force that ends a guarded approach (N), f_touch. docs/algorithms.md §2 says ≈0.2 N and
     /// that it must not push the object around; the lightest objects (≈35 g triangles) slide on
     /// the table (friction 0.5) at ≈0.17 N, so 0.2 N pushed them while the other fingers held
     /// with only `hold_force`: measured (piater2001, 120 episodes, seeds 1–3) > 2 mm shifts in

@@ -1,4 +1,4 @@
-//! Fingertip sensors (intrinsic contact sensing, ALGORITHMS.md §2): contact point,
+//! Fingertip sensors (intrinsic contact sensing, docs/algorithms.md §2): contact point,
 //! inward normal and normal force from rapier's contact manifolds, plus sensor noise.
 
 use rapier3d::geometry::{ColliderHandle, ColliderSet, NarrowPhase};
@@ -102,7 +102,7 @@ fn read_pair(
     Some((p.map(|x| x / wsum), n.map(|x| x / nn), impulse.max(0.0) / dt))
 }
 
-/// The reading with sensor noise added (ALGORITHMS.md §2): isotropic Gaussian on the point
+/// The reading with sensor noise added (docs/algorithms.md §2): isotropic Gaussian on the point
 /// (σ = `noise_position` per axis), a Gaussian tilt of the normal (σ = `noise_normal_deg` per
 /// tangent axis), and a relative Gaussian error on the force. Always draws six deviates, so
 /// the stream stays aligned whatever the reading; returns the exact reading when noise is off.

@@ -1,4 +1,4 @@
-//! The probing grasp controller π_c (Coelho & Grupen; ALGORITHMS.md §3).
+//! The probing grasp controller π_c (Coelho & Grupen; docs/algorithms.md §3).
 //!
 //! Pre-shape around θ_h, guarded approach of every finger, then probes one
 //! finger at a time down the gradient of ε (see [`super::step`]), re-sensing
@@ -19,7 +19,7 @@
 //! predicted decrease is below `convergence_fraction`·ε. The final
 //! configuration is the current one (where the hand is), not the best visited.
 //!
-//! Two phases (design choice, a documented deviation from ALGORITHMS.md §3):
+//! Two phases (design choice, a documented deviation from docs/algorithms.md §3):
 //! the curvature assumption that makes contacts migrate across edges is a
 //! fiction on flat faces, and where no opposing face exists (two fingers on
 //! a triangle, three on a cube) it would keep contacts circling the object
@@ -170,7 +170,7 @@ pub struct HapticOutcome {
     pub contact_losses: u32,
 }
 
-/// Runs the controller π_c of `plan.fingers` on `hand` (ALGORITHMS.md §3).
+/// Runs the controller π_c of `plan.fingers` on `hand` (docs/algorithms.md §3).
 pub fn run_grasp<F: Fingertips>(hand: &mut F, plan: &GraspPlan, params: &ControllerParams) -> HapticOutcome {
     let mut run = Run::new(plan);
     let mut status = run.execute(hand, plan, params);

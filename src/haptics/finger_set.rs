@@ -1,5 +1,5 @@
 //! The four grasp controllers' finger subsets and their pre-shape placements
-//! (ALGORITHMS.md §2–3; Piater ch. 6.3.1: "each of these finger combinations
+//! (docs/algorithms.md §2–3; Piater ch. 6.3.1: "each of these finger combinations
 //! c gives rise to an individual grasp controller π_c").
 
 use std::f64::consts::PI;

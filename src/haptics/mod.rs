@@ -1,4 +1,4 @@
-//! Haptic grasping (Coelho & Grupen; ALGORITHMS.md §3–4): wrench residual, μ0, the lift
+//! Haptic grasping (Coelho & Grupen; docs/algorithms.md §3–4): wrench residual, μ0, the lift
 //! friction, hand orientation θ_H, the four probing controllers, and an idealised geometric hand for tests.
 pub mod controller;
 pub mod finger_set;

@@ -1,5 +1,5 @@
 //! Grasp quality μ0: the smallest friction coefficient with which equal unit
-//! normal squeezes can be balanced by tangential friction (ALGORITHMS.md §4).
+//! normal squeezes can be balanced by tangential friction (docs/algorithms.md §4).
 //!
 //! Tangential force at contact i: t_i = B_i s_i (B_i an orthonormal tangent
 //! basis, s_i ∈ R²); G_t = [B_i ; (r_i × B_i)/L] is the 6×2k friction Jacobian.

@@ -1,4 +1,4 @@
-//! Hand orientation θ_H of a grasp configuration (Piater Fig. 6.7, ALGORITHMS.md §3).
+//! Hand orientation θ_H of a grasp configuration (Piater Fig. 6.7, docs/algorithms.md §3).
 //!
 //! A pair: the azimuth of the vector from the second finger's contact to the
 //! first's (thumb first when the thumb is in the pair; finger 1 first for the

@@ -1,4 +1,4 @@
-//! Haptic controller parameters (`[controller]` in a scene), ALGORITHMS.md §3–4.
+//! Haptic controller parameters (`[controller]` in a scene), docs/algorithms.md §3–4.
 
 use serde::{Deserialize, Serialize};
 
@@ -35,7 +35,7 @@ pub struct ControllerParams {
     /// Converged when ε has not improved on its best value for this many consecutive probes.
     pub stall_probes: u32,
     /// Whether the controller may drop the curvature assumption (see the
-    /// controller's two phases); false runs ALGORITHMS.md §3 literally, with
+    /// controller's two phases); false runs docs/algorithms.md §3 literally, with
     /// the curvature model throughout.
     pub two_phase: bool,
     /// The curvature assumption is dropped (flat-face model from then on) after

@@ -1,5 +1,5 @@
 //! One controller step: the probing displacement of each finger and its
-//! predicted decrease of ε (ALGORITHMS.md §3, "π_m ◁ π_f").
+//! predicted decrease of ε (docs/algorithms.md §3, "π_m ◁ π_f").
 //!
 //! Gradients of ε = ρ_fᵀρ_f + ρ_mᵀρ_m with respect to contact i's position:
 //! - moment (flat face, ∂ρ_m/∂p_i = −[n_i]×/L): g_m = 2 (n_i × ρ_m) / L;

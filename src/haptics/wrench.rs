@@ -1,4 +1,4 @@
-//! The wrench residual of equal unit normal squeezes (ALGORITHMS.md §3).
+//! The wrench residual of equal unit normal squeezes (docs/algorithms.md §3).
 //!
 //! Contacts i = 1..k with positions p_i and inward unit normals n_i; the
 //! reference point is their mean c, the moment arms r_i = p_i − c, and the
@@ -13,7 +13,7 @@ use rapier3d::na::{DMatrix, Matrix3x2, Vector3, Vector6};
 
 use crate::hand::SensedContact;
 
-/// Default floor of the characteristic length L (m): 10 mm (ALGORITHMS.md §3, design choice).
+/// Default floor of the characteristic length L (m): 10 mm (docs/algorithms.md §3, design choice).
 pub const LENGTH_FLOOR: f64 = 0.010;
 
 /// Why a set of contacts has no wrench.

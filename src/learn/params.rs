@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{check_int_range, check_range, ParamError};
 
-/// Online learner settings (ALGORITHMS.md §7 defaults).
+/// Online learner settings (docs/algorithms.md §7 defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearnerParams {

@@ -61,7 +61,7 @@ pub fn log_density(theta: f64, mu: f64, kappa: f64) -> f64 {
     kappa * ((theta - mu).cos() - 1.0) - TAU.ln() - pxfm::f_i0e(kappa).ln()
 }
 
-/// The von Mises density p_vM(θ | μ, κ) = exp(κ cos(θ − μ)) / (2π I0(κ)) (ALGORITHMS.md §7).
+/// The von Mises density p_vM(θ | μ, κ) = exp(κ cos(θ − μ)) / (2π I0(κ)) (docs/algorithms.md §7).
 pub fn density(theta: f64, mu: f64, kappa: f64) -> f64 {
     log_density(theta, mu, kappa).exp()
 }

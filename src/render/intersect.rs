@@ -2,7 +2,7 @@
 //! of, evaluated on the shapes' own data (a `ConvexPolyhedron`'s face planes, a
 //! `Cylinder`'s half-height and radius).
 //!
-//! Why not parry's `RayCast` (a documented deviation from ALGORITHMS.md §5): for
+//! Why not parry's `RayCast` (a documented deviation from docs/algorithms.md §5): for
 //! these shapes parry 0.31 casts rays by GJK in f32, 0.4–0.6 µs per ray here
 //! where a default image needs ~15 000 object rays, and on the `Cylinder` it
 //! lands up to millimetres off the surface near the cap rim (its silhouette

@@ -1,5 +1,5 @@
 //! The overhead camera: a ray tracer over the physics shapes, with a sensor model
-//! (ALGORITHMS.md §5). Build a [`Renderer`] once from [`RenderParams`], then call
+//! (docs/algorithms.md §5). Build a [`Renderer`] once from [`RenderParams`], then call
 //! [`Renderer::render`] per object with the episode's render stream.
 pub mod camera;
 pub mod intersect;

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{check_int_range, check_positive, check_range, ParamError};
 
-/// Camera, lighting, table and sensor-model settings of the overhead renderer (ALGORITHMS.md §5).
+/// Camera, lighting, table and sensor-model settings of the overhead renderer (docs/algorithms.md §5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RenderParams {

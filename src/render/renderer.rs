@@ -13,7 +13,7 @@ use crate::params::ParamError;
 use crate::rng::PreshapeRng;
 use crate::world::ObjectSpec;
 
-/// The overhead camera with its light, table and sensor (ALGORITHMS.md §5).
+/// The overhead camera with its light, table and sensor (docs/algorithms.md §5).
 ///
 /// Per image the render stream is consumed in a fixed order: first the table
 /// texture's lattice, then one Gaussian pair per two pixels of sensor noise.

@@ -29,7 +29,7 @@
 //! grasp in 17 of 37 (80 of 83 fingertip-only). Simplification: the phalanges pass through the
 //! object instead; the controller and μ0 model fingertip contacts only.
 //!
-//! Friction (ALGORITHMS.md §4 lift test): the fingertips (and phalanges) have friction
+//! Friction (docs/algorithms.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table
 //! 0.5 with `Min`, and the object [`OBJECT_FRICTION`] (higher than any allowed μ_sim) with
 //! the default rule, so the effective fingertip–object friction is exactly μ_sim and the

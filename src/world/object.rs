@@ -131,7 +131,7 @@ impl ObjectSpec {
         Self::sample_category(params, category, rng)
     }
 
-    /// Draws an object of the given category (ALGORITHMS.md §1).
+    /// Draws an object of the given category (docs/algorithms.md §1).
     pub fn sample_category(params: &ObjectParams, category: Category, rng: &mut impl RngExt) -> Self {
         let section = match category {
             Category::Cube => {

@@ -1,4 +1,4 @@
-//! The parametric distributions procedural objects are drawn from (ALGORITHMS.md §1).
+//! The parametric distributions procedural objects are drawn from (docs/algorithms.md §1).
 //!
 //! Lengths in metres, angles in degrees (as the scene file writes them).
 //! Every normal distribution is truncated to mean ± `TRUNCATE_SIGMAS`·std

@@ -35,7 +35,7 @@ use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, Sensed
 /// orient the palm for grasps without the thumb.
 const NOMINAL_AZIMUTH: [f64; NUM_FINGERS] = [0.0, 2.0 * std::f64::consts::PI / 3.0, 4.0 * std::f64::consts::PI / 3.0];
 
-/// Result of the lift test (ALGORITHMS.md §4) and what predicting it needs.
+/// Result of the lift test (docs/algorithms.md §4) and what predicting it needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LiftOutcome {
     /// The object rose with the hand (by more than half the lift) and slipped less than `max_slip`.
@@ -290,7 +290,7 @@ impl GraspWorld {
         self.command_with_gains(i, [0, 1, 2].map(|j| q[j] + tau[j] / k), k, damping);
     }
 
-    /// Lift test (ALGORITHMS.md §4): grip each touching finger with `grip_force` along its
+    /// Lift test (docs/algorithms.md §4): grip each touching finger with `grip_force` along its
     /// freshly sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by
     /// `lift_height` with a cosine velocity profile and hold for `hold_time`.
     ///

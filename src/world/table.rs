@@ -4,7 +4,7 @@ use rapier3d::dynamics::CoefficientCombineRule;
 use rapier3d::geometry::ColliderBuilder;
 use rapier3d::math::Vector;
 
-/// Coulomb friction between the table and an object (ALGORITHMS.md §2: ≈0.5).
+/// Coulomb friction between the table and an object (docs/algorithms.md §2: ≈0.5).
 pub const TABLE_FRICTION: f64 = 0.5;
 
 /// Half extents of the table slab (m): 1 m × 1 m, 4 cm thick.
