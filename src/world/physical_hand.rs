@@ -379,24 +379,30 @@ impl GraspWorld {
         let pose1 = self.object_pose();
         let centre = pose1 * pose0.inverse_transform_point(v3(outcome.center_of_mass));
         outcome.rise = centre.z as f64 - outcome.center_of_mass[2];
-        // Turning about the contacts (a two-finger grasp swings about their axis) is not slip;
-        // without a reading, the material point's distance from the fingertip sphere is.
+        outcome.slip = self.grip_slip(&material, &pose1);
+        // The palm only translates, so the object's own rotation is its rotation in the hand.
+        outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
+        outcome.held = outcome.rise > 0.5 * p.lift_height && outcome.slip < p.max_slip;
+        outcome
+    }
+
+    /// The largest slip in the grip at the object pose `pose`: the distance between each
+    /// contact's material point (object frame, `material`) and that fingertip's contact now.
+    /// Turning about the contacts (a two-finger grasp swings about their axis) is not slip;
+    /// without a reading, the material point's distance from the fingertip sphere is.
+    fn grip_slip(&self, material: &[(FingerId, Vector)], pose: &Pose) -> f64 {
         let r = self.model.tip_radius;
-        outcome.slip = material
+        material
             .iter()
             .map(|(i, local)| {
-                let m = pose1 * *local;
+                let m = *pose * *local;
                 let m = [m.x as f64, m.y as f64, m.z as f64];
                 match self.exact_contact(*i) {
                     Some(c) => dist(m, c.position),
                     None => (dist(m, self.tip_position(*i)) - r).abs(),
                 }
             })
-            .fold(0.0, f64::max);
-        // The palm only translates, so the object's own rotation is its rotation in the hand.
-        outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
-        outcome.held = outcome.rise > 0.5 * p.lift_height && outcome.slip < p.max_slip;
-        outcome
+            .fold(0.0, f64::max)
     }
 
     /// The object's centre of mass (world, m) and mass (kg).
