@@ -581,7 +581,12 @@ impl Fingertips for GraspWorld {
         self.last_sensed[i] = None;
         let lifted = add(tip, outward, self.params.probe_retract);
         self.move_tip(i, tip, lifted, false)?;
-        match self.move_tip(i, lifted, add(lifted, delta, 1.0), true)? {
+        // The tangential move goes as far along `delta` as the finger can follow it on its IK
+        // branch (a probe near the edge of the workspace is shortened, not refused).
+        let len = (delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2]).sqrt();
+        let dir = if len > 0.0 { delta.map(|x| x / len) } else { [0.0; 3] };
+        let reach = if len > 0.0 { self.reachable_along(i, lifted, dir, len, self.target(i)) } else { 0.0 };
+        match self.move_tip(i, lifted, add(lifted, dir, reach), true)? {
             Moved::Touched(c) => Ok(Approach::Touch(c)),
             Moved::Arrived | Moved::Blocked => self.guarded_approach(i),
         }
