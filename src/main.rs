@@ -136,6 +136,8 @@ enum Command {
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
     },
+    /// Print the resolved scene (defaults, --scene and --set) as a complete scene file.
+    Scene,
     /// Overhead views of sampled objects.
     Render {
         /// Object category (random by the scene's mix when absent).
@@ -213,6 +215,7 @@ fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
         Command::Render { object, seed, count, out } => {
             commands::render(&scene, &opts, object.map(Into::into), seed, count, &out)
         }
+        Command::Scene => commands::scene(&scene),
         Command::Gallery { out, seed } => commands::gallery(&scene, &opts, seed, &out),
         Command::Features { image, max_pixels, out, json } => {
             commands::features(&scene, &opts, &image, max_pixels, out.as_deref(), json)

@@ -274,3 +274,27 @@ fn results_do_not_depend_on_the_thread_count() {
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }
+
+#[test]
+fn the_printed_scene_reproduces_the_run_it_describes() {
+    // `preshape scene` with a scene file and overrides prints a complete scene; fed back as
+    // --scene (with nothing else), it gives the very same episodes.
+    let scene_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/piater2001.toml");
+    let scene = scene_path.to_str().unwrap();
+    let sets = ["--set", "hand.fingertip_friction=0.3", "--set", "objects.height_mean=0.046"];
+    let printed = run(&[&["scene", "--scene", scene][..], &sets[..]].concat());
+    let dir = out_dir("scene-roundtrip");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("resolved.toml");
+    std::fs::write(&file, &printed).unwrap();
+    // Printing the printed scene again is a fixed point.
+    assert_eq!(run(&["scene", "--scene", file.to_str().unwrap()]), printed);
+    let (a, b) = (dir.join("direct"), dir.join("printed"));
+    let common = ["haptic", "--episodes", "3", "--seed", "4"];
+    run(&[&common[..], &["--scene", scene, "--out", a.to_str().unwrap()], &sets[..]].concat());
+    run(&[&common[..], &["--scene", file.to_str().unwrap(), "--out", b.to_str().unwrap()]].concat());
+    let (la, lb) = (log_without_timing(&a.join("episodes.jsonl")), log_without_timing(&b.join("episodes.jsonl")));
+    assert_eq!(la.len(), 6);
+    assert_eq!(la, lb);
+    let _ = std::fs::remove_dir_all(&dir);
+}

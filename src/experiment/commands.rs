@@ -225,6 +225,19 @@ fn print_summary(summary: &Summary, out: &Path) {
 }
 
 /// `preshape haptic`.
+/// `preshape scene`: prints the resolved scene (the embedded defaults, `--scene` and every
+/// `--set`) as TOML with every key and its value; the output is itself a valid scene file
+/// that reproduces the same runs.
+pub fn scene(scene: &Scene) -> Result<(), CommandError> {
+    let text = toml::to_string(scene).map_err(run_err)?;
+    emit!(
+        "# The resolved scene: every key with its value (SI units: m, kg, s, N; angles in the\n\
+         # keys that end in _deg are degrees). Each key's meaning and range is documented on its\n\
+         # field in src/<module>/params.rs. Use this file as --scene to reproduce the same runs.\n\n{text}"
+    );
+    Ok(())
+}
+
 pub fn haptic(scene: &Scene, opts: &RunOptions, episodes: u64, seed: u64, out: &Path) -> Result<(), CommandError> {
     let p = pipeline(scene, opts, seed)?;
     let _lock = OutLock::acquire_for(out, &RUN_FILES)?;
