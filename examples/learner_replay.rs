@@ -13,7 +13,8 @@
 //! radians here, not always to the same bits) and the replayed learner's own recommendation is
 //! overridden by the logged class and azimuth, so after the first episodes its state drifts
 //! from the run's. It is deterministic, though: the same log and build give the same
-//! `digest`, a hash of every recommendation and learning report and of the final state, which
+//! `digest`, a hash of every recommendation and learning report and of the final feature
+//! summaries, which
 //! is what a comparison of two builds checks.
 
 use std::io::{BufRead, Write};
@@ -126,8 +127,15 @@ fn main() -> Result<()> {
             );
         }
     }
+    // The final state enters the digest through its summaries, which do not depend on how the
+    // state is serialised.
+    digest.update(serde_json::to_string(&cue.learner.summaries())?.as_bytes());
     let state = serde_json::to_string(&cue.learner)?;
-    digest.update(state.as_bytes());
-    println!("{n} episodes in {:.1} s; state {} bytes; digest {}", wall.elapsed().as_secs_f64(), state.len(), digest.hex());
+    println!(
+        "{n} episodes in {:.1} s; state {} bytes; digest {}",
+        wall.elapsed().as_secs_f64(),
+        state.len(),
+        digest.hex()
+    );
     Ok(())
 }

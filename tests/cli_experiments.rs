@@ -243,7 +243,7 @@ fn resume_under_another_identity_or_a_shorter_run_is_bad_input() {
     assert!(err.contains("not those learner.json covers"), "{err}");
     // A damaged checkpoint.
     std::fs::write(&log, &text).unwrap();
-    std::fs::write(out.join("learner.json"), "{\"version\": 2, \"seed\": ").unwrap();
+    std::fs::write(out.join("learner.json"), "{\"version\": 3, \"seed\": ").unwrap();
     let err = resume_err(&out, &["--episodes", "4", "--seed", "1"]);
     assert!(err.contains("learner.json"), "{err}");
     let _ = std::fs::remove_dir_all(&out);

@@ -22,7 +22,9 @@ use serde::{Deserialize, Serialize};
 
 use super::commands::{bad_input, run_err, CommandError, RunOptions};
 use super::episode::{Phase, Pipeline};
-use super::output::{ensure_dir, fingerprint, read_jsonl_prefix, write_json_atomic, JsonlWriter, LogHash, LogPrefix};
+use super::output::{
+    ensure_dir, fingerprint, read_jsonl_prefix, write_json_compact_atomic, JsonlWriter, LogHash, LogPrefix,
+};
 use super::progress::bar;
 use super::record::EpisodeRecord;
 use crate::cue::{Cue, VisionSpace, VisualCue};
@@ -38,11 +40,45 @@ pub const ONLINE: &str = "online";
 /// resumed run repeats, deterministically, every episode after the last checkpoint.
 const CHECKPOINT_SECONDS: f64 = 2.0;
 
+/// Without `--checkpoint-every`, a checkpoint also waits until the episodes since the
+/// last one, times this many bytes, reach the last checkpoint's size: the checkpoints of
+/// a run then write about this many bytes per episode in all (8 KiB against the log's
+/// ≈ 0.7 KB per episode), whatever the state's size, and a killed run repeats at most
+/// size / 8 KiB episodes (≈ 400 for a 3 MB state).
+const CHECKPOINT_BYTES_PER_EPISODE: u64 = 8 * 1024;
+
+/// Without `--checkpoint-every`, the wall time between two checkpoints is also at least
+/// this many times the last one took to encode, write and sync (≤ 5 % of the run).
+const CHECKPOINT_TIME_FACTOR: f64 = 20.0;
+
+/// When the default checkpoint policy (no `--checkpoint-every`) saves next.
+#[derive(Debug, Clone, Copy)]
+struct CheckpointPolicy {
+    /// Episodes covered by the last checkpoint.
+    episodes: u64,
+    /// Its size in bytes.
+    bytes: u64,
+    /// When it was written.
+    at: std::time::Instant,
+    /// How long it took (s).
+    took: f64,
+}
+
+impl CheckpointPolicy {
+    /// Whether a checkpoint is due after `done` episodes.
+    fn due(&self, done: u64) -> bool {
+        let wait = CHECKPOINT_SECONDS.max(CHECKPOINT_TIME_FACTOR * self.took);
+        self.at.elapsed().as_secs_f64() >= wait
+            && done.saturating_sub(self.episodes).saturating_mul(CHECKPOINT_BYTES_PER_EPISODE) >= self.bytes
+    }
+}
+
 /// How many trailing images are kept as examples for `features.png`.
 pub const EXAMPLES: usize = 24;
 
-/// The checkpoint format written by this version.
-pub const CHECKPOINT_VERSION: u32 = 2;
+/// The checkpoint format written by this version (3: compact JSON, occurrence records packed,
+/// see `learn::codec`).
+pub const CHECKPOINT_VERSION: u32 = 3;
 
 /// Who a run is: what a resume must match.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -158,7 +194,8 @@ pub fn new_cue(p: &Pipeline<'_>) -> Result<VisualCue, CommandError> {
     Ok(VisualCue::new(space, learner))
 }
 
-fn save(out: &Path, id: &RunIdentity, cue: &VisualCue, done: u64, log: &LogPrefix) -> Result<(), CommandError> {
+/// Writes the checkpoint (compact JSON); returns its size in bytes.
+fn save(out: &Path, id: &RunIdentity, cue: &VisualCue, done: u64, log: &LogPrefix) -> Result<u64, CommandError> {
     let cp = Checkpoint {
         version: CHECKPOINT_VERSION,
         identity: id.clone(),
@@ -168,7 +205,7 @@ fn save(out: &Path, id: &RunIdentity, cue: &VisualCue, done: u64, log: &LogPrefi
         log_hash: log.hash.hex(),
         learner: &cue.learner,
     };
-    Ok(write_json_atomic(&out.join("learner.json"), &cp)?)
+    Ok(write_json_compact_atomic(&out.join("learner.json"), &cp)?)
 }
 
 /// Dotted keys of `a` and `b` whose values differ, each with both values.
@@ -304,7 +341,9 @@ pub fn run_online(
         (cue, Vec::new(), JsonlWriter::create(&log_path)?)
     };
     let start = records.len() as u64;
-    let mut last_save = std::time::Instant::now();
+    // What the last checkpoint cost (for a resumed run: the size of the one it resumed from).
+    let size = std::fs::metadata(out.join("learner.json")).map_or(0, |m| m.len());
+    let mut policy = CheckpointPolicy { episodes: start, bytes: size, at: std::time::Instant::now(), took: 0.0 };
     let pb = bar(episodes, "learn", opts.quiet);
     pb.set_position(start);
     for i in start..episodes {
@@ -318,11 +357,17 @@ pub fn run_online(
         records.push(record);
         let due = match checkpoint_every {
             Some(n) => (i + 1) % n.max(1) == 0,
-            None => last_save.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS,
+            None => policy.due(i + 1),
         };
         if i + 1 == episodes || due {
-            save(out, &id, &cue, i + 1, &log.prefix())?;
-            last_save = std::time::Instant::now();
+            let t = std::time::Instant::now();
+            let bytes = save(out, &id, &cue, i + 1, &log.prefix())?;
+            policy = CheckpointPolicy {
+                episodes: i + 1,
+                bytes,
+                at: std::time::Instant::now(),
+                took: t.elapsed().as_secs_f64(),
+            };
         }
         pb.inc(1);
     }
@@ -350,6 +395,22 @@ pub fn learner_summary(cue: &VisualCue) -> serde_json::Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The default policy writes about `CHECKPOINT_BYTES_PER_EPISODE` per episode: a 1 MB
+    /// state waits 123 episodes, a 1 kB one only for the clock.
+    #[test]
+    fn checkpoints_wait_for_their_byte_budget_and_the_clock() {
+        let past = std::time::Instant::now() - std::time::Duration::from_secs(60);
+        let p = CheckpointPolicy { episodes: 100, bytes: 1_000_000, at: past, took: 0.01 };
+        assert!(!p.due(222) && p.due(223));
+        let small = CheckpointPolicy { bytes: 1000, ..p };
+        assert!(small.due(101));
+        let now = CheckpointPolicy { at: std::time::Instant::now(), ..small };
+        assert!(!now.due(1000), "no two checkpoints within CHECKPOINT_SECONDS");
+        let slow =
+            CheckpointPolicy { at: std::time::Instant::now() - std::time::Duration::from_secs(10), took: 1.0, ..small };
+        assert!(!slow.due(1000), "a checkpoint that took 1 s waits 20 s");
+    }
 
     #[test]
     fn differences_name_the_dotted_keys() {

@@ -169,6 +169,16 @@ pub fn write_json_atomic(path: &Path, value: &impl Serialize) -> Result<(), Outp
     write_atomic(path, &text)
 }
 
+/// Serialises `value` as compact JSON (no indentation) into `path`, atomically; returns the
+/// bytes written. Floats keep their exact value (`serde_json`'s `float_roundtrip`).
+pub fn write_json_compact_atomic(path: &Path, value: &impl Serialize) -> Result<u64, OutputError> {
+    let mut text = serde_json::to_vec(value)
+        .map_err(|e| OutputError::Encode { path: path.to_path_buf(), reason: e.to_string() })?;
+    text.push(b'\n');
+    write_atomic(path, &text)?;
+    Ok(text.len() as u64)
+}
+
 /// Saves a PNG atomically.
 pub fn write_png_atomic<P, C>(path: &Path, img: &image::ImageBuffer<P, C>) -> Result<(), OutputError>
 where

@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
+use super::codec;
 use super::expected::{expected_mu0, mean_mu0};
 use super::ksd::{response_key, threshold_presorted, Tally, Threshold};
 use super::mixture::{fit_data, mode_model, refine_data, CircularData, FitOptions, Mixture};
@@ -15,6 +16,10 @@ use crate::rng::PreshapeRng;
 
 /// One row of the instance list as seen by one feature: what it measured in that image,
 /// what it predicted, and how the grasp turned out (copied here so a refit reads one column).
+///
+/// `seq`, `response`, `orientation`, `prediction`, `final_azimuth` and `mu0` are the record;
+/// `error`, `offset` and `offset_cs` follow from them and the feature's fold
+/// ([`Occurrence::new`]) and are not written to the checkpoint (see [`super::codec`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Occurrence {
     /// Sequence number of the instance in its class's list.
@@ -25,6 +30,8 @@ pub struct Occurrence {
     pub orientation: f64,
     /// The prediction θ_h(f) = θ_f + μ_k*(f) of the model at that time (None: no usable model).
     pub prediction: Option<f64>,
+    /// The grasp's final hand azimuth θ_H (rad); None when the grasp failed.
+    pub final_azimuth: Option<f64>,
     /// Δθ_f = |θ_H − θ_h(f)| modulo the grasp's symmetry 2π/n (radians); π when the grasp
     /// failed; None without a prediction.
     pub error: Option<f64>,
@@ -37,8 +44,41 @@ pub struct Occurrence {
     pub mu0: f64,
 }
 
+impl Occurrence {
+    /// The occurrence of a feature of rotational symmetry `fold` measured as
+    /// `(response, orientation)`, which predicted `prediction`, in a grasp that ended at
+    /// `(θ_H, μ0)`; derives Δθ_f, the offset and its cos/sin.
+    pub fn new(
+        seq: u64,
+        measured: (f64, f64),
+        prediction: Option<f64>,
+        outcome: (Option<f64>, f64),
+        fold: u32,
+    ) -> Self {
+        let (response, orientation) = measured;
+        let (final_azimuth, mu0) = outcome;
+        let n = fold;
+        let offset = final_azimuth.map(|t| wrap(n as f64 * (t - orientation)));
+        let error = prediction.map(|h| final_azimuth.map_or(PI, |t| folded_distance(t, h, n)));
+        Self {
+            seq,
+            response,
+            orientation,
+            prediction,
+            final_azimuth,
+            error,
+            offset,
+            offset_cs: offset.map_or((0.0, 0.0), |o| (o.cos(), o.sin())),
+            mu0,
+        }
+    }
+}
+
 /// A feature of F_c with its model (Algorithm 6.1 output) and bookkeeping.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// Serialised field by field, except the occurrence record, which is one compact string
+/// ([`super::codec`]); the caches (`order`, `memo`) are not serialised.
+#[derive(Debug, Clone, PartialEq)]
 pub struct LearnedFeature<F> {
     /// Unique id (over both classes).
     pub id: u64,
@@ -58,11 +98,9 @@ pub struct LearnedFeature<F> {
     pub expected_mu0: Option<f64>,
     /// The quality threshold: α and KSD from the labels "μ0 < `mu0_good`" over every
     /// occurrence (angle ignored), for the class choice (see [`LearnerParams::class_by_quality`]).
-    #[serde(default)]
     pub quality: Threshold,
     /// Mean μ0 over occurrences above the quality threshold, while its KSD lower bound is
     /// positive (the feature then says "this class does well here").
-    #[serde(default)]
     pub quality_mu0: Option<f64>,
     /// N_f at the last full model selection (warm starts in between).
     pub n_at_selection: f64,
@@ -74,17 +112,102 @@ pub struct LearnedFeature<F> {
     /// data) and a prediction is any of the n equivalent azimuths. A deviation from the
     /// dissertation, which modelled full-circle offsets and so needed n mixture components
     /// (each with 1/n of the data) for what is one hand orientation.
-    #[serde(default = "one")]
     pub fold: u32,
     /// The occurrences' response keys in sorted order, kept up to date by [`Self::record`] and
     /// [`Self::forget_before`] so that a refit sorts nothing (a cache: not serialized, rebuilt
     /// when out of step with `occurrences`, and ignored by `==`).
-    #[serde(skip)]
     order: ResponseOrder,
     /// The inputs of the last refit when its result was a pure function of them (see
     /// [`RefitMemo`]); None after any change to the occurrences.
-    #[serde(skip)]
     memo: Option<Box<RefitMemo>>,
+}
+
+/// The serialised form of a [`LearnedFeature`] (borrowed for writing).
+#[derive(Serialize)]
+#[serde(rename = "LearnedFeature")]
+struct FeatureOut<'a, F> {
+    id: u64,
+    feature: &'a F,
+    created: u64,
+    times_chosen: u64,
+    times_present: u64,
+    threshold: &'a Threshold,
+    mixture: &'a Option<Mixture>,
+    expected_mu0: Option<f64>,
+    quality: &'a Threshold,
+    quality_mu0: Option<f64>,
+    n_at_selection: f64,
+    fold: u32,
+    /// [`codec::encode_occurrences`].
+    occurrences: String,
+}
+
+/// The serialised form of a [`LearnedFeature`] (owned, for reading).
+#[derive(Deserialize)]
+#[serde(rename = "LearnedFeature", deny_unknown_fields)]
+struct FeatureIn<F> {
+    id: u64,
+    feature: F,
+    created: u64,
+    times_chosen: u64,
+    times_present: u64,
+    threshold: Threshold,
+    mixture: Option<Mixture>,
+    expected_mu0: Option<f64>,
+    quality: Threshold,
+    quality_mu0: Option<f64>,
+    n_at_selection: f64,
+    fold: u32,
+    occurrences: String,
+}
+
+impl<F: Serialize> Serialize for LearnedFeature<F> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        FeatureOut {
+            id: self.id,
+            feature: &self.feature,
+            created: self.created,
+            times_chosen: self.times_chosen,
+            times_present: self.times_present,
+            threshold: &self.threshold,
+            mixture: &self.mixture,
+            expected_mu0: self.expected_mu0,
+            quality: &self.quality,
+            quality_mu0: self.quality_mu0,
+            n_at_selection: self.n_at_selection,
+            fold: self.fold,
+            occurrences: codec::encode_occurrences(&self.occurrences),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de, F: Deserialize<'de>> Deserialize<'de> for LearnedFeature<F> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let f = FeatureIn::<F>::deserialize(d)?;
+        if f.fold == 0 {
+            return Err(serde::de::Error::custom("feature fold must be at least 1"));
+        }
+        let occurrences = codec::decode_occurrences(&f.occurrences, f.fold)
+            .ok_or_else(|| serde::de::Error::custom(format!("feature {}: damaged occurrence record", f.id)))?;
+        Ok(Self {
+            id: f.id,
+            feature: f.feature,
+            created: f.created,
+            times_chosen: f.times_chosen,
+            times_present: f.times_present,
+            threshold: f.threshold,
+            mixture: f.mixture,
+            expected_mu0: f.expected_mu0,
+            quality: f.quality,
+            quality_mu0: f.quality_mu0,
+            n_at_selection: f.n_at_selection,
+            occurrences,
+            fold: f.fold,
+            order: ResponseOrder::default(),
+            memo: None,
+        })
+    }
 }
 
 /// Everything a refit that took the lazy (non-characteristic) path or found no data read:
@@ -139,10 +262,6 @@ impl ResponseOrder {
         self.sorted.extend(occ.iter().enumerate().map(|(i, o)| (response_key(o.response), i as u64)));
         self.sorted.sort_unstable();
     }
-}
-
-fn one() -> u32 {
-    1
 }
 
 impl<F> LearnedFeature<F> {
@@ -356,26 +475,13 @@ impl<F> LearnedFeature<F> {
 
     /// Records this feature's measurement of a finished grasp (Algorithm 6.2 step 5).
     pub fn record(&mut self, seq: u64, measured: (f64, f64), prediction: Option<f64>, outcome: (Option<f64>, f64)) {
-        let (response, orientation) = measured;
-        let (theta_final, mu0) = outcome;
         let n = self.fold;
         self.memo = None;
         self.order.sync(&self.occurrences);
-        let key = (response_key(response), self.order.base + self.occurrences.len() as u64);
+        let key = (response_key(measured.0), self.order.base + self.occurrences.len() as u64);
         let at = self.order.sorted.partition_point(|e| *e < key);
         self.order.sorted.insert(at, key);
-        let offset = theta_final.map(|t| wrap(n as f64 * (t - orientation)));
-        let error = prediction.map(|h| theta_final.map_or(PI, |t| folded_distance(t, h, n)));
-        self.occurrences.push_back(Occurrence {
-            seq,
-            response,
-            orientation,
-            prediction,
-            error,
-            offset,
-            offset_cs: offset.map_or((0.0, 0.0), |o| (o.cos(), o.sin())),
-            mu0,
-        });
+        self.occurrences.push_back(Occurrence::new(seq, measured, prediction, outcome, n));
     }
 
     /// Drops occurrences older than instance `oldest_seq` (instance-list cap).

@@ -13,6 +13,7 @@
 //! and a decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
 //! ([`LearnerParams::generate_on_poor`]); failed grasps and μ0 = ∞ as `mu0_poor`
 //! ([`VisualLearner::learn`]); a KSD-based pruning rule with a hard cap per class.
+pub mod codec;
 pub mod expected;
 pub mod feature;
 pub mod ksd;
