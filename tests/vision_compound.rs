@@ -85,3 +85,53 @@ fn feature_without_reference_points_has_no_value() {
     let f = Feature { reference: Primitive { kind: PrimitiveKind::Edgel, response: vec![1.0, 0.0] }, chain: vec![] };
     assert!(f.evaluate(&m).is_none());
 }
+
+/// The branch-and-bound evaluation of a compound equals the plain maximum of `value_at` over
+/// the reference points (first point on ties), bit for bit: compounds of 2 to 6 primitives
+/// grown on one image, evaluated on it and on other images (strong and weak matches), and
+/// with the stored vectors perturbed and some zeroed (values tied at 0).
+#[test]
+fn bounded_evaluation_equals_the_plain_maximum() {
+    let p = VisionParams::default();
+    let images: Vec<Measurements> = [(Prism::Square, 0.3, 1), (Prism::Triangle, 1.1, 2), (Prism::Square, 2.0, 3)]
+        .iter()
+        .map(|&(prism, angle, seed)| Measurements::new(&prism_image(prism, angle, 1.0, [2.0, -3.0], seed), &p).unwrap())
+        .collect();
+    let plain = |f: &Feature, m: &Measurements| {
+        let mut buf = Vec::new();
+        let mut best: Option<(f64, usize)> = None;
+        for &i in m.indices_of(f.reference.kind) {
+            let v = f.value_at(m, i, &mut buf);
+            if best.is_none_or(|(bv, _)| v > bv) {
+                best = Some((v, i));
+            }
+        }
+        best
+    };
+    let mut rng = PreshapeRng::seed_from_u64(5);
+    let mut checked = 0;
+    for trial in 0..60 {
+        let m0 = &images[trial % images.len()];
+        let Some(mut f) = preshape::vision::sample_feature(m0, &p, &mut rng) else { continue };
+        for _ in 0..(1 + trial % 5) {
+            if let Some(g) = expand_feature(&f, m0, &p, &mut rng) {
+                f = g;
+            }
+        }
+        if trial % 3 == 1 {
+            for (_, prim) in f.chain.iter_mut() {
+                prim.response.iter_mut().for_each(|v| *v += 0.3 * (rng.random::<f64>() - 0.5));
+            }
+        }
+        if trial % 7 == 3 {
+            f.reference.response.iter_mut().for_each(|v| *v = 0.0);
+        }
+        for m in &images {
+            let got = f.evaluate(m).map(|b| (b.value.to_bits(), b.reference));
+            let want = plain(&f, m).map(|(v, i)| (v.to_bits(), i));
+            assert_eq!(got, want, "trial {trial}: {} primitives", f.len());
+            checked += (f.len() > 1) as usize;
+        }
+    }
+    assert!(checked > 100, "{checked}");
+}

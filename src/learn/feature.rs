@@ -486,17 +486,56 @@ impl<F> LearnedFeature<F> {
 
     /// Drops occurrences older than instance `oldest_seq` (instance-list cap).
     pub fn forget_before(&mut self, oldest_seq: u64) {
+        self.expire(oldest_seq, usize::MAX);
+    }
+
+    /// Drops, oldest first, every occurrence older than instance `oldest_seq` (the instance
+    /// list's cap) and then as many more as exceed `cap` (the occurrence cap,
+    /// [`LearnerParams::occurrence_cap`]): the record becomes the feature's latest `cap`
+    /// occurrences of listed instances. Returns how many were dropped.
+    pub fn expire(&mut self, oldest_seq: u64, cap: usize) -> usize {
         self.order.sync(&self.occurrences);
         let mut dropped = 0;
-        while self.occurrences.front().is_some_and(|o| o.seq < oldest_seq) {
-            self.occurrences.pop_front();
+        while self.occurrences.front().is_some_and(|o| o.seq < oldest_seq || self.occurrences.len() > cap) {
+            let o = self.occurrences.pop_front().expect("front exists");
+            // A few expiries (the steady state: one per episode) are found by binary search;
+            // many at once by one pass.
+            if dropped < 8 {
+                let key = (response_key(o.response), self.order.base + dropped as u64);
+                match self.order.sorted.binary_search(&key) {
+                    Ok(i) => {
+                        self.order.sorted.remove(i);
+                    }
+                    Err(_) => debug_assert!(false, "response order out of step"),
+                }
+            }
             dropped += 1;
         }
         if dropped > 0 {
             self.memo = None;
-            let base = self.order.base + dropped;
-            self.order.sorted.retain(|&(_, pos)| pos >= base);
+            let base = self.order.base + dropped as u64;
+            if dropped > 8 {
+                self.order.sorted.retain(|&(_, pos)| pos >= base);
+            }
             self.order.base = base;
+        }
+        dropped
+    }
+
+    /// Calls `visit` with the seq of every occurrence whose response exceeds `alpha`, in no
+    /// particular order. Reads the sorted response order, so it costs the number of such
+    /// occurrences (plus a binary search), not the size of the record.
+    pub fn for_each_seq_above(&mut self, alpha: f64, mut visit: impl FnMut(u64)) {
+        self.order.sync(&self.occurrences);
+        // response > α ⇒ response_key(response) ≥ response_key(α); keys equal to α's (responses
+        // within an ulp of it) are checked exactly.
+        let from = self.order.sorted.partition_point(|&(k, _)| k < response_key(alpha));
+        let base = self.order.base;
+        for &(_, pos) in &self.order.sorted[from..] {
+            let o = &self.occurrences[(pos - base) as usize];
+            if o.response > alpha {
+                visit(o.seq);
+            }
         }
     }
 }

@@ -422,8 +422,12 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         while cls.instances.len() > p.instance_cap {
             cls.instances.pop_front();
         }
+        // Occurrences of dropped instances go, and each feature keeps at most its latest
+        // `occurrence_cap` (the occurrence cap's replacement rule: oldest first).
         if let Some(oldest) = cls.instances.front().map(|i| i.seq) {
-            cls.features.iter_mut().for_each(|f| f.forget_before(oldest));
+            cls.features.iter_mut().for_each(|f| {
+                f.expire(oldest, p.occurrence_cap);
+            });
         }
         // Step 6: was the executed recommendation right? Wrong = the azimuth erred by ≥ t_Δθ, or
         // the grasp was poor (μ0 ≥ mu0_good: the class did not suit this object).
@@ -496,7 +500,7 @@ fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
         return;
     };
     let mut covered = vec![false; cls.instances.len()];
-    for f in &cls.features {
+    for f in cls.features.iter_mut() {
         let alpha = if p.class_by_quality {
             if f.quality_mu0.is_none() {
                 continue;
@@ -508,11 +512,12 @@ fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
             }
             f.threshold.alpha
         };
-        for o in f.occurrences.iter().filter(|o| o.response > alpha) {
-            if let Some(c) = o.seq.checked_sub(first).and_then(|k| covered.get_mut(k as usize)) {
+        // Only the occurrences above α are visited (a suffix of the feature's response order).
+        f.for_each_seq_above(alpha, |seq| {
+            if let Some(c) = seq.checked_sub(first).and_then(|k| covered.get_mut(k as usize)) {
                 *c = true;
             }
-        }
+        });
     }
     let (mut sum, mut n) = (0.0, 0u64);
     for (inst, c) in cls.instances.iter().zip(&covered) {

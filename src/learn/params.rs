@@ -27,6 +27,13 @@ pub struct LearnerParams {
     pub ksd_confidence: f64,
     /// Instances kept per finger class (oldest dropped).
     pub instance_cap: usize,
+    /// Occurrences kept per feature (its latest ones; the oldest is dropped when a new one
+    /// would exceed the cap). Bounds the cost of every pass over a feature's record — the
+    /// refit of Algorithm 6.1, the class choice's neighbour estimate, the checkpoint — at
+    /// `feature_cap` × `occurrence_cap` per class. A feature's statistics then describe its
+    /// recent record; the predictions recorded in older occurrences were made by older
+    /// models anyway.
+    pub occurrence_cap: usize,
     /// Features kept per finger class (hard bound).
     pub feature_cap: usize,
     /// Pruning runs every this many learning episodes.
@@ -117,6 +124,7 @@ impl Default for LearnerParams {
             min_component_points: 3.0,
             ksd_confidence: 1.36,
             instance_cap: 1000,
+            occurrence_cap: 1000,
             feature_cap: 200,
             prune_period: 25,
             prune_min_age: 60,
@@ -155,6 +163,7 @@ impl LearnerParams {
         check_range("min_component_points", self.min_component_points, 0.0, 1e4)?;
         check_range("ksd_confidence", self.ksd_confidence, 0.0, 10.0)?;
         check_int_range("instance_cap", self.instance_cap as u64, 10, 1_000_000)?;
+        check_int_range("occurrence_cap", self.occurrence_cap as u64, 10, 1_000_000)?;
         check_int_range("feature_cap", self.feature_cap as u64, 2, 100_000)?;
         check_int_range("prune_period", self.prune_period, 1, 1_000_000_000)?;
         check_int_range("prune_min_age", self.prune_min_age, 0, 1_000_000_000)?;

@@ -153,21 +153,116 @@ impl Feature {
 
     /// f_f(I): the best match over the salient points of the reference's kind, or `None`
     /// when the image has no such point or the feature is malformed.
+    ///
+    /// The value is that of [`Self::value_at`] maximised over the reference points, the first
+    /// point (in [`Measurements::indices_of`] order) winning ties. A compound is evaluated by
+    /// branch and bound, with the same result bit for bit: after its first subfeatures are
+    /// matched at a point, Cauchy–Schwarz bounds the value the point can still reach, whatever
+    /// the image holds where the rest fall,
+    ///
+    /// v ≤ √(max(0, a·b)²/‖b‖² + ‖a_rest‖²) / ‖a‖,
+    ///
+    /// (a: the stored vectors, a_rest: those not yet matched, b: the image's vectors matched
+    /// so far). Points are visited in decreasing order of this bound after the reference, and
+    /// a point is dropped as soon as its bound falls below the best value found by a margin
+    /// (10⁻⁹) far above the rounding error of either; the first dropped by its reference bound
+    /// ends the search. The expensive part of a compound — steering the filters at every
+    /// linked placement — is so skipped wherever it cannot change the maximum.
     pub fn evaluate(&self, m: &Measurements) -> Option<FeatureMatch> {
         if !self.is_well_formed() {
             return None;
         }
         let mut buf = Vec::with_capacity(15);
         let mut best: Option<(f64, usize)> = None;
-        for &i in m.indices_of(self.reference.kind) {
-            let v = self.value_at(m, i, &mut buf);
-            if best.is_none_or(|(bv, _)| v > bv) {
-                best = Some((v, i));
+        if self.chain.is_empty() {
+            for &i in m.indices_of(self.reference.kind) {
+                let v = self.value_at(m, i, &mut buf);
+                if best.is_none_or(|(bv, _)| v > bv) {
+                    best = Some((v, i));
+                }
             }
+        } else {
+            best = self.best_bounded(m, &mut buf);
         }
         best.map(|(value, i)| {
             let p = &m.salient_points()[i];
             FeatureMatch { value, orientation: p.orientation, position: [p.x, p.y], scale: p.scale, reference: i }
         })
+    }
+
+    /// The branch-and-bound maximisation of [`Self::evaluate`] for a compound: (value, point).
+    fn best_bounded(&self, m: &Measurements, buf: &mut Vec<f64>) -> Option<(f64, usize)> {
+        const MARGIN: f64 = 1e-9;
+        let norm2 = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>();
+        // ‖a_rest‖² after the reference and after each linked subfeature, and ‖a‖².
+        let mut rest: Vec<f64> = self.chain.iter().map(|(_, p)| norm2(&p.response)).collect();
+        for j in (0..rest.len().saturating_sub(1)).rev() {
+            rest[j] += rest[j + 1];
+        }
+        rest.push(0.0);
+        let total = norm2(&self.reference.response) + rest[0];
+        if total <= 0.0 {
+            // Every value is 0: the first point wins.
+            return m.indices_of(self.reference.kind).first().map(|&i| (0.0, i));
+        }
+        // The squared bound (·)², compared with the square of (best − margin).
+        let bound2 = |ab: f64, bb: f64, rest: f64| {
+            let matched = if bb > 0.0 { ab.max(0.0).powi(2) / bb } else { 0.0 };
+            (matched + rest) / total
+        };
+        let below = |b2: f64, best: Option<(f64, usize, usize)>| {
+            best.is_some_and(|b| b.0 > MARGIN && b2 < (b.0 - MARGIN).powi(2))
+        };
+        // The reference sums of every point, in the accumulation order of `value_at`.
+        struct Start {
+            order: usize,
+            point: usize,
+            sums: (f64, f64, f64),
+            bound: f64,
+        }
+        let mut starts: Vec<Start> = m
+            .indices_of(self.reference.kind)
+            .iter()
+            .enumerate()
+            .map(|(order, &i)| {
+                let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
+                for (x, y) in self.reference.response.iter().zip(m.own_vector(i)) {
+                    ab += x * y;
+                    aa += x * x;
+                    bb += y * y;
+                }
+                Start { order, point: i, sums: (ab, aa, bb), bound: bound2(ab, bb, rest[0]) }
+            })
+            .collect();
+        starts.sort_unstable_by(|a, b| b.bound.total_cmp(&a.bound).then(a.order.cmp(&b.order)));
+        let ss = m.scale_space();
+        // (value, order, point) of the best so far.
+        let mut best: Option<(f64, usize, usize)> = None;
+        'points: for st in &starts {
+            if below(st.bound, best) {
+                break;
+            }
+            let p = &m.salient_points()[st.point];
+            let (mut ab, mut aa, mut bb) = st.sums;
+            let mut cur = Placement { position: [p.x, p.y], orientation: p.orientation, scale: p.scale };
+            for (j, (l, prim)) in self.chain.iter().enumerate() {
+                cur = l.apply(&cur);
+                buf.clear();
+                push_vector(ss, prim.kind, cur.position[0], cur.position[1], cur.scale, cur.orientation, buf);
+                for (x, y) in prim.response.iter().zip(buf.iter()) {
+                    ab += x * y;
+                    aa += x * x;
+                    bb += y * y;
+                }
+                if below(bound2(ab, bb, rest[j + 1]), best) {
+                    continue 'points;
+                }
+            }
+            let v = if aa <= 0.0 || bb <= 0.0 { 0.0 } else { (ab / (aa * bb).sqrt()).max(0.0) };
+            if best.is_none_or(|b| v > b.0 || (v == b.0 && st.order < b.1)) {
+                best = Some((v, st.order, st.point));
+            }
+        }
+        best.map(|b| (b.0, b.2))
     }
 }

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::filters::steered_bases;
+use super::filters::{steered_bases_with, SteerAngles};
 use super::salient::SalientKind;
 use super::scale_space::ScaleSpace;
 
@@ -52,8 +52,9 @@ pub fn edgel_vector(ss: &ScaleSpace, x: f64, y: f64, sigma: f64, theta: f64) -> 
 pub fn texel_vector(ss: &ScaleSpace, x: f64, y: f64, sigma: f64, theta: f64) -> [f64; 15] {
     let t = 2.0 * (sigma.max(1e-9) / ss.sigmas()[0]).log2();
     let mut out = [0.0; 15];
+    let angles = SteerAngles::new(theta);
     for (k, dt) in [-1.0, 0.0, 1.0].into_iter().enumerate() {
-        let b = steered_bases(ss.sample_level(x, y, t + dt), theta);
+        let b = steered_bases_with(ss.sample_level(x, y, t + dt), &angles);
         out[5 * k..5 * k + 5].copy_from_slice(&b);
     }
     out

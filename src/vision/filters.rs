@@ -342,12 +342,53 @@ pub fn steer2(ixx: f64, ixy: f64, iyy: f64, theta: f64) -> f64 {
 /// θ, θ + π/2 and the second-derivative bases at θ, θ + π/3, θ + 2π/3 (dissertation §3.2).
 /// `d` holds I_x, I_y, I_xx, I_xy, I_yy.
 pub fn steered_bases(d: [f64; 5], theta: f64) -> [f64; 5] {
-    use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
-    [
-        steer1(d[0], d[1], theta),
-        steer1(d[0], d[1], theta + FRAC_PI_2),
-        steer2(d[2], d[3], d[4], theta),
-        steer2(d[2], d[3], d[4], theta + FRAC_PI_3),
-        steer2(d[2], d[3], d[4], theta + 2.0 * FRAC_PI_3),
-    ]
+    steered_bases_with(d, &SteerAngles::new(theta))
+}
+
+/// The cosines and sines of the five steering angles of [`steered_bases`] at one θ, so that
+/// steering several responses to the same θ (a texel's three scales) evaluates them once.
+#[derive(Debug, Clone, Copy)]
+pub struct SteerAngles([(f64, f64); 5]);
+
+impl SteerAngles {
+    /// (cos, sin) of θ, θ + π/2 (first derivatives) and θ, θ + π/3, θ + 2π/3 (second).
+    pub fn new(theta: f64) -> Self {
+        use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
+        let cs = |a: f64| (a.cos(), a.sin());
+        let first = cs(theta);
+        Self([first, cs(theta + FRAC_PI_2), first, cs(theta + FRAC_PI_3), cs(theta + 2.0 * FRAC_PI_3)])
+    }
+}
+
+/// [`steered_bases`] with its angles' cosines and sines given; the same arithmetic, so the
+/// same result bit for bit.
+pub fn steered_bases_with(d: [f64; 5], a: &SteerAngles) -> [f64; 5] {
+    let s1 = |(c, s): (f64, f64)| c * d[0] + s * d[1];
+    let s2 = |(c, s): (f64, f64)| c * c * d[2] + 2.0 * c * s * d[3] + s * s * d[4];
+    [s1(a.0[0]), s1(a.0[1]), s2(a.0[2]), s2(a.0[3]), s2(a.0[4])]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Steering with precomputed angles is the per-basis formula, bit for bit.
+    #[test]
+    fn steered_bases_are_steer1_and_steer2() {
+        use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
+        let mut x = 0.37f64;
+        for k in 0..500 {
+            x = (x * 3.7 + 0.123).fract();
+            let theta = (k as f64 - 250.0) * 0.0731;
+            let d = [x - 0.5, 0.3 - x, x * x, -x / 3.0, 1.0 - x];
+            let want = [
+                steer1(d[0], d[1], theta),
+                steer1(d[0], d[1], theta + FRAC_PI_2),
+                steer2(d[2], d[3], d[4], theta),
+                steer2(d[2], d[3], d[4], theta + FRAC_PI_3),
+                steer2(d[2], d[3], d[4], theta + 2.0 * FRAC_PI_3),
+            ];
+            assert_eq!(steered_bases(d, theta).map(f64::to_bits), want.map(f64::to_bits));
+        }
+    }
 }

@@ -83,12 +83,14 @@ impl ScaleSpace {
     pub fn sample_level(&self, x: f64, y: f64, t: f64) -> [f64; 5] {
         let n = self.sigmas.len();
         let t = t.clamp(0.0, (n - 1) as f64);
-        let l0 = (t.floor() as usize).min(n - 1);
+        // t, xc and yc are clamped to non-negative ranges (or NaN), where `as usize` truncates
+        // exactly as `floor` would (NaN → 0 either way) without the libm call.
+        let l0 = (t as usize).min(n - 1);
         let l1 = (l0 + 1).min(n - 1);
         let wl = (t - l0 as f64) as f32;
         let xc = x.clamp(0.0, (self.width - 1) as f64);
         let yc = y.clamp(0.0, (self.height - 1) as f64);
-        let (x0, y0) = (xc.floor() as usize, yc.floor() as usize);
+        let (x0, y0) = (xc as usize, yc as usize);
         let (x1, y1) = ((x0 + 1).min(self.width - 1), (y0 + 1).min(self.height - 1));
         let (wx, wy) = ((xc - x0 as f64) as f32, (yc - y0 as f64) as f32);
         let w = [(1.0 - wx) * (1.0 - wy), wx * (1.0 - wy), (1.0 - wx) * wy, wx * wy];
