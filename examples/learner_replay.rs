@@ -13,8 +13,8 @@
 //! radians here, not always to the same bits) and the replayed learner's own recommendation is
 //! overridden by the logged class and azimuth, so after the first episodes its state drifts
 //! from the run's. It is deterministic, though: the same log and build give the same
-//! `digest`, a hash of every recommendation and learning report and of the final feature
-//! summaries, which
+//! `digest`, a hash of every recommendation (the decision and the recommended class's
+//! measurements), learning report and of the final feature summaries, which
 //! is what a comparison of two builds checks.
 
 use std::io::{BufRead, Write};
@@ -91,7 +91,10 @@ fn main() -> Result<()> {
         let mut decision = cue.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
         let rec_ms = decision.learn_ms;
         if let Some(rec) = &decision.context.recommendation {
-            digest.update(serde_json::to_string(rec)?.as_bytes());
+            // The decision and the recommended class's measurements (all of its features).
+            let c = rec.class.index();
+            let seen = (rec.class, rec.azimuth, rec.feature, rec.scores, rec.explored, &rec.measurements[c]);
+            digest.update(serde_json::to_string(&seen)?.as_bytes());
         }
         // The grasp the run executed.
         decision.preshape.class = if r.fingers == 3 { FingerClass::Three } else { FingerClass::Two };

@@ -282,3 +282,63 @@ fn feature_sets_and_instance_lists_stay_bounded() {
     let back: Vec<preshape::learn::FeatureSummary<Proto>> = serde_json::from_str(&json).unwrap();
     assert_eq!(back, summaries);
 }
+
+/// A recommendation measures every feature of the class it recommends, and of the other class
+/// every feature that could have changed it: a feature left out is neither usable-present
+/// (positive score, a component, f_f > α_f) nor quality-present (a quality mean and f_f above
+/// the quality threshold). Learning a grasp of the other class measures the rest and learns
+/// as if everything had been measured.
+#[test]
+fn recommendations_measure_what_can_matter() {
+    let p = LearnerParams::default();
+    let mut learner = VisualLearner::new(p.clone()).unwrap();
+    for trial in 0..150 {
+        step(&mut learner, 8, trial);
+    }
+    let mut left_out = 0;
+    for trial in 150..190 {
+        let (_, _, image) = world(8, trial);
+        let rec = learner.recommend(&Toy, &image, &mut stream(8, trial, Stage::Cue));
+        for c in FingerClass::ALL {
+            let measured: Vec<u64> = rec.measurements[c.index()].iter().map(|m| m.id).collect();
+            for f in learner.features(c) {
+                let full = Toy.evaluate(&f.feature, &image);
+                if measured.contains(&f.id) {
+                    let m = rec.measurements[c.index()].iter().find(|m| m.id == f.id).unwrap();
+                    assert_eq!(Some((m.response, m.orientation)), full);
+                    continue;
+                }
+                assert!(rec.unmeasured[c.index()].contains(&f.id) || full.is_none());
+                assert_ne!(c, rec.class, "the recommended class is measured in full");
+                left_out += 1;
+                let Some((r, _)) = full else { continue };
+                assert!(!f.usable(r, p.min_component_points, p.ksd_confidence), "trial {trial}: feature {}", f.id);
+                assert!(f.quality_mu0.is_none() || r <= f.quality.alpha, "trial {trial}: feature {}", f.id);
+            }
+        }
+        // A grasp of the other class learns from all of that class's features.
+        let other = FingerClass::ALL[1 - rec.class.index()];
+        let g = GraspRecord { class: other, azimuth: 0.3, final_azimuth: Some(0.4), mu0: Some(0.2), probes: 2 };
+        let mut a = learner.clone();
+        a.learn(&Toy, &image, &rec, &g, &mut stream(8, trial, Stage::Learn));
+        let mut full = rec.clone();
+        let feats = learner.features(other);
+        full.measurements[other.index()] = feats
+            .iter()
+            .filter_map(|f| {
+                let (response, orientation) = Toy.evaluate(&f.feature, &image)?;
+                Some(preshape::learn::Measurement {
+                    id: f.id,
+                    response,
+                    orientation,
+                    prediction: f.predict(orientation, p.min_component_points),
+                })
+            })
+            .collect();
+        full.unmeasured[other.index()].clear();
+        let mut b = learner.clone();
+        b.learn(&Toy, &image, &full, &g, &mut stream(8, trial, Stage::Learn));
+        assert_eq!(a, b, "trial {trial}");
+    }
+    assert!(left_out > 0, "no feature was left out: the test tests nothing");
+}

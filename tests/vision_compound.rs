@@ -89,7 +89,7 @@ fn feature_without_reference_points_has_no_value() {
 /// The branch-and-bound evaluation of a compound equals the plain maximum of `value_at` over
 /// the reference points (first point on ties), bit for bit: compounds of 2 to 6 primitives
 /// grown on one image, evaluated on it and on other images (strong and weak matches), and
-/// with the stored vectors perturbed and some zeroed (values tied at 0).
+/// with the stored vectors perturbed and some zeroed (values tied at 0); and above floors.
 #[test]
 fn bounded_evaluation_equals_the_plain_maximum() {
     let p = VisionParams::default();
@@ -131,6 +131,11 @@ fn bounded_evaluation_equals_the_plain_maximum() {
             let want = plain(&f, m).map(|(v, i)| (v.to_bits(), i));
             assert_eq!(got, want, "trial {trial}: {} primitives", f.len());
             checked += (f.len() > 1) as usize;
+            // Above a floor: the same match when the value exceeds it, else nothing.
+            for floor in [0.0, 0.5, 0.8, 0.95, want.map_or(0.0, |w| f64::from_bits(w.0)), 2.0] {
+                let above = f.evaluate_above(m, floor).map(|b| (b.value.to_bits(), b.reference));
+                assert_eq!(above, want.filter(|w| f64::from_bits(w.0) > floor), "trial {trial}, floor {floor}");
+            }
         }
     }
     assert!(checked > 100, "{checked}");

@@ -23,6 +23,10 @@ impl FeatureSpace for VisionSpace {
         f.evaluate(image).map(|m| (m.value, self.camera.image_angle_to_azimuth(m.orientation)))
     }
 
+    fn evaluate_above(&self, f: &Feature, image: &Measurements, floor: f64) -> Option<(f64, f64)> {
+        f.evaluate_above(image, floor).map(|m| (m.value, self.camera.image_angle_to_azimuth(m.orientation)))
+    }
+
     fn sample(&self, image: &Measurements, rng: &mut PreshapeRng) -> Option<Feature> {
         sample_feature(image, &self.params, rng)
     }

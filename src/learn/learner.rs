@@ -96,8 +96,13 @@ pub struct Recommendation {
     /// Score per class (index by [`FingerClass::index`]): Ê(μ0(f*_c)) or, with no feature
     /// present, the class's mean μ0 (0 before any grasp).
     pub scores: [f64; 2],
-    /// Measurements of every feature of each class in this image.
+    /// Measurements of the features of each class in this image, in feature order: every
+    /// feature of the recommended class, and of the other class those that could have changed
+    /// the recommendation (see [`VisualLearner::recommend`]).
     pub measurements: [Vec<Measurement>; 2],
+    /// Ids of the features of each class not measured (they could not change the
+    /// recommendation); [`VisualLearner::learn`] measures those of the executed class.
+    pub unmeasured: [Vec<u64>; 2],
     /// The class was switched by ε-exploration (not the argmin).
     pub explored: bool,
 }
@@ -149,6 +154,21 @@ pub struct VisualLearner<F> {
     pub episodes: u64,
     /// When frozen, `learn` changes nothing (test phases).
     pub frozen: bool,
+}
+
+/// The measurement of `f` in `image` when its response exceeds `floor` (exactly what a full
+/// measurement gives), else None; non-finite measurements are treated as absent (they would
+/// poison the fits).
+fn measure<S: FeatureSpace>(
+    space: &S,
+    f: &LearnedFeature<S::Feature>,
+    image: &S::Image,
+    floor: f64,
+    min_points: f64,
+) -> Option<Measurement> {
+    let (response, orientation) =
+        space.evaluate_above(&f.feature, image, floor).filter(|(r, o)| r.is_finite() && o.is_finite())?;
+    Some(Measurement { id: f.id, response, orientation, prediction: f.predict(orientation, min_points) })
 }
 
 /// f*_c = argmax KSD over usable measured features (ranked by the KSD lower confidence bound,
@@ -301,22 +321,17 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         // Tie-break between equal scores: the quality-KSD lower bound of the deciding feature
         // (−1 for a class scored without one).
         let mut strength = [-1.0; 2];
+        let mut unmeasured: [Vec<u64>; 2] = [Vec::new(), Vec::new()];
         for c in FingerClass::ALL {
             let feats = &self.classes[c.index()].features;
-            let meas: Vec<Measurement> = feats
-                .iter()
-                .filter_map(|f| {
-                    // Non-finite measurements are treated as absent (they would poison the fits).
-                    let (response, orientation) =
-                        space.evaluate(&f.feature, image).filter(|(r, o)| r.is_finite() && o.is_finite())?;
-                    Some(Measurement {
-                        id: f.id,
-                        response,
-                        orientation,
-                        prediction: f.predict(orientation, min_points),
-                    })
-                })
-                .collect();
+            let mut meas = Vec::with_capacity(feats.len());
+            for f in feats {
+                // Only what a response above the feature's decision floor can change is read.
+                match self.decision_floor(f).and_then(|floor| measure(space, f, image, floor, min_points)) {
+                    Some(m) => meas.push(m),
+                    None => unmeasured[c.index()].push(f.id),
+                }
+            }
             picks[c.index()] = select(feats, &meas, &self.params);
             let quality = if self.params.class_by_quality { quality_score(feats, &meas, &self.params) } else { None };
             if let Some((_, lcb)) = quality {
@@ -352,15 +367,66 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         if explored {
             class = FingerClass::ALL[1 - class.index()];
         }
-        let pick = picks[class.index()];
+        let ci = class.index();
+        let feats = &self.classes[ci].features;
+        measurements[ci] = self.complete(space, image, feats, &measurements[ci], &unmeasured[ci]);
+        unmeasured[ci].clear();
+        let pick = select(feats, &measurements[ci], &self.params);
         Recommendation {
             class,
             azimuth: pick.map(|p| p.1),
             feature: pick.map(|p| self.classes[class.index()].features[p.0].id),
             scores,
             measurements,
+            unmeasured,
             explored,
         }
+    }
+
+    /// The response above which a measurement of `f` can change a recommendation, None when
+    /// none can: α_f while `f` can be usable (positive score and a component to predict from,
+    /// [`select`]), the quality threshold's α while `f` has a quality mean (`quality_score`),
+    /// the lower of the two when both hold. Below it a measurement is read by neither.
+    fn decision_floor(&self, f: &LearnedFeature<F>) -> Option<f64> {
+        let p = &self.params;
+        let usable = (f.score(p.ksd_confidence) > 0.0 && f.offset(p.min_component_points).is_some())
+            .then_some(f.threshold.alpha);
+        let quality = (p.class_by_quality && f.quality_mu0.is_some()).then_some(f.quality.alpha);
+        let floor = match (usable, quality) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }?;
+        // A threshold that is not a number would compare unlike a floor: measure in full.
+        Some(if floor.is_finite() { floor } else { f64::NEG_INFINITY })
+    }
+
+    /// `meas` (measurements of some of `feats`, in feature order) completed by measuring the
+    /// features listed in `missing`, in feature order.
+    fn complete<S>(
+        &self,
+        space: &S,
+        image: &S::Image,
+        feats: &[LearnedFeature<F>],
+        meas: &[Measurement],
+        missing: &[u64],
+    ) -> Vec<Measurement>
+    where
+        S: FeatureSpace<Feature = F>,
+    {
+        if missing.is_empty() {
+            return meas.to_vec();
+        }
+        let min_points = self.params.min_component_points;
+        let mut out = Vec::with_capacity(feats.len());
+        let mut known = meas.iter().peekable();
+        for f in feats {
+            if known.peek().is_some_and(|m| m.id == f.id) {
+                out.extend(known.next().copied());
+            } else if missing.contains(&f.id) {
+                out.extend(measure(space, f, image, f64::NEG_INFINITY, min_points));
+            }
+        }
+        out
     }
 
     /// Algorithm 6.2 steps 5–10 for the executed grasp `grasp` following `rec`.
@@ -391,7 +457,9 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         // A non-finite θ_H (or executed azimuth) is treated as a failed grasp.
         let theta_h = grasp.final_azimuth.filter(|t| t.is_finite() && grasp.azimuth.is_finite());
         let episode = self.episodes;
-        let meas = rec.measurements[ci].clone();
+        // The executed class's measurements, completed if the recommendation left some out
+        // (when the executed class is not the recommended one).
+        let meas = self.complete(space, image, &self.classes[ci].features, &rec.measurements[ci], &rec.unmeasured[ci]);
         // Step 5: append the instance.
         let fold = self.fold(grasp.class);
         let cls = &mut self.classes[ci];
@@ -534,7 +602,9 @@ fn weakness_order<F>(a: &LearnedFeature<F>, b: &LearnedFeature<F>) -> std::cmp::
     a.threshold.ksd.total_cmp(&b.threshold.ksd).then(a.times_chosen.cmp(&b.times_chosen)).then(a.id.cmp(&b.id))
 }
 
-/// Removes the weakest features created before `episode` until at most `cap` remain.
+/// Removes features until at most `cap` remain (the feature cap's replacement rule): the
+/// weakest ([`weakness_order`]: lowest KSD_f, then fewest uses, then oldest id) of those
+/// created before `episode` (a feature created in this episode is never removed).
 fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, cap: usize, episode: u64) -> usize {
     let mut removed = 0;
     while features.len() > cap {

@@ -45,6 +45,13 @@ pub trait FeatureSpace {
     /// Response in [0, 1] and orientation as a world azimuth (rad) of `f` at its strongest
     /// occurrence in `image`, or None when it cannot be found at all.
     fn evaluate(&self, f: &Self::Feature, image: &Self::Image) -> Option<(f64, f64)>;
+    /// [`Self::evaluate`] when its response exceeds `floor`, else None. The learner asks this
+    /// where only a response above `floor` can change its recommendation; an implementation
+    /// may answer faster than a full evaluation (a search can stop once no occurrence can
+    /// exceed the floor) but must return exactly what `evaluate` does above it.
+    fn evaluate_above(&self, f: &Self::Feature, image: &Self::Image, floor: f64) -> Option<(f64, f64)> {
+        self.evaluate(f, image).filter(|(r, _)| *r > floor)
+    }
     /// A new primitive feature sampled at random from the image's salient points
     /// (Algorithm 6.2 step 10a); None when the image has none.
     fn sample(&self, image: &Self::Image, rng: &mut PreshapeRng) -> Option<Self::Feature>;

@@ -163,12 +163,18 @@ impl Feature {
     /// v ≤ √(max(0, a·b)²/‖b‖² + ‖a_rest‖²) / ‖a‖,
     ///
     /// (a: the stored vectors, a_rest: those not yet matched, b: the image's vectors matched
-    /// so far). Points are visited in decreasing order of this bound after the reference, and
-    /// a point is dropped as soon as its bound falls below the best value found by a margin
-    /// (10⁻⁹) far above the rounding error of either; the first dropped by its reference bound
-    /// ends the search. The expensive part of a compound — steering the filters at every
-    /// linked placement — is so skipped wherever it cannot change the maximum.
+    /// so far). The search is best first: the point whose bound is highest is matched one
+    /// subfeature further, until the highest bound left falls below the best complete value by
+    /// a margin (10⁻⁹) far above the rounding error of either. The expensive part of a
+    /// compound — steering the filters at every linked placement — is so skipped wherever it
+    /// cannot change the maximum.
     pub fn evaluate(&self, m: &Measurements) -> Option<FeatureMatch> {
+        self.evaluate_above(m, f64::NEG_INFINITY)
+    }
+
+    /// [`Self::evaluate`] when its value exceeds `floor`, else None: the same match, found by
+    /// a search that also drops every point whose bound falls below the floor.
+    pub fn evaluate_above(&self, m: &Measurements, floor: f64) -> Option<FeatureMatch> {
         if !self.is_well_formed() {
             return None;
         }
@@ -182,16 +188,17 @@ impl Feature {
                 }
             }
         } else {
-            best = self.best_bounded(m, &mut buf);
+            best = self.best_bounded(m, &mut buf, floor);
         }
-        best.map(|(value, i)| {
+        best.filter(|b| floor == f64::NEG_INFINITY || b.0 > floor).map(|(value, i)| {
             let p = &m.salient_points()[i];
             FeatureMatch { value, orientation: p.orientation, position: [p.x, p.y], scale: p.scale, reference: i }
         })
     }
 
     /// The branch-and-bound maximisation of [`Self::evaluate`] for a compound: (value, point).
-    fn best_bounded(&self, m: &Measurements, buf: &mut Vec<f64>) -> Option<(f64, usize)> {
+    /// Points whose value cannot exceed `floor` are dropped too (−∞: none).
+    fn best_bounded(&self, m: &Measurements, buf: &mut Vec<f64>, floor: f64) -> Option<(f64, usize)> {
         const MARGIN: f64 = 1e-9;
         let norm2 = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>();
         // ‖a_rest‖² after the reference and after each linked subfeature, and ‖a‖².
@@ -210,57 +217,67 @@ impl Feature {
             let matched = if bb > 0.0 { ab.max(0.0).powi(2) / bb } else { 0.0 };
             (matched + rest) / total
         };
+        // A point is dropped when its bound falls below the best complete value, or below the
+        // floor, by the margin.
+        let floor_cut = if floor > MARGIN { (floor - MARGIN).powi(2) } else { f64::NEG_INFINITY };
         let below = |b2: f64, best: Option<(f64, usize, usize)>| {
-            best.is_some_and(|b| b.0 > MARGIN && b2 < (b.0 - MARGIN).powi(2))
+            b2 < floor_cut || best.is_some_and(|b| b.0 > MARGIN && b2 < (b.0 - MARGIN).powi(2))
         };
-        // The reference sums of every point, in the accumulation order of `value_at`.
-        struct Start {
+        // Best first: every point starts with its reference sums (in the accumulation order of
+        // `value_at`); the point with the highest bound is matched one subfeature further, until
+        // the highest bound left cannot reach the best complete value.
+        struct Partial {
             order: usize,
             point: usize,
+            cur: Placement,
             sums: (f64, f64, f64),
-            bound: f64,
+            depth: usize,
         }
-        let mut starts: Vec<Start> = m
-            .indices_of(self.reference.kind)
-            .iter()
-            .enumerate()
-            .map(|(order, &i)| {
-                let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
-                for (x, y) in self.reference.response.iter().zip(m.own_vector(i)) {
-                    ab += x * y;
-                    aa += x * x;
-                    bb += y * y;
-                }
-                Start { order, point: i, sums: (ab, aa, bb), bound: bound2(ab, bb, rest[0]) }
-            })
-            .collect();
-        starts.sort_unstable_by(|a, b| b.bound.total_cmp(&a.bound).then(a.order.cmp(&b.order)));
+        let mut states: Vec<Partial> = Vec::with_capacity(m.indices_of(self.reference.kind).len());
+        let mut heap = std::collections::BinaryHeap::with_capacity(states.capacity());
+        for (order, &i) in m.indices_of(self.reference.kind).iter().enumerate() {
+            let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
+            for (x, y) in self.reference.response.iter().zip(m.own_vector(i)) {
+                ab += x * y;
+                aa += x * x;
+                bb += y * y;
+            }
+            let p = &m.salient_points()[i];
+            let cur = Placement { position: [p.x, p.y], orientation: p.orientation, scale: p.scale };
+            // Bounds are ≥ 0, so their bits order them; among equal bounds the first point first.
+            heap.push((bound2(ab, bb, rest[0]).to_bits(), std::cmp::Reverse(order), states.len()));
+            states.push(Partial { order, point: i, cur, sums: (ab, aa, bb), depth: 0 });
+        }
         let ss = m.scale_space();
-        // (value, order, point) of the best so far.
+        // (value, order, point) of the best complete value so far.
         let mut best: Option<(f64, usize, usize)> = None;
-        'points: for st in &starts {
-            if below(st.bound, best) {
+        while let Some((b2, _, k)) = heap.pop() {
+            if below(f64::from_bits(b2), best) {
                 break;
             }
-            let p = &m.salient_points()[st.point];
+            let st = &mut states[k];
+            let (l, prim) = &self.chain[st.depth];
+            st.cur = l.apply(&st.cur);
+            buf.clear();
+            push_vector(ss, prim.kind, st.cur.position[0], st.cur.position[1], st.cur.scale, st.cur.orientation, buf);
             let (mut ab, mut aa, mut bb) = st.sums;
-            let mut cur = Placement { position: [p.x, p.y], orientation: p.orientation, scale: p.scale };
-            for (j, (l, prim)) in self.chain.iter().enumerate() {
-                cur = l.apply(&cur);
-                buf.clear();
-                push_vector(ss, prim.kind, cur.position[0], cur.position[1], cur.scale, cur.orientation, buf);
-                for (x, y) in prim.response.iter().zip(buf.iter()) {
-                    ab += x * y;
-                    aa += x * x;
-                    bb += y * y;
-                }
-                if below(bound2(ab, bb, rest[j + 1]), best) {
-                    continue 'points;
-                }
+            for (x, y) in prim.response.iter().zip(buf.iter()) {
+                ab += x * y;
+                aa += x * x;
+                bb += y * y;
             }
-            let v = if aa <= 0.0 || bb <= 0.0 { 0.0 } else { (ab / (aa * bb).sqrt()).max(0.0) };
-            if best.is_none_or(|b| v > b.0 || (v == b.0 && st.order < b.1)) {
-                best = Some((v, st.order, st.point));
+            st.sums = (ab, aa, bb);
+            st.depth += 1;
+            if st.depth == self.chain.len() {
+                let v = if aa <= 0.0 || bb <= 0.0 { 0.0 } else { (ab / (aa * bb).sqrt()).max(0.0) };
+                if best.is_none_or(|b| v > b.0 || (v == b.0 && st.order < b.1)) {
+                    best = Some((v, st.order, st.point));
+                }
+            } else {
+                let b2 = bound2(ab, bb, rest[st.depth]);
+                if !below(b2, best) {
+                    heap.push((b2.to_bits(), std::cmp::Reverse(st.order), k));
+                }
             }
         }
         best.map(|b| (b.0, b.2))
