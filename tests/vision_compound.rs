@@ -140,3 +140,21 @@ fn bounded_evaluation_equals_the_plain_maximum() {
     }
     assert!(checked > 100, "{checked}");
 }
+
+/// Expansion stops at `max_primitives`: a compound of that many primitives is not grown.
+#[test]
+fn expansion_stops_at_the_largest_compound() {
+    let p = VisionParams { max_primitives: 3, ..VisionParams::default() };
+    let m = Measurements::new(&prism_image(Prism::Square, 0.4, 1.0, [0.0, 0.0], 4), &p).unwrap();
+    let mut rng = PreshapeRng::seed_from_u64(9);
+    let mut grown = 0;
+    for _ in 0..20 {
+        let Some(mut f) = sample_edgel_pair(&m, &p, &mut rng) else { continue };
+        while let Some(g) = expand_feature(&f, &m, &p, &mut rng) {
+            f = g;
+        }
+        assert!(f.len() <= 3, "{}", f.len());
+        grown += (f.len() == 3) as usize;
+    }
+    assert!(grown > 0);
+}

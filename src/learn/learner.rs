@@ -536,7 +536,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                     report.added.push(lf.id);
                     cls.features.push(lf);
                 }
-                report.pruned += enforce_cap(&mut cls.features, p.feature_cap, episode);
+                report.pruned += enforce_cap(&mut cls.features, &p, episode);
             }
         }
         update_absent(cls, &p);
@@ -597,22 +597,41 @@ fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
     cls.absent_mu0 = (if n > 0 { sum / n as f64 } else { 0.0 }, n);
 }
 
-/// Weakest first: lower KSD, then fewer uses, then older.
-fn weakness_order<F>(a: &LearnedFeature<F>, b: &LearnedFeature<F>) -> std::cmp::Ordering {
-    a.threshold.ksd.total_cmp(&b.threshold.ksd).then(a.times_chosen.cmp(&b.times_chosen)).then(a.id.cmp(&b.id))
+/// What a feature is worth when the feature cap makes room: its KSD_f (how well it predicts
+/// the hand angle, Algorithm 6.2 step 2b) or, with `class_by_quality`, the larger of that and
+/// its quality threshold's KSD (how well it tells where its class does well, which the class
+/// choice reads; such a feature can predict angles poorly and still decide the class).
+fn worth<F>(f: &LearnedFeature<F>, p: &LearnerParams) -> f64 {
+    if p.class_by_quality {
+        f.threshold.ksd.max(f.quality.ksd)
+    } else {
+        f.threshold.ksd
+    }
 }
 
-/// Removes features until at most `cap` remain (the feature cap's replacement rule): the
-/// weakest ([`weakness_order`]: lowest KSD_f, then fewest uses, then oldest id) of those
-/// created before `episode` (a feature created in this episode is never removed).
-fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, cap: usize, episode: u64) -> usize {
+/// Weakest first: lower [`worth`], then fewer uses, then lower id (older).
+fn weakness_order<F>(a: &LearnedFeature<F>, b: &LearnedFeature<F>, p: &LearnerParams) -> std::cmp::Ordering {
+    worth(a, p).total_cmp(&worth(b, p)).then(a.times_chosen.cmp(&b.times_chosen)).then(a.id.cmp(&b.id))
+}
+
+/// Removes features until at most `feature_cap` remain (the feature cap's replacement rule).
+/// A feature created in this episode is never removed. A quarter of the cap is kept for trial
+/// features — younger than `prune_min_age`, still building a record: while more of them exist,
+/// the weakest ([`weakness_order`]) young feature goes, otherwise the weakest established one
+/// (the weakest young one when there is none). So the set keeps taking in new features at the
+/// cap: each gets `prune_min_age` episodes to build a record, then competes by worth.
+fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, episode: u64) -> usize {
     let mut removed = 0;
-    while features.len() > cap {
-        let victim = features
-            .iter()
-            .enumerate()
-            .filter(|(_, f)| f.created < episode)
-            .min_by(|a, b| weakness_order(a.1, b.1))
+    let trial_slots = p.feature_cap / 4;
+    while features.len() > p.feature_cap {
+        let young = |f: &LearnedFeature<F>| episode - f.created < p.prune_min_age;
+        let candidates = || features.iter().enumerate().filter(|(_, f)| f.created < episode);
+        let n_young = candidates().filter(|(_, f)| young(f)).count();
+        let n_old = candidates().count() - n_young;
+        let from_young = n_young > trial_slots || n_old == 0;
+        let victim = candidates()
+            .filter(|(_, f)| young(f) == from_young)
+            .min_by(|a, b| weakness_order(a.1, b.1, p))
             .map(|(i, _)| i);
         match victim {
             Some(i) => {
@@ -631,5 +650,5 @@ fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, cap: usize, episode: u6
 fn prune<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, now: u64) -> usize {
     let before = features.len();
     features.retain(|f| now.saturating_sub(f.created) < p.prune_min_age || f.threshold.ksd >= p.prune_min_ksd);
-    before - features.len() + enforce_cap(features, p.feature_cap, now)
+    before - features.len() + enforce_cap(features, p, now)
 }

@@ -12,7 +12,9 @@
 //! local poor-rate estimate, a silent class scored by the grasps its features did not cover,
 //! and a decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
 //! ([`LearnerParams::generate_on_poor`]); failed grasps and μ0 = ∞ as `mu0_poor`
-//! ([`VisualLearner::learn`]); a KSD-based pruning rule with a hard cap per class.
+//! ([`VisualLearner::learn`]); a KSD-based pruning rule; and caps on the features per class
+//! (with trial slots for young features), the occurrences per feature and the primitives per
+//! compound that bound a long run's cost and state (`docs/learner.md`).
 pub mod codec;
 pub mod expected;
 pub mod feature;

@@ -34,7 +34,12 @@ pub struct LearnerParams {
     /// recent record; the predictions recorded in older occurrences were made by older
     /// models anyway.
     pub occurrence_cap: usize,
-    /// Features kept per finger class (hard bound).
+    /// Features kept per finger class (hard bound). Beyond it a feature goes: the weakest of
+    /// those younger than `prune_min_age` while they fill more than a quarter of the cap (trial
+    /// slots), else the weakest older one; weakest = lowest max(KSD_f, quality KSD), then fewest
+    /// uses, then lowest id (see `enforce_cap` in `learner.rs`). Measuring the features in each
+    /// image (Algorithm 6.2 step 1) is most of the learner's per-episode cost, so this (with
+    /// `vision.max_primitives`) bounds it.
     pub feature_cap: usize,
     /// Pruning runs every this many learning episodes.
     pub prune_period: u64,
@@ -124,8 +129,8 @@ impl Default for LearnerParams {
             min_component_points: 3.0,
             ksd_confidence: 1.36,
             instance_cap: 1000,
-            occurrence_cap: 1000,
-            feature_cap: 200,
+            occurrence_cap: 400,
+            feature_cap: 24,
             prune_period: 25,
             prune_min_age: 60,
             prune_min_ksd: 0.2,
@@ -220,6 +225,8 @@ mod tests {
         assert_eq!(bad.validate().unwrap_err().key, "k_max");
         let bad = LearnerParams { mu0_poor: 1e308, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "mu0_poor");
+        let bad = LearnerParams { occurrence_cap: 5, ..p.clone() };
+        assert_eq!(bad.validate().unwrap_err().key, "occurrence_cap");
         let bad = LearnerParams { reselect_below: usize::MAX, ..p };
         assert_eq!(bad.validate().unwrap_err().key, "reselect_below");
     }

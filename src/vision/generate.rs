@@ -74,10 +74,14 @@ pub fn sample_feature(m: &Measurements, p: &VisionParams, rng: &mut impl RngExt)
     }
 }
 
-/// `feature` with one more subfeature: at the feature's strongest occurrence in `m`, a random
+/// `feature` with one more subfeature (None once it has `max_primitives`, or when nothing can
+/// be linked): at the feature's strongest occurrence in `m`, a random
 /// salient edgel or texel near the last subfeature's position is appended, linked to it, with
 /// its response measured at its own position, scale and orientation.
 pub fn expand_feature(feature: &Feature, m: &Measurements, p: &VisionParams, rng: &mut impl RngExt) -> Option<Feature> {
+    if feature.len() >= p.max_primitives {
+        return None;
+    }
     let best = feature.evaluate(m)?;
     let places = feature.placements(m, best.reference);
     let last = *places.last()?;

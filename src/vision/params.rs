@@ -38,6 +38,11 @@ pub struct VisionParams {
     pub compound_min_distance: f64,
     /// Probability that `sample_feature` proposes a texel rather than an edgel pair.
     pub texel_probability: f64,
+    /// Largest number of primitives in a compound: `expand_feature` does not grow a feature
+    /// that has this many. Evaluating a compound costs one filter steering per linked
+    /// primitive at every reference point, so this (with the learner's `feature_cap`) bounds
+    /// the cost of measuring a feature set in an image.
+    pub max_primitives: usize,
 }
 
 impl Default for VisionParams {
@@ -56,6 +61,7 @@ impl Default for VisionParams {
             compound_radius: 20.0,
             compound_min_distance: 3.0,
             texel_probability: 0.5,
+            max_primitives: 4,
         }
     }
 }
@@ -77,6 +83,7 @@ impl VisionParams {
         check_range("compound_radius", self.compound_radius, 0.5, 4096.0)?;
         check_range("compound_min_distance", self.compound_min_distance, 0.0, self.compound_radius)?;
         check_range("texel_probability", self.texel_probability, 0.0, 1.0)?;
+        check_int_range("max_primitives", self.max_primitives as u64, 1, 64)?;
         Ok(())
     }
 }
@@ -92,5 +99,7 @@ mod tests {
         assert_eq!(p.validate().unwrap_err().key, "compound_radius");
         let p = VisionParams { max_edgels: 0, ..Default::default() };
         assert_eq!(p.validate().unwrap_err().key, "max_edgels");
+        let p = VisionParams { max_primitives: 0, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().key, "max_primitives");
     }
 }
