@@ -1,19 +1,36 @@
-//! One learning update of the visual learner: refit all features of a class (Algorithm 6.1
-//! for each) at 200 features × 1000 instances.
+//! The visual learner's cost.
+//!
+//! - `refit_class_200x1000_*`: one learning update of a class (Algorithm 6.1 for each of its
+//!   features) at 200 features × 1000 occurrences, the size a class reached before the caps.
+//! - `step_at_caps/*`: one steady-state on-line step (Algorithm 6.2: recommend, then learn)
+//!   of a learner at its default caps — `feature_cap` features per class, each with
+//!   `occurrence_cap` occurrences, compounds of `vision.max_primitives` primitives — measured
+//!   in a rendered image by the real feature space. `correct` is a step whose grasp confirms
+//!   the prediction (no refit, the common case), `refit` one after a poor grasp (every feature
+//!   of the class refitted). Each iteration takes the next of 16 images and outcomes, so the
+//!   records keep moving as in a run.
 
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use preshape::cue::VisionSpace;
+use preshape::experiment::inputs::load_scene;
 use preshape::learn::von_mises::{sample, wrap};
-use preshape::learn::{FingerClass, LearnedFeature, LearnerParams, VisualLearner};
+use preshape::learn::{FingerClass, GraspRecord, Instance, LearnedFeature, LearnerParams, VisualLearner};
+use preshape::render::Renderer;
 use preshape::rng::{stream, Stage};
+use preshape::scene::Scene;
+use preshape::vision::generate::sample_edgel_pair;
+use preshape::vision::{expand_feature, Feature, Measurements};
+use preshape::world::ObjectSpec;
 use rand::RngExt;
 
 /// 20 characteristic features (strong on a third of the images, consistent offset) and 180
 /// clutter features (responses and offsets unrelated), each with 1000 recorded occurrences.
 fn learner() -> VisualLearner<u64> {
-    let mut l = VisualLearner::new(LearnerParams::default()).unwrap();
+    let mut l =
+        VisualLearner::new(LearnerParams { feature_cap: 200, occurrence_cap: 1000, ..Default::default() }).unwrap();
     let mut rng = stream(1, 0, Stage::Learn);
     let cls = &mut l.classes[FingerClass::Two.index()];
     for id in 0..200u64 {
@@ -34,6 +51,77 @@ fn learner() -> VisualLearner<u64> {
     }
     cls.next_seq = 1000;
     l
+}
+
+/// A learner at its default caps on the real feature space, with the images its steps see.
+struct AtCaps {
+    space: VisionSpace,
+    learner: VisualLearner<Feature>,
+    images: Vec<Measurements>,
+}
+
+fn at_caps() -> AtCaps {
+    let scene: Scene = load_scene(None, &[]).unwrap();
+    let renderer = Renderer::new(&scene.render).unwrap();
+    let space = VisionSpace { params: scene.vision.clone(), camera: renderer.camera().clone() };
+    let image = |k: u64| {
+        let mut rng = stream(9, k, Stage::Object);
+        let object = ObjectSpec::sample(&scene.objects, &mut rng);
+        Measurements::new(&renderer.render(&object, &mut stream(9, k, Stage::Render)), &scene.vision).unwrap()
+    };
+    let images: Vec<Measurements> = (0..16).map(image).collect();
+    let p = LearnerParams::default();
+    let mut learner = VisualLearner::new(p.clone()).unwrap();
+    let mut rng = stream(9, 0, Stage::Learn);
+    let mut id = 0;
+    for c in FingerClass::ALL {
+        let fold = learner.fold(c);
+        let cls = &mut learner.classes[c.index()];
+        // Compounds grown to the largest size on varied images.
+        while cls.features.len() < p.feature_cap {
+            let src = &images[id as usize % images.len()];
+            let Some(mut f) = sample_edgel_pair(src, &scene.vision, &mut rng) else { continue };
+            while f.len() < scene.vision.max_primitives {
+                match expand_feature(&f, src, &scene.vision, &mut rng) {
+                    Some(g) => f = g,
+                    None => break,
+                }
+            }
+            let offset = rng.random::<f64>() * TAU;
+            let mut lf = LearnedFeature::new(id, f, 0).with_fold(fold);
+            for seq in 0..p.occurrence_cap as u64 {
+                let present = rng.random::<f64>() < 0.3;
+                let response = if present { 0.85 + 0.15 * rng.random::<f64>() } else { 0.85 * rng.random::<f64>() };
+                let orientation = wrap(rng.random::<f64>() * TAU);
+                let theta_h = if present {
+                    wrap(orientation + offset + sample(0.0, 200.0, &mut rng))
+                } else {
+                    wrap(rng.random::<f64>() * TAU)
+                };
+                let prediction = Some(wrap(orientation + offset));
+                lf.record(seq, (response, orientation), prediction, (Some(theta_h), if present { 0.1 } else { 0.5 }));
+            }
+            cls.features.push(lf);
+            id += 1;
+        }
+        // The instances the occurrences belong to.
+        for seq in 0..p.occurrence_cap as u64 {
+            let final_azimuth = Some(wrap(rng.random::<f64>() * TAU));
+            cls.instances.push_back(Instance {
+                seq,
+                episode: seq,
+                azimuth: 0.0,
+                final_azimuth,
+                mu0: Some(0.3),
+                probes: 4,
+            });
+        }
+        cls.next_seq = p.occurrence_cap as u64;
+        learner.refit_class(c, &mut rng);
+    }
+    learner.next_id = id;
+    learner.episodes = 2000;
+    AtCaps { space, learner, images }
 }
 
 fn bench(c: &mut Criterion) {
@@ -77,6 +165,34 @@ fn bench(c: &mut Criterion) {
             black_box(&moving);
         })
     });
+    g.finish();
+
+    let AtCaps { space, learner, images } = at_caps();
+    let mut g = c.benchmark_group("step_at_caps");
+    g.sample_size(20);
+    for (name, poor) in [("correct", false), ("refit", true)] {
+        let mut l = learner.clone();
+        let mut k = 0u64;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let m = &images[k as usize % images.len()];
+                let rec = l.recommend(&space, m, &mut stream(4, k, Stage::Cue));
+                // The executed grasp lands where the recommendation aimed (or anywhere when
+                // blind); `poor` makes it a poor grasp.
+                let azimuth = rec.azimuth.unwrap_or(1.0);
+                let grasp = GraspRecord {
+                    class: rec.class,
+                    azimuth,
+                    final_azimuth: Some(wrap(azimuth + 0.01)),
+                    mu0: Some(if poor { 0.8 } else { 0.1 }),
+                    probes: 4,
+                };
+                let report = l.learn(&space, m, &rec, &grasp, &mut stream(4, k, Stage::Learn));
+                k += 1;
+                black_box(report)
+            })
+        });
+    }
     g.finish();
 }
 
