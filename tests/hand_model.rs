@@ -21,16 +21,7 @@ fn urdf_loads_with_three_fingers_nine_revolute_joints_and_three_fingertip_sphere
             assert_eq!(a, [0.0, -1.0, 0.0]);
         }
     }
-    let cube = ObjectSpec {
-        category: Category::Cube,
-        section: CrossSection::Polygon(vec![[-0.025, -0.025], [0.025, -0.025], [0.025, 0.025], [-0.025, 0.025]]),
-        height: 0.05,
-        center: [0.0, 0.0],
-        azimuth: 0.0,
-        albedo: 0.5,
-        density: 600.0,
-    };
-    let w = GraspWorld::new(&cube, &m, &HandParams::default(), stream(1, 0, Stage::Sensor)).unwrap();
+    let w = cube_world(&m);
     let mut balls = 0;
     for i in 0..3 {
         let co = w.physics.colliders.get(w.tip_collider(i)).unwrap();
@@ -176,16 +167,7 @@ fn each_phalanx_collides_as_its_capsule() {
 #[test]
 fn the_simulated_phalanges_are_one_capsule_each() {
     let m = HandModel::default_model();
-    let cube = ObjectSpec {
-        category: Category::Cube,
-        section: CrossSection::Polygon(vec![[-0.025, -0.025], [0.025, -0.025], [0.025, 0.025], [-0.025, 0.025]]),
-        height: 0.05,
-        center: [0.0, 0.0],
-        azimuth: 0.0,
-        albedo: 0.5,
-        density: 600.0,
-    };
-    let w = GraspWorld::new(&cube, &m, &HandParams::default(), stream(1, 0, Stage::Sensor)).unwrap();
+    let w = cube_world(&m);
     let kinds: Vec<_> = w.physics.colliders.iter().map(|(_, c)| c.shape().shape_type()).collect();
     let count = |t: ShapeType| kinds.iter().filter(|&&k| k == t).count();
     assert_eq!(count(ShapeType::Capsule), 6, "{kinds:?}");
@@ -223,4 +205,18 @@ fn the_shipped_urdf_passes_ros_check_urdf() {
     assert!(!all.to_lowercase().contains("error"), "check_urdf reports an error:\n{all}");
     assert!(stdout.contains("Successfully Parsed XML"), "{all}");
     assert!(stdout.contains("root Link: palm has 3 child(ren)"), "{all}");
+}
+
+/// The hand of `m` above a 50 mm cube at the origin, default parameters.
+fn cube_world(m: &HandModel) -> GraspWorld {
+    let cube = ObjectSpec {
+        category: Category::Cube,
+        section: CrossSection::Polygon(vec![[-0.025, -0.025], [0.025, -0.025], [0.025, 0.025], [-0.025, 0.025]]),
+        height: 0.05,
+        center: [0.0, 0.0],
+        azimuth: 0.0,
+        albedo: 0.5,
+        density: 600.0,
+    };
+    GraspWorld::new(&cube, m, &HandParams::default(), stream(1, 0, Stage::Sensor)).unwrap()
 }
