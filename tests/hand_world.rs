@@ -240,7 +240,7 @@ fn triangle_lift(mu: f64) -> preshape::world::LiftOutcome {
     };
     let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
     let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
-    // Two fingers on the midpoints of two faces: μ0 = tan 30° ≈ 0.577 (ALGORITHMS.md §4).
+    // Two fingers on the midpoints of two faces: μ0 = tan 30° ≈ 0.577 (docs/algorithms.md §4).
     let (a, b) = (30f64.to_radians(), 150f64.to_radians());
     w.preshape([0.0, 0.0], 0.025, 0.045, &[Placement { finger: 0, azimuth: a }, Placement { finger: 1, azimuth: b }])
         .unwrap();
@@ -279,5 +279,44 @@ fn every_sampled_object_is_touched_by_two_and_three_finger_preshapes() {
             }
             assert!(w.object_shift() < 2e-3, "seed {seed} {}: shift {}", o.category, w.object_shift());
         }
+    }
+}
+
+/// A cube gripped by two fingers 3 mm beside its centre of mass, lifted with μ_sim = 0.8.
+fn offset_lift(patch_radius: f64) -> preshape::world::LiftOutcome {
+    let o = square(0.05, 0.0, [0.0, 0.003]);
+    let p = HandParams {
+        fingertip_friction: 0.8,
+        sensor_noise: false,
+        spin_patch_radius: patch_radius,
+        ..HandParams::default()
+    };
+    let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
+    w.preshape(
+        [0.0, 0.0],
+        0.025,
+        0.05,
+        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
+    )
+    .unwrap();
+    touch(w.approach(0).unwrap());
+    touch(w.approach(1).unwrap());
+    w.lift_test(2.0)
+}
+
+#[test]
+fn soft_fingertips_stop_the_swing_that_point_contacts_allow() {
+    // The load's moment about the contact axis: m (g + a) · 3 mm ≈ 1.6 N · 3 mm = 4.9 mN·m at
+    // the lift's peak. Two 3 mm patches resist 2 · (3π/16) · 0.8 · 3 mm · 2 N = 5.7 mN·m, so
+    // the cube stays put; point contacts resist nothing, and the cube swings until its centre
+    // of mass hangs under the axis (90°). Held either way, as the prediction says.
+    let soft = offset_lift(0.003);
+    let point = offset_lift(0.0);
+    assert!(soft.rotation < 5f64.to_radians(), "soft: {soft:?}");
+    assert!(point.rotation > 45f64.to_radians(), "point: {point:?}");
+    for l in [&soft, &point] {
+        assert!(l.held, "{l:?}");
+        let mu = preshape::experiment::episode::predicted_lift_friction(l).expect("feasible");
+        assert!(mu < 0.8, "{mu} {l:?}");
     }
 }

@@ -3,7 +3,7 @@
 //!
 //! Objects are drawn from `ObjectParams::default()`; the grasp centre is the
 //! object's centre plus a uniform ±4 mm placement error; the initial azimuth
-//! is uniform. good = μ0 < 0.35 (SYSTEM.md `metrics.good_mu0`).
+//! is uniform. good = μ0 < 0.35 (`metrics.good_mu0`).
 
 use preshape::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact};
 use preshape::haptics::{
@@ -271,7 +271,7 @@ fn median_mu0(seed: u64, cat: Category, set: FingerSet, params: &ControllerParam
     (mus[mus.len() / 2], good)
 }
 
-/// The two-phase controller (a documented deviation) against ALGORITHMS.md §3
+/// The two-phase controller (a documented deviation) against docs/algorithms.md §3
 /// taken literally (curvature model throughout, no undo): where no opposing
 /// face exists the literal controller keeps contacts circling and never
 /// balances the moment, so μ0 lands far above the closed forms (tan 30° for

@@ -10,7 +10,7 @@ use proptest::prelude::*;
 use rapier3d::na::Vector3;
 
 fn lc(position: [f64; 3], normal: [f64; 3], normal_force: f64) -> LiftContact {
-    LiftContact { position, normal, normal_force }
+    LiftContact { position, normal, normal_force, spin_radius: 0.0 }
 }
 
 fn up(w: f64) -> [f64; 3] {
@@ -262,5 +262,23 @@ proptest! {
         // Some contact is on its cone's edge (μ is the least).
         let tight = cs.iter().zip(&r.tangential).map(|(c, t)| Vector3::from(*t).norm() / c.normal_force).fold(0.0, f64::max);
         prop_assert!((tight - mu).abs() <= 1e-9 * (1.0 + mu));
+    }
+}
+
+/// Soft contacts: an antipodal pair on ±x with the COM beside the axis (y = d). Held where
+/// it is, the axial moment d·W needs spins of d·W/2 each, σ = d W / (2 ρ f); swung under the
+/// axis it needs only the point-contact W / (2 f). The answer is the smaller: the swing.
+#[test]
+fn soft_antipodal_pair_swings_unless_spin_holds_it() {
+    let (f, w, a, rho) = (2.0, 1.4, 0.025, 0.0018);
+    let soft = |p, n| LiftContact { spin_radius: rho, ..lc(p, n, f) };
+    let cs = [soft([-a, 0.0, 0.0], [1.0, 0.0, 0.0]), soft([a, 0.0, 0.0], [-1.0, 0.0, 0.0])];
+    for d in [0.0, 0.001, 0.005, 0.02] {
+        let r = lift_friction(&cs, [0.0, d, 0.0], up(w));
+        let rigid = (w / (2.0 * f)).max(d * w / (2.0 * rho * f));
+        assert_mu(&r, w / (2.0 * f));
+        if rigid > w / (2.0 * f) + 1e-9 {
+            assert!(r.axis.is_some(), "d {d}: {r:?}");
+        }
     }
 }

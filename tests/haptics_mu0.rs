@@ -1,5 +1,5 @@
 //! μ0 is a property of the contact configuration alone: invariant to a rigid
-//! motion of all contacts and to their order (ALGORITHMS.md §4).
+//! motion of all contacts and to their order (docs/algorithms.md §4).
 
 use preshape::haptics::mu0::{mu0, RESIDUAL_TOL};
 use preshape::haptics::wrench::{GraspWrench, LENGTH_FLOOR};

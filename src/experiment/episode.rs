@@ -123,7 +123,8 @@ fn ms_since(t: Instant) -> f64 {
 /// `mu_lift` of a lift test: [`lift_friction`] of its grip contacts (commanded normal forces)
 /// about the object's centre of mass, against its load; `None` when no friction suffices.
 pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
-    let contacts: Vec<LiftContact> = lift.grip.iter().map(LiftContact::from).collect();
+    let contacts: Vec<LiftContact> =
+        lift.grip.iter().map(|c| LiftContact { spin_radius: lift.spin_radius, ..LiftContact::from(c) }).collect();
     lift_friction(&contacts, lift.center_of_mass, lift.load).value
 }
 
@@ -217,6 +218,7 @@ impl<'a> Pipeline<'a> {
             penetration_mm: grasp.lift.as_ref().map(|l| l.penetration * 1e3),
             lift_rotation_deg: grasp.lift.as_ref().map(|l| l.rotation.to_degrees()),
             lift_slip_mm: grasp.lift.as_ref().map(|l| l.slip * 1e3),
+            lift_sliding_mm_s: grasp.lift.as_ref().map(|l| l.sliding_speed * 1e3),
             link_contacts: grasp.link_contacts,
             contact_losses: o.contact_losses,
             object_shift_mm: grasp.object_shift * 1e3,

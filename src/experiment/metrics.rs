@@ -120,6 +120,7 @@ pub(crate) mod tests {
             penetration_mm: None,
             lift_rotation_deg: None,
             lift_slip_mm: None,
+            lift_sliding_mm_s: None,
             link_contacts: 0,
             contact_losses: 0,
             object_shift_mm: 0.0,

@@ -55,6 +55,9 @@ pub struct EpisodeRecord {
     pub lift_rotation_deg: Option<f64>,
     /// Displacement of the grasped point relative to the hand during the lift and hold (mm).
     pub lift_slip_mm: Option<f64>,
+    /// Fastest sliding of the object at a gripping contact during the lift and hold (mm/s,
+    /// averaged over 10 ms): a slip shows as a burst, creep and rolling stay slow.
+    pub lift_sliding_mm_s: Option<f64>,
     /// Number of contacts of non-fingertip links (phalanges, palm) with the object, grasp and lift.
     pub link_contacts: usize,
     /// How many times a re-sensed finger had lost its contact during the grasp (it was re-approached).

@@ -113,6 +113,10 @@ pub struct HandParams {
     /// median 0.2 mm in three-finger grasps and 1.0 mm in two-finger grasps, which swing about
     /// their contact axis), so "held" means held without sliding, the outcome `mu_lift` predicts.
     pub max_slip: f64,
+    /// Radius a (m) of a fingertip's contact patch, which resists spin about the contact normal
+    /// up to (3π/16) μ a f_n (soft-finger friction, `world::spin_friction`; 0 = point contacts).
+    /// 3 mm is a soft elastomer pad on the 8 mm fingertip at the 2 N grip (Hertz, E ≈ 0.35 MPa).
+    pub spin_patch_radius: f64,
 }
 
 impl Default for HandParams {
@@ -155,6 +159,7 @@ impl Default for HandParams {
             grip_motor_stiffness: 1.0,
             grip_motor_damping: 0.002,
             max_slip: 0.002,
+            spin_patch_radius: 0.003,
         }
     }
 }
@@ -202,7 +207,8 @@ impl HandParams {
         check_range("grip_tangential_damping", self.grip_tangential_damping, 0.0, 100.0)?;
         check_range("grip_motor_stiffness", self.grip_motor_stiffness, 1e-3, 1e3)?;
         check_range("grip_motor_damping", self.grip_motor_damping, 0.0, 10.0)?;
-        check_range("max_slip", self.max_slip, 1e-5, 0.1)
+        check_range("max_slip", self.max_slip, 1e-5, 0.1)?;
+        check_range("spin_patch_radius", self.spin_patch_radius, 0.0, 0.02)
     }
 }
 

@@ -16,11 +16,15 @@
 //! min max_i ‖s_i‖ over the least-squares set of the linear equalities: the
 //! problem [μ0](fn@super::mu0::mu0) solves, with the friction Jacobian columns
 //! scaled by f_i and the normal forces and the load as the wrench to cancel.
-//! Both call the SVD and cone program of `mu0.rs` (`least_max_norm`).
+//! Both call the SVD and cone program of `max_norm.rs` (`least_max_norm`).
+//!
+//! A soft contact (spin radius ρ_i > 0, the simulation's `world::spin_friction`) also
+//! resists a moment τ_i n_i about its normal, |τ_i| ≤ μ ρ_i f_i: one more unknown
+//! σ_i = τ_i / (ρ_i f_i) per contact, bounded like ‖s_i‖ by μ.
 
 use rapier3d::na::{DMatrix, DVector, Vector3};
 
-use super::mu0::{least_max_norm, max_pair_norm, tangent_forces};
+use super::max_norm::{least_max_norm, least_squares_residual, max_block_norm, max_norm_within, MaxNormFit};
 use super::wrench::tangent_basis;
 use crate::hand::SensedContact;
 
@@ -44,12 +48,15 @@ pub struct LiftContact {
     pub normal: [f64; 3],
     /// Commanded normal force f_i (N, > 0).
     pub normal_force: f64,
+    /// Spin radius ρ_i (m): the contact resists a moment about its normal up to μ ρ_i f_i
+    /// (a soft finger's patch, `world::spin_friction::spin_radius`); 0 for a point contact.
+    pub spin_radius: f64,
 }
 
 impl From<&SensedContact> for LiftContact {
-    /// A sensed contact with its sensed normal force as the commanded one.
+    /// A sensed point contact with its sensed normal force as the commanded one.
     fn from(c: &SensedContact) -> Self {
-        Self { position: c.position, normal: c.normal, normal_force: c.force }
+        Self { position: c.position, normal: c.normal, normal_force: c.force, spin_radius: 0.0 }
     }
 }
 
@@ -68,8 +75,12 @@ pub struct LiftFriction {
     pub tolerance: f64,
     /// The optimal tangential (friction) forces t_i (N, world frame), in contact order.
     pub tangential: Vec<[f64; 3]>,
-    /// The unit direction of the contact line when the contacts are collinear:
-    /// the moment about it was dropped (see [`lift_friction`]).
+    /// The optimal spin moments τ_i about the contact normals (N·m), in contact order
+    /// (0 at point contacts).
+    pub spin: Vec<f64>,
+    /// The unit direction of the contact line when the answer is that of collinear
+    /// contacts after the object swung about it: the moment about it was dropped (see
+    /// [`lift_friction`]). `None` for the rigid balance at the given centre of mass.
     pub axis: Option<[f64; 3]>,
     /// The point about which the moments balance: the centre of mass, or for
     /// collinear contacts its position after swinging about the axis.
@@ -91,6 +102,7 @@ impl LiftFriction {
             residual: f64::INFINITY,
             tolerance: 0.0,
             tangential: vec![[0.0; 3]; k],
+            spin: vec![0.0; k],
             axis: None,
             balance_point: center_of_mass,
             length: 0.0,
@@ -100,13 +112,14 @@ impl LiftFriction {
     }
 }
 
-/// The least friction coefficient μ with which constant normal forces f_i n_i
-/// and tangential forces t_i (‖t_i‖ ≤ μ f_i) exert `required_force` F (N, world;
-/// e.g. [0, 0, m (g + a)] for a lift) on the object with no moment about
-/// `center_of_mass`.
+/// The least friction coefficient μ with which constant normal forces f_i n_i,
+/// tangential forces t_i (‖t_i‖ ≤ μ f_i) and spin moments (|τ_i| ≤ μ ρ_i f_i) exert
+/// `required_force` F (N, world; e.g. [0, 0, m (g + a)] for a lift) on the object with no
+/// moment about `center_of_mass`.
 ///
-/// Second-order cone program: t_i = f_i B_i s_i, minimise max_i ‖s_i‖ over the
-/// least-squares set of `G s + ρ = 0`, with columns f_i [b_ij ; P (r_i × b_ij) / L],
+/// Second-order cone program: t_i = f_i B_i s_i, τ_i = ρ_i f_i σ_i; minimise the largest
+/// of ‖s_i‖, |σ_i| over the least-squares set of `G s + ρ = 0`, with columns
+/// f_i [b_ij ; P (r_i × b_ij) / L] and ρ_i f_i [0 ; P n_i / L],
 /// ρ = [Σ f_i n_i − F ; P Σ r_i × f_i n_i / L], r_i = p_i − com, P the identity.
 /// Moment rows are divided by L = max_i ‖r_i‖; an exactly balanced set does
 /// not depend on L, only the residual that decides infeasibility does, and
@@ -121,11 +134,14 @@ impl LiftFriction {
 /// ([`LiftFriction::balance_point`]; for a horizontal axis and vertical F only
 /// the axial offset matters) and the moment equations are projected onto the
 /// plane ⊥ axis (P = the tangent basis of the axis, transposed): the axial
-/// moment holds by itself once the forces balance. Three or more
-/// non-collinear contacts balance the full moment.
+/// moment holds by itself once the forces balance. Soft contacts may instead hold
+/// the object where it is (their spin resists the axial moment): the answer is the
+/// smaller μ of the two, since the object swings only when the spin cannot stop it.
+/// Three or more non-collinear contacts balance the full moment.
 ///
 /// Fewer than two distinct contact points, a zero normal, a normal force that
-/// is not positive or any non-finite input give `value: None`; never panics.
+/// is not positive, a negative spin radius or any non-finite input give
+/// `value: None`; never panics.
 pub fn lift_friction(contacts: &[LiftContact], center_of_mass: [f64; 3], required_force: [f64; 3]) -> LiftFriction {
     let k = contacts.len();
     let none = || LiftFriction::none(k, center_of_mass);
@@ -133,25 +149,63 @@ pub fn lift_friction(contacts: &[LiftContact], center_of_mass: [f64; 3], require
     if k < 2 || !finite(&center_of_mass) || !finite(&required_force) {
         return none();
     }
-    let mut ps = Vec::with_capacity(k);
-    let mut ns = Vec::with_capacity(k);
-    let mut fs = Vec::with_capacity(k);
+    let mut cs = Vec::with_capacity(k);
     for c in contacts {
         let n = Vector3::from(c.normal);
         let norm = n.norm();
         let force_ok = c.normal_force.is_finite() && c.normal_force > 0.0;
-        if !(finite(&c.position) && finite(&c.normal) && norm >= 1e-12 && force_ok) {
+        let spin_ok = c.spin_radius.is_finite() && c.spin_radius >= 0.0;
+        if !(finite(&c.position) && finite(&c.normal) && norm >= 1e-12 && force_ok && spin_ok) {
             return none();
         }
-        ps.push(Vector3::from(c.position));
-        ns.push(n / norm);
-        fs.push(c.normal_force);
+        cs.push(Unit { p: Vector3::from(c.position), n: n / norm, f: c.normal_force, spin: c.spin_radius });
     }
     let force = Vector3::from(required_force);
-    let Some((com, axis)) = balance_point(&ps, Vector3::from(center_of_mass), &force) else {
+    let com = Vector3::from(center_of_mass);
+    let ps: Vec<Vector3<f64>> = cs.iter().map(|c| c.p).collect();
+    let Some((swung, axis)) = balance_point(&ps, com, &force) else {
         return none();
     };
-    let arms: Vec<Vector3<f64>> = ps.iter().map(|p| p - com).collect();
+    let Some(a) = axis else {
+        return balance(&cs, com, &force, None).unwrap_or_else(none);
+    };
+    let hanging = balance(&cs, swung, &force, Some(a));
+    let rigid = cs.iter().any(|c| c.spin > 0.0).then(|| balance(&cs, com, &force, None)).flatten();
+    let mu = |r: &Option<LiftFriction>| r.as_ref().and_then(|r| r.value).unwrap_or(f64::INFINITY);
+    let best = if mu(&rigid) < mu(&hanging) { rigid } else { hanging };
+    best.unwrap_or_else(none)
+}
+
+/// The smallest unbalanced band the cone program is given, as a fraction of the tolerance:
+/// keeps an exactly balanced problem's closed-form μ to about 1e-9 relative.
+const BAND_FLOOR: f64 = 1e-9;
+
+/// The column indices of the tangential blocks (size 2) among consecutive `blocks`.
+fn spin_free_columns(blocks: &[usize]) -> Vec<usize> {
+    let mut cols = Vec::new();
+    let mut start = 0;
+    for &b in blocks {
+        if b == 2 {
+            cols.extend([start, start + 1]);
+        }
+        start += b;
+    }
+    cols
+}
+
+/// One validated contact: point, unit inward normal, normal force, spin radius.
+struct Unit {
+    p: Vector3<f64>,
+    n: Vector3<f64>,
+    f: f64,
+    spin: f64,
+}
+
+/// The cone program of [`lift_friction`] for moments about `com`: the full moment when
+/// `axis` is `None`, else its components ⊥ `axis`. `None` when the solver fails.
+fn balance(cs: &[Unit], com: Vector3<f64>, force: &Vector3<f64>, axis: Option<Vector3<f64>>) -> Option<LiftFriction> {
+    let k = cs.len();
+    let arms: Vec<Vector3<f64>> = cs.iter().map(|c| c.p - com).collect();
     let far = arms.iter().map(|r| r.norm()).fold(0.0, f64::max);
     let length = if far > COINCIDENT { far } else { 1.0 };
     // Moment rows: the full moment, or its components ⊥ the contact axis.
@@ -163,41 +217,71 @@ pub fn lift_friction(contacts: &[LiftContact], center_of_mass: [f64; 3], require
         }
     };
     let rows = 3 + moment_rows.len();
-    let bases: Vec<_> = ns.iter().map(tangent_basis).collect();
-    // The scaled wrench [v ; P (r × v) / L] of a force v at arm r.
-    let wrench = |r: &Vector3<f64>, v: &Vector3<f64>| {
-        let m = r.cross(v) / length;
+    let bases: Vec<_> = cs.iter().map(|c| tangent_basis(&c.n)).collect();
+    // The scaled wrench [v ; P (r × v + m) / L] of a force v at arm r plus a moment m.
+    let wrench = |r: &Vector3<f64>, v: &Vector3<f64>, m: &Vector3<f64>| {
+        let m = (r.cross(v) + m) / length;
         DVector::from_iterator(rows, (0..3).map(|a| v[a]).chain(moment_rows.iter().map(|e| e.dot(&m))))
     };
-    let mut g = DMatrix::zeros(rows, 2 * k);
+    let zero = Vector3::zeros();
+    let blocks: Vec<usize> = cs.iter().flat_map(|c| if c.spin > 0.0 { vec![2, 1] } else { vec![2] }).collect();
+    let mut g = DMatrix::zeros(rows, blocks.iter().sum());
     let mut rho = DVector::zeros(rows);
-    for i in 0..k {
+    let mut col = 0;
+    for (i, c) in cs.iter().enumerate() {
         for j in 0..2 {
-            g.set_column(2 * i + j, &wrench(&arms[i], &(bases[i].column(j) * fs[i])));
+            g.set_column(col + j, &wrench(&arms[i], &(bases[i].column(j) * c.f), &zero));
         }
-        rho += wrench(&arms[i], &(ns[i] * fs[i]));
+        col += 2;
+        if c.spin > 0.0 {
+            g.set_column(col, &wrench(&arms[i], &zero, &(c.n * (c.spin * c.f))));
+            col += 1;
+        }
+        rho += wrench(&arms[i], &(c.n * c.f), &zero);
     }
     for a in 0..3 {
         rho[a] -= force[a];
     }
-    let Some(fit) = least_max_norm(&g, &rho) else {
-        return none();
-    };
+    // The least-squares residual decides feasibility; the cone program then finds the least
+    // max-norm among the forces that leave no more unbalanced than `band`: the least-squares
+    // remainder, or, when point contacts alone balance within the tolerance, what they leave.
+    // Soft contacts never have to balance better than that: otherwise a spin
+    // column that barely moves the residual (a normal nearly along the contact axis) would
+    // demand a huge spin to cancel a remainder the point contacts leave inside the tolerance.
+    let fit = least_max_norm(&g, &rho, &blocks)?;
     let residual = fit.residual_sq.sqrt();
-    let tolerance = LIFT_RESIDUAL_RTOL * fs.iter().cloned().fold(force.norm(), f64::max);
-    let value = (residual <= tolerance).then(|| max_pair_norm(&fit.s, k));
-    let s = DVector::from_iterator(2 * k, fit.s.iter().enumerate().map(|(j, x)| x * fs[j / 2]));
-    LiftFriction {
+    let tolerance = LIFT_RESIDUAL_RTOL * cs.iter().map(|c| c.f).fold(force.norm(), f64::max);
+    let point_columns: Vec<usize> = spin_free_columns(&blocks);
+    let point_residual = least_squares_residual(&g.select_columns(&point_columns), &rho);
+    let point_remainder = if point_residual <= tolerance { point_residual } else { 0.0 };
+    let band = residual.max(point_remainder).max(BAND_FLOOR * tolerance);
+    let within = (residual <= tolerance).then(|| max_norm_within(&g, &rho, &blocks, band)).flatten();
+    let exact = within.is_some() || (residual <= tolerance && fit.exact);
+    let (value, s) = match within {
+        Some((mu, s)) => (Some(mu), s),
+        None => ((residual <= tolerance).then(|| max_block_norm(&fit.s, &blocks)), fit.s.clone()),
+    };
+    let fit = MaxNormFit { s, exact, ..fit };
+    let (mut tangential, mut spin, mut col) = (Vec::with_capacity(k), Vec::with_capacity(k), 0);
+    for (c, b) in cs.iter().zip(&bases) {
+        let t = b * rapier3d::na::Vector2::new(fit.s[col], fit.s[col + 1]) * c.f;
+        tangential.push([t.x, t.y, t.z]);
+        col += 2;
+        spin.push(if c.spin > 0.0 { fit.s[col] * c.spin * c.f } else { 0.0 });
+        col += usize::from(c.spin > 0.0);
+    }
+    Some(LiftFriction {
         value,
         residual,
         tolerance,
-        tangential: tangent_forces(&bases, &s),
+        tangential,
+        spin,
         axis: axis.map(|a| [a.x, a.y, a.z]),
         balance_point: [com.x, com.y, com.z],
         length,
         null_dim: fit.null_dim,
         exact: fit.exact,
-    }
+    })
 }
 
 /// The point the moments balance about and, for collinear contacts, the unit
@@ -260,8 +344,8 @@ mod tests {
 
     fn antipodal(f: f64) -> Vec<LiftContact> {
         vec![
-            LiftContact { position: [-0.02, 0.0, 0.0], normal: [1.0, 0.0, 0.0], normal_force: f },
-            LiftContact { position: [0.02, 0.0, 0.0], normal: [-1.0, 0.0, 0.0], normal_force: f },
+            LiftContact { position: [-0.02, 0.0, 0.0], normal: [1.0, 0.0, 0.0], normal_force: f, spin_radius: 0.0 },
+            LiftContact { position: [0.02, 0.0, 0.0], normal: [-1.0, 0.0, 0.0], normal_force: f, spin_radius: 0.0 },
         ]
     }
 
@@ -309,8 +393,8 @@ mod tests {
     fn two_contacts_on_one_face_are_infeasible() {
         // Both normals +x: the net 2 N push cannot be cancelled by friction ⊥ x.
         let cs = [
-            LiftContact { position: [-0.02, -0.01, 0.0], normal: [1.0, 0.0, 0.0], normal_force: 1.0 },
-            LiftContact { position: [-0.02, 0.01, 0.0], normal: [1.0, 0.0, 0.0], normal_force: 1.0 },
+            LiftContact { position: [-0.02, -0.01, 0.0], normal: [1.0, 0.0, 0.0], normal_force: 1.0, spin_radius: 0.0 },
+            LiftContact { position: [-0.02, 0.01, 0.0], normal: [1.0, 0.0, 0.0], normal_force: 1.0, spin_radius: 0.0 },
         ];
         let r = lift_friction(&cs, [0.0; 3], [0.0, 0.0, 0.5]);
         assert_eq!(r.value, None);

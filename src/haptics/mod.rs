@@ -4,6 +4,7 @@ pub mod controller;
 pub mod finger_set;
 pub mod geometric_hand;
 pub mod lift_friction;
+pub mod max_norm;
 pub mod mu0;
 pub mod orientation;
 pub mod params;

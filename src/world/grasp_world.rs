@@ -49,6 +49,7 @@ use rapier3d::pipeline::PhysicsWorld;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 
 use super::object::ObjectSpec;
+use super::spin_friction::{apply_spin_friction, spin_radius};
 use super::table::table_collider;
 use crate::hand::kinematics::FingerJoints;
 use crate::hand::model::{finger_joints, finger_links, PALM_LINK};
@@ -379,9 +380,33 @@ impl GraspWorld {
 
     /// Advances the simulation by one step of `HandParams::dt` and updates the link-contact log.
     pub fn step(&mut self) {
+        let spun = self.apply_spin_friction();
         self.physics.step();
+        for (i, _) in spun.iter().enumerate().filter(|(_, &s)| s) {
+            if let Some(rb) = self.physics.bodies.get_mut(self.tip_body(i)) {
+                rb.reset_torques(false);
+            }
+        }
         self.steps += 1;
         self.sense_links();
+    }
+
+    /// Soft-finger spin friction at every touching fingertip for the coming step
+    /// (`spin_friction`); returns which fingertips got a reaction torque.
+    fn apply_spin_friction(&mut self) -> [bool; NUM_FINGERS] {
+        let mut spun = [false; NUM_FINGERS];
+        let rho = spin_radius(self.params.spin_patch_radius);
+        if rho <= 0.0 {
+            return spun;
+        }
+        let (mu, dt) = (self.params.fingertip_friction, self.params.dt);
+        for (i, s) in spun.iter_mut().enumerate() {
+            if let Some(c) = self.exact_contact(i) {
+                let tip = self.tip_body(i);
+                *s = apply_spin_friction(&mut self.physics.bodies, self.object, tip, &c, mu, rho, dt);
+            }
+        }
+        spun
     }
 
     /// Reads every non-fingertip hand collider against the object: a contact that starts is

@@ -3,6 +3,8 @@ pub mod grasp_world;
 pub mod object;
 pub mod object_params;
 pub mod physical_hand;
+pub mod sliding;
+pub mod spin_friction;
 pub mod table;
 
 pub use grasp_world::{GraspWorld, PalmPose};

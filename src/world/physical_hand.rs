@@ -27,6 +27,8 @@ use rapier3d::parry::query;
 use rapier3d::parry::shape::Ball;
 
 use super::grasp_world::{GraspFrame, GraspWorld, PalmPose};
+use super::sliding::{ContactPoses, SlidingMeter};
+use super::spin_friction::spin_radius;
 use crate::hand::kinematics::{wrap_angle, FingerJoints};
 use crate::hand::sensor::{add_noise, normalize};
 use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact, NUM_FINGERS, THUMB};
@@ -44,6 +46,10 @@ pub struct LiftOutcome {
     pub rise: f64,
     /// Displacement of the object's grasped point relative to the palm during lift and hold (m).
     pub slip: f64,
+    /// The fastest sliding at a gripping contact during the lift and hold (m/s): the tangential
+    /// speed of the object's material point relative to the fingertip's, averaged over
+    /// `sliding::SLIDING_WINDOW` steps, the largest over contacts and time.
+    pub sliding_speed: f64,
     /// Rotation of the object relative to the hand during lift and hold (rad).
     pub rotation: f64,
     /// Largest fingertip penetration into the object during the hold (m).
@@ -59,6 +65,9 @@ pub struct LiftOutcome {
     /// The net force the grip must exert on the object at the lift's peak acceleration (N,
     /// world): m (g + a_peak) upward, a_peak = π² h / (2 T²) of the cosine profile.
     pub load: [f64; 3],
+    /// The fingertips' spin radius ρ (m) in this world: each resists a moment about its
+    /// normal up to μ ρ f_n (`spin_friction`; 0 for point contacts).
+    pub spin_radius: f64,
 }
 
 fn v3(p: [f64; 3]) -> Vector {
@@ -336,12 +345,14 @@ impl GraspWorld {
             held: false,
             rise: 0.0,
             slip: 0.0,
+            sliding_speed: 0.0,
             rotation: 0.0,
             penetration: 0.0,
             grip_force_held: 0.0,
             grip: contacts,
             center_of_mass,
             load,
+            spin_radius: spin_radius(p.spin_patch_radius),
         };
         if outcome.grip.is_empty() {
             return outcome;
@@ -354,6 +365,9 @@ impl GraspWorld {
             .zip(&outcome.grip)
             .map(|((i, ..), c)| (*i, pose0.inverse_transform_point(v3(c.position))))
             .collect();
+        let fingers: Vec<FingerId> = grip.iter().map(|g| g.0).collect();
+        let mut sliding = SlidingMeter::default();
+        sliding.record(&self.contact_poses(&fingers), p.dt);
         let lift_steps = n(p.lift_time).max(1);
         for k in 1..=lift_steps {
             // A smooth (cosine) velocity profile: a sudden start would demand an inertial
@@ -363,12 +377,14 @@ impl GraspWorld {
             self.move_palm(PalmPose { z, ..palm0 });
             grip_all(self, 1.0);
             self.step();
+            sliding.record(&self.contact_poses(&fingers), p.dt);
         }
         let (mut held_force, mut held_samples) = (0.0, 0usize);
         for _ in 0..n(p.hold_time) {
             self.move_palm(PalmPose { z: palm0.z + p.lift_height, ..palm0 });
             grip_all(self, 1.0);
             self.step();
+            sliding.record(&self.contact_poses(&fingers), p.dt);
             for (i, ..) in &grip {
                 outcome.penetration = outcome.penetration.max(self.tip_penetration(self.tip_position(*i)));
                 held_force += self.exact_contact(*i).map_or(0.0, |c| c.force);
@@ -380,6 +396,7 @@ impl GraspWorld {
         let centre = pose1 * pose0.inverse_transform_point(v3(outcome.center_of_mass));
         outcome.rise = centre.z as f64 - outcome.center_of_mass[2];
         outcome.slip = self.grip_slip(&material, &pose1);
+        outcome.sliding_speed = sliding.fastest();
         // The palm only translates, so the object's own rotation is its rotation in the hand.
         outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
         outcome.held = outcome.rise > 0.5 * p.lift_height && outcome.slip < p.max_slip;
@@ -403,6 +420,19 @@ impl GraspWorld {
                 }
             })
             .fold(0.0, f64::max)
+    }
+
+    /// The gripping contacts of `fingers` with the poses the sliding meter needs.
+    fn contact_poses(&self, fingers: &[FingerId]) -> Vec<ContactPoses> {
+        let object = self.object_pose();
+        fingers
+            .iter()
+            .filter_map(|&i| {
+                let c = self.exact_contact(i)?;
+                let tip = *self.physics.bodies.get(self.tip_body(i))?.position();
+                Some(ContactPoses { finger: i, point: v3(c.position), normal: v3(normalize(c.normal)), object, tip })
+            })
+            .collect()
     }
 
     /// The object's centre of mass (world, m) and mass (kg).
