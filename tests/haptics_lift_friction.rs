@@ -3,7 +3,7 @@
 //! squeezes and no load, and a property test of the returned forces.
 
 use preshape::hand::SensedContact;
-use preshape::haptics::lift_friction::{cosine_lift_peak_acceleration, lift_friction, LiftContact, LiftFriction};
+use preshape::haptics::lift_friction::{lift_friction, lift_peak_acceleration, LiftContact, LiftFriction};
 use preshape::haptics::mu0::{mu0, RESIDUAL_TOL};
 use preshape::haptics::wrench::{GraspWrench, LENGTH_FLOOR};
 use proptest::prelude::*;
@@ -214,8 +214,8 @@ fn unit_squeezes_without_load_equal_mu0() {
 
 #[test]
 fn default_lift_peak_acceleration() {
-    let a = cosine_lift_peak_acceleration(0.05, 0.15);
-    assert!((a - 10.966).abs() < 5e-4, "{a}");
+    let a = lift_peak_acceleration(0.05, 0.15);
+    assert!((a - 12.830).abs() < 5e-4, "{a}");
 }
 
 fn random_contact() -> impl Strategy<Value = LiftContact> {

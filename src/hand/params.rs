@@ -113,6 +113,13 @@ pub struct HandParams {
     /// median 0.2 mm in three-finger grasps and 1.0 mm in two-finger grasps, which swing about
     /// their contact axis), so "held" means held without sliding, the outcome `mu_lift` predicts.
     pub max_slip: f64,
+    /// Lift test: the fastest sliding at a contact (m/s, averaged over 10 ms; `world::sliding`)
+    /// that still counts as held. 20 mm/s by measurement (piater2001 and default, seed 1,
+    /// μ_sim 0.15 and 0.8, 1,600 lifts): contacts `mu_lift` says stick read 4–9 mm/s (5th–95th
+    /// percentile; the contact point's step-to-step jitter), three-finger grasps it says slide
+    /// read 35 mm/s and up (5th percentile), a slip at the lift's acceleration peak that stops
+    /// again after 1–2 mm shows only here, not in `max_slip`.
+    pub max_sliding_speed: f64,
     /// Radius a (m) of a fingertip's contact patch, which resists spin about the contact normal
     /// up to (3π/16) μ a f_n (soft-finger friction, `world::spin_friction`; 0 = point contacts).
     /// 3 mm is a soft elastomer pad on the 8 mm fingertip at the 2 N grip (Hertz, E ≈ 0.35 MPa).
@@ -159,6 +166,7 @@ impl Default for HandParams {
             grip_motor_stiffness: 1.0,
             grip_motor_damping: 0.002,
             max_slip: 0.002,
+            max_sliding_speed: 0.02,
             spin_patch_radius: 0.003,
         }
     }
@@ -208,6 +216,7 @@ impl HandParams {
         check_range("grip_motor_stiffness", self.grip_motor_stiffness, 1e-3, 1e3)?;
         check_range("grip_motor_damping", self.grip_motor_damping, 0.0, 10.0)?;
         check_range("max_slip", self.max_slip, 1e-5, 0.1)?;
+        check_range("max_sliding_speed", self.max_sliding_speed, 1e-4, 10.0)?;
         check_range("spin_patch_radius", self.spin_patch_radius, 0.0, 0.02)
     }
 }

@@ -327,15 +327,25 @@ fn balance_point(
     Some((swung, Some(axis)))
 }
 
-/// Peak acceleration (m/s²) of the lift's cosine position profile
-/// z(t) = h/2 · (1 − cos(π t / T)) over 0 ≤ t ≤ T: π² h / (2 T²).
+/// The lift's position profile, the fraction of the lift height reached at the fraction `s`
+/// of the lift time: the minimum-jerk polynomial 10 s³ − 15 s⁴ + 6 s⁵ (`s` clamped to [0, 1]).
 ///
-/// ż = (π h / 2T) · sin(π t / T) and z̈ = (π² h / 2T²) · cos(π t / T), largest
-/// in magnitude at t = 0 (accelerating) and t = T (decelerating), where
-/// the contacts must exert m (g + a) and m (g − a). For h = 0.05 m and
-/// T = 0.15 s, a ≈ 10.97 m/s², more than g. Meaningful for `time` > 0.
-pub fn cosine_lift_peak_acceleration(height: f64, time: f64) -> f64 {
-    std::f64::consts::PI.powi(2) * height / (2.0 * time * time)
+/// Velocity and acceleration are zero at both ends, so the grip is never asked for a sudden
+/// inertial force. (A cosine velocity profile, used before, starts with its peak acceleration
+/// at once; the compliant contacts let the object lag and then catch up at 13–16 m/s² where
+/// the hand moved at 11, so the grasps near the predicted friction slid.)
+pub fn lift_profile(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+}
+
+/// Peak acceleration (m/s²) of [`lift_profile`] over a lift of `height` in `time`:
+/// z̈ = (h / T²)(60 s − 180 s² + 120 s³) is largest at s = (3 − √3)/6, where it is
+/// (10/√3) h / T² (decelerating equally at s = (3 + √3)/6); the contacts must then exert
+/// m (g + a) and m (g − a). For h = 0.05 m and T = 0.15 s, a ≈ 12.8 m/s², more than g.
+/// Meaningful for `time` > 0.
+pub fn lift_peak_acceleration(height: f64, time: f64) -> f64 {
+    10.0 / 3f64.sqrt() * height / (time * time)
 }
 
 #[cfg(test)]
@@ -351,10 +361,18 @@ mod tests {
 
     #[test]
     fn peak_acceleration_of_the_default_lift() {
-        let a = cosine_lift_peak_acceleration(0.05, 0.15);
-        assert!((a - 10.966227112321507).abs() < 1e-9, "{a}");
+        let a = lift_peak_acceleration(0.05, 0.15);
+        assert!((a - 12.830005981991683).abs() < 1e-9, "{a}");
         // Twice the time, a quarter of the acceleration.
-        assert!((cosine_lift_peak_acceleration(0.05, 0.3) - a / 4.0).abs() < 1e-12);
+        assert!((lift_peak_acceleration(0.05, 0.3) - a / 4.0).abs() < 1e-12);
+        // The profile's second difference over 75 steps peaks at the closed form (within 0.1 %)
+        // and starts from rest: no step in velocity or acceleration.
+        let (n, h, t) = (75, 0.05, 0.15);
+        let dt = t / n as f64;
+        let z = |k: i64| h * lift_profile(k as f64 / n as f64);
+        let peak = (1..n as i64).map(|k| (z(k + 1) - 2.0 * z(k) + z(k - 1)) / (dt * dt)).fold(0.0, f64::max);
+        assert!((peak / a - 1.0).abs() < 1e-3, "{peak} vs {a}");
+        assert!(z(1) / h < 1e-4 && (lift_profile(1.0) - 1.0).abs() < 1e-15);
     }
 
     #[test]

@@ -14,7 +14,7 @@ pub mod wrench;
 pub use controller::{run_grasp, GraspPlan, HapticOutcome, HapticStatus, ProbeRecord};
 pub use finger_set::FingerSet;
 pub use geometric_hand::{GeometricHand, GeometricHandParams};
-pub use lift_friction::{cosine_lift_peak_acceleration, lift_friction, LiftContact, LiftFriction};
+pub use lift_friction::{lift_friction, lift_peak_acceleration, lift_profile, LiftContact, LiftFriction};
 pub use mu0::{mu0, Mu0};
 pub use orientation::hand_orientation;
 pub use params::ControllerParams;

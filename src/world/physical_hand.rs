@@ -27,6 +27,7 @@ use rapier3d::parry::query;
 use rapier3d::parry::shape::Ball;
 
 use super::grasp_world::{GraspFrame, GraspWorld, PalmPose};
+use crate::haptics::{lift_peak_acceleration, lift_profile};
 use super::sliding::{ContactPoses, SlidingMeter};
 use super::spin_friction::spin_radius;
 use crate::hand::kinematics::{wrap_angle, FingerJoints};
@@ -63,7 +64,7 @@ pub struct LiftOutcome {
     /// The object's centre of mass at lift start (world, m).
     pub center_of_mass: [f64; 3],
     /// The net force the grip must exert on the object at the lift's peak acceleration (N,
-    /// world): m (g + a_peak) upward, a_peak = π² h / (2 T²) of the cosine profile.
+    /// world): m (g + a_peak) upward, a_peak = (10/√3) h / T² of the minimum-jerk profile.
     pub load: [f64; 3],
     /// The fingertips' spin radius ρ (m) in this world: each resists a moment about its
     /// normal up to μ ρ f_n (`spin_friction`; 0 for point contacts).
@@ -301,7 +302,7 @@ impl GraspWorld {
 
     /// Lift test (docs/algorithms.md §4): grip each touching finger with `grip_force` along its
     /// freshly sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by
-    /// `lift_height` with a cosine velocity profile and hold for `hold_time`.
+    /// `lift_height` with a minimum-jerk profile (`haptics::lift_profile`) and hold for `hold_time`.
     ///
     /// Rise and slip are those of the object's material point at the contact centroid (the
     /// grasped point): an object swinging about the axis through two point contacts (rapier's
@@ -339,7 +340,7 @@ impl GraspWorld {
             .map(|c| SensedContact { force: grip_force, ..c })
             .collect();
         let (center_of_mass, mass) = self.object_mass_properties();
-        let peak = std::f64::consts::PI.powi(2) * p.lift_height / (2.0 * p.lift_time * p.lift_time);
+        let peak = lift_peak_acceleration(p.lift_height, p.lift_time);
         let load = [0.0, 0.0, mass * (GRAVITY + peak)];
         let mut outcome = LiftOutcome {
             held: false,
@@ -370,10 +371,9 @@ impl GraspWorld {
         sliding.record(&self.contact_poses(&fingers), p.dt);
         let lift_steps = n(p.lift_time).max(1);
         for k in 1..=lift_steps {
-            // A smooth (cosine) velocity profile: a sudden start would demand an inertial
-            // force far above what friction can give and shear the object out of the grip.
-            let s = k as f64 / lift_steps as f64;
-            let z = palm0.z + p.lift_height * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
+            // A minimum-jerk profile: a sudden start would demand an inertial force far above
+            // what friction can give and shear the object out of the grip.
+            let z = palm0.z + p.lift_height * lift_profile(k as f64 / lift_steps as f64);
             self.move_palm(PalmPose { z, ..palm0 });
             grip_all(self, 1.0);
             self.step();
