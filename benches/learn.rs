@@ -61,7 +61,7 @@ struct AtCaps {
 }
 
 fn at_caps() -> AtCaps {
-    let scene: Scene = load_scene(None, &[]).unwrap();
+    let scene: Scene = load_scene(None, &[]).unwrap().into_inner();
     let renderer = Renderer::new(&scene.render).unwrap();
     let space = VisionSpace { params: scene.vision.clone(), camera: renderer.camera().clone() };
     let image = |k: u64| {

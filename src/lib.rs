@@ -2,9 +2,11 @@
 //! that pre-shapes each grasp (Piater 2001, ch. 3 and 6; Piater & Grupen).
 //!
 //! Data flows one way: `scene → world/render → vision → cue → haptics → experiment`.
+pub mod angles;
 pub mod cue;
 pub mod draw;
 pub mod experiment;
+pub mod grading;
 pub mod hand;
 pub mod haptics;
 pub mod learn;

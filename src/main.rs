@@ -1,4 +1,6 @@
-//! The `preshape` command line: raw arguments → validated configuration → run.
+//! The `preshape` command line: raw arguments → checked scene → a protocol of
+//! `preshape::experiment` → what it returns, printed. The binary owns parsing, printing,
+//! progress bars and exit codes (`src/cli/`); the library returns data and typed errors.
 //!
 //! Exit codes: 0 success, 1 the run failed, 2 bad input (a message names the
 //! file, the key and the problem).
@@ -7,6 +9,14 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use preshape::experiment::ExperimentError;
+use preshape::learn::FingerClass;
+
+mod cli;
+
+use cli::output;
+use cli::progress::Bars;
+use cli::CliError;
 
 /// Closed-loop grasping in physics with an online visual learner that pre-shapes each grasp.
 #[derive(Debug, Parser)]
@@ -185,6 +195,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::ClosedPipe) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("preshape: error: {e}");
             ExitCode::from(e.exit_code())
@@ -192,33 +203,62 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(cli: Cli) -> Result<(), preshape::experiment::CommandError> {
-    use preshape::experiment::{commands, inputs, CommandError, RunOptions};
+fn run(cli: Cli) -> Result<(), CliError> {
+    use preshape::experiment::output::{OutLock, RUN_FILES};
+    use preshape::experiment::{compare, haptic, inputs, online, setup, tools};
     let c = cli.common;
     let scene = inputs::load_scene(c.scene.as_deref(), &c.set)?;
     if let Some(n) = c.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n as usize)
             .build_global()
-            .map_err(|e| CommandError::Run(e.to_string()))?;
+            .map_err(|e| CliError::Threads(e.to_string()))?;
     }
-    let opts = RunOptions { quiet: c.quiet, urdf: c.urdf };
+    let bars = Bars::new(c.quiet);
+    let pipeline = |seed| setup::pipeline(&scene, c.urdf.as_deref(), seed);
+    let lock = |out: &std::path::Path| OutLock::acquire_for(out, &RUN_FILES).map_err(ExperimentError::from);
     match cli.command {
         Command::Grasp { object, fingers, azimuth, seed, json, render } => {
-            commands::grasp(&scene, &opts, object.into(), fingers, azimuth, seed, json, render.as_deref())
+            let class = if fingers == 3 { FingerClass::Three } else { FingerClass::Two };
+            let report = tools::grasp(&pipeline(seed)?, object.into(), class, azimuth, render.as_deref())?;
+            if json {
+                output::json(&report.json)
+            } else {
+                output::line(&report.line)
+            }
         }
-        Command::Haptic { episodes, seed, out } => commands::haptic(&scene, &opts, episodes, seed, &out),
+        Command::Haptic { episodes, seed, out } => {
+            let p = pipeline(seed)?;
+            let _lock = lock(&out)?;
+            output::summary(&haptic::run_haptic(&p, &bars, episodes, &out)?, &out)
+        }
         Command::Learn { episodes, seed, out, resume, checkpoint_every } => {
-            commands::learn(&scene, &opts, episodes, seed, &out, resume, checkpoint_every)
+            let p = pipeline(seed)?;
+            let _lock = lock(&out)?;
+            let every = checkpoint_every.map_or(online::Checkpoints::Auto, online::Checkpoints::Every);
+            output::summary(&online::run_learn(&p, &bars, episodes, &out, resume, every)?, &out)
         }
-        Command::Compare { train, test, seed, out } => commands::compare(&scene, &opts, train, test, seed, &out),
+        Command::Compare { train, test, seed, out } => {
+            let p = pipeline(seed)?;
+            let _lock = lock(&out)?;
+            output::summary(&compare::run_compare(&p, &bars, train, test, &out)?, &out)
+        }
         Command::Render { object, seed, count, out } => {
-            commands::render(&scene, &opts, object.map(Into::into), seed, count, &out)
+            let (w, h) = tools::render(&pipeline(seed)?, object.map(Into::into), count, &out)?;
+            output::line(&format!("wrote {} ({w}x{h})", out.display()))
         }
-        Command::Scene => commands::scene(&scene),
-        Command::Gallery { out, seed } => commands::gallery(&scene, &opts, seed, &out),
+        Command::Scene => output::line(&preshape::scene::describe::annotated(&scene)),
+        Command::Gallery { out, seed } => {
+            tools::gallery(&pipeline(seed)?, &out)?;
+            output::line(&format!("wrote the gallery into {}", out.display()))
+        }
         Command::Features { image, max_pixels, out, json } => {
-            commands::features(&scene, &opts, &image, max_pixels, out.as_deref(), json)
+            let report = tools::features(&scene.vision, &image, max_pixels, out.as_deref())?;
+            if json {
+                output::json(&report.json)
+            } else {
+                output::line(&report.line)
+            }
         }
     }
 }

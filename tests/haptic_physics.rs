@@ -10,7 +10,7 @@ use preshape::world::Category;
 
 fn scene() -> preshape::scene::Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/piater2001.toml");
-    preshape::experiment::inputs::load_scene(Some(&path), &[]).unwrap()
+    preshape::experiment::inputs::load_scene(Some(&path), &[]).unwrap().into_inner()
 }
 
 /// μ0 (∞ as f64::INFINITY) of blind grasps of `n` objects of `cat` with `class`.

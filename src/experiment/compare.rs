@@ -5,12 +5,13 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::commands::{run_err, CommandError, RunOptions};
 use super::episode::{Phase, Pipeline, Trial};
+use super::error::ExperimentError;
+use super::figures::write_features_png;
 use super::haptic::BLIND;
-use super::online::{learner_summary, run_online, OnlineRun, EXAMPLES, ONLINE};
+use super::online::{learner_summary, run_online, Checkpoints, OnlineRun, EXAMPLES, ONLINE};
 use super::parallel::ordered_par_map;
-use super::progress::bar;
+use super::progress::Progress;
 use super::record::EpisodeRecord;
 use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
 use crate::cue::{Blind, Cue, Oracle, VisualCue};
@@ -20,20 +21,24 @@ use crate::rng::Stage;
 pub const TEST_CONDITIONS: [&str; 4] = ["haptic2", "haptic3", "cued", "oracle"];
 
 /// One test object under every condition.
-fn test_records(p: &Pipeline<'_>, cue: &VisualCue, episode: u64) -> Result<(Vec<EpisodeRecord>, Trial), CommandError> {
+fn test_records(
+    p: &Pipeline<'_>,
+    cue: &VisualCue,
+    episode: u64,
+) -> Result<(Vec<EpisodeRecord>, Trial), ExperimentError> {
     let trial = p.trial(Phase::Test.key(episode), None);
     let view = trial.view();
     let mut out = Vec::with_capacity(4);
     for (name, class) in BLIND {
         let d = Blind { class }.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
-        let g = p.grasp(&trial, &d.preshape).map_err(run_err)?;
+        let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
         out.push(p.record(name, episode, &trial, &d, &g, 0.0));
     }
     let d = cue.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
-    let g = p.grasp(&trial, &d.preshape).map_err(run_err)?;
+    let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
     out.push(p.record("cued", episode, &trial, &d, &g, 0.0));
     let d = Oracle.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
-    let g = p.grasp(&trial, &d.preshape).map_err(run_err)?;
+    let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
     out.push(p.record("oracle", episode, &trial, &d, &g, 0.0));
     Ok((out, trial))
 }
@@ -41,17 +46,17 @@ fn test_records(p: &Pipeline<'_>, cue: &VisualCue, episode: u64) -> Result<(Vec<
 /// Trains on `train` on-line episodes, tests on `test` objects, writes every output file.
 pub fn run_compare(
     p: &Pipeline<'_>,
-    opts: &RunOptions,
+    progress: &dyn Progress,
     train: u64,
     test: u64,
     out: &Path,
-) -> Result<Summary, CommandError> {
+) -> Result<Summary, ExperimentError> {
     let t0 = Instant::now();
     let OnlineRun { mut cue, records: train_records, examples, mut log, .. } =
-        run_online(p, opts, train, out, false, None)?;
+        run_online(p, progress, train, out, false, Checkpoints::Auto)?;
     cue.learner.set_frozen(true);
     // The on-line log already holds the training episodes; the test phase is appended to it.
-    let pb = bar(test, "test", opts.quiet);
+    progress.start("test", test, 0);
     let mut test_recs: Vec<EpisodeRecord> = Vec::with_capacity(4 * test.min(1 << 16) as usize);
     let mut test_images = Vec::new();
     ordered_par_map(
@@ -65,11 +70,11 @@ pub fn run_compare(
             if test_images.len() < EXAMPLES {
                 test_images.push(trial.image);
             }
-            pb.inc(1);
+            progress.step();
             Ok(())
         },
     )?;
-    pb.finish_and_clear();
+    progress.finish();
     let tests: Vec<ConditionGroup<'_>> = TEST_CONDITIONS.iter().map(|n| group(n, &test_recs)).collect();
     let mut groups: Vec<ConditionGroup<'_>> = TEST_CONDITIONS.iter().map(|n| group(n, &test_recs)).collect();
     groups.push(group(ONLINE, &train_records));
@@ -79,7 +84,7 @@ pub fn run_compare(
     let summary = write_reports(out, &groups, &tests, &curves, &p.scene.metrics, timing, Some(learner_summary(&cue)))?;
     let mut shown = test_images;
     shown.extend(examples);
-    super::commands::write_features_png(p, &cue, &shown, out)?;
+    write_features_png(p, &cue, &shown, out)?;
     Ok(summary)
 }
 

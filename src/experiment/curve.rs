@@ -1,8 +1,8 @@
 //! Learning curves: rolling good rate, median μ0 and mean probes over episodes.
 
-use super::params::MetricsParams;
 use super::plot::Series;
 use super::record::EpisodeRecord;
+use crate::grading::MetricsParams;
 
 /// One point of a learning curve (over the `window` episodes ending at `episode`).
 #[derive(Debug, Clone, Copy, PartialEq)]

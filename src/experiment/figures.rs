@@ -1,7 +1,14 @@
 //! Pictures of results: a converged grasp over its overhead view (Piater
 //! Fig. 6.11) and learned features on the images where they matched best (Fig. 10).
 
+use std::path::Path;
+
 use image::{GrayImage, Rgb, RgbImage};
+
+use super::episode::Pipeline;
+use super::output::{write_png_atomic, OutputError};
+use crate::cue::VisualCue;
+use crate::learn::FingerClass;
 
 use crate::draw;
 use crate::hand::SensedContact;
@@ -86,6 +93,26 @@ pub fn features_sheet(features: &[&Feature], examples: &[(GrayImage, Measurement
         );
     }
     tile_rgb(&tiles, cols)
+}
+
+/// Draws the strongest learned features of both classes on example images into `out/features.png`.
+pub fn write_features_png(
+    p: &Pipeline<'_>,
+    cue: &VisualCue,
+    images: &[GrayImage],
+    out: &Path,
+) -> Result<(), OutputError> {
+    let examples: Vec<(GrayImage, Measurements)> =
+        images.iter().filter_map(|im| Measurements::new(im, &p.scene.vision).ok().map(|m| (im.clone(), m))).collect();
+    let summaries = cue.learner.summaries();
+    let mut chosen = Vec::new();
+    for class in FingerClass::ALL {
+        let mut top: Vec<_> = summaries.iter().filter(|s| s.class == class && s.ksd > 0.0).collect();
+        top.sort_by(|a, b| b.times_chosen.cmp(&a.times_chosen).then(b.ksd.total_cmp(&a.ksd)));
+        chosen.extend(top.into_iter().take(4).map(|s| &s.structure));
+    }
+    let sheet = features_sheet(&chosen, &examples, 4);
+    write_png_atomic(&out.join("features.png"), &sheet)
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use image::GrayImage;
 
 use crate::hand::urdf_check::{mesh_files, MAX_URDF_BYTES};
 use crate::hand::{HandError, HandModel};
-use crate::scene::{Scene, SceneError, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
+use crate::scene::{SceneError, ValidScene, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
 
 /// Largest scene file read (bytes); the shipped scenes have about 1 kB.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;
@@ -76,7 +76,7 @@ fn read_limited(path: &Path, limit: u64) -> Result<String, std::io::Error> {
 }
 
 /// Loads the scene at `path` (the embedded default when `None`) with `--set` overrides.
-pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<Scene, SceneError> {
+pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<ValidScene, SceneError> {
     match path {
         None => crate::scene::load_str(DEFAULT_SCENE, DEFAULT_SCENE_NAME, overrides),
         Some(p) => {

@@ -4,8 +4,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::params::MetricsParams;
 use super::record::EpisodeRecord;
+use crate::grading::MetricsParams;
 
 /// The figures reported per condition (and per object category within it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,8 +1,11 @@
-//! Experiments: episodes, conditions, metrics and reports (the only module that touches files).
-pub mod commands;
+//! Experiments: the protocols (haptic, learn, compare and the single-shot tools) on a checked
+//! scene, their episodes, metrics and reports. They return data and typed errors; the binary
+//! prints, shows progress and chooses exit codes. This is the only module that touches files.
+pub mod checkpoint;
 pub mod compare;
 pub mod curve;
 pub mod episode;
+pub mod error;
 pub mod figures;
 pub mod haptic;
 pub mod histogram;
@@ -11,13 +14,14 @@ pub mod metrics;
 pub mod online;
 pub mod output;
 pub mod parallel;
-pub mod params;
 pub mod plot;
 pub mod progress;
 pub mod record;
 pub mod report;
+pub mod setup;
+pub mod tools;
 
-pub use commands::{CommandError, RunOptions};
+pub use error::ExperimentError;
 pub use metrics::{summarize, Figures};
-pub use params::{ArmParams, MetricsParams};
+pub use progress::{Progress, Silent};
 pub use record::{EpisodeRecord, StageTiming};

@@ -1,177 +1,30 @@
-//! On-line learning (Algorithm 6.2 run truly on-line from empty feature sets):
-//! every grasp executed with the learner's recommendation, blind when it has
-//! none, and learned from. Checkpointed so an interrupted run can resume and
-//! end exactly as an uninterrupted one.
-//!
-//! Crash safety. `learner.json` (the checkpoint) records how many lines of
-//! `episodes.jsonl` it covers, with their byte length and hash; it is replaced
-//! atomically and only after the lines it covers were written. A fresh run
-//! writes a checkpoint of 0 episodes *before* it truncates the log. So whenever
-//! the process is killed, the checkpoint on disk covers a prefix of the log
-//! (the log may hold more, torn or not), and `--resume` cuts the log back to that
-//! prefix in place and replays, deterministically, the episodes after it. A log
-//! shorter than its checkpoint, or one whose covered lines changed, cannot come
-//! from a kill and is refused. The checkpoint also records the run's identity —
-//! seed, a fingerprint of the resolved scene (after `--set`) and of the hand
-//! model — and a resume under another identity is refused, naming what differs.
+//! On-line learning (Algorithm 6.2 run truly on-line from empty feature sets): every grasp
+//! executed with the learner's recommendation, blind when it has none, and learned from.
+//! Checkpointed ([`super::checkpoint`]) so an interrupted run can resume and end exactly as an
+//! uninterrupted one.
 
 use std::path::Path;
+use std::time::Instant;
 
 use image::GrayImage;
-use serde::{Deserialize, Serialize};
 
-use super::commands::{bad_input, run_err, CommandError, RunOptions};
+use super::checkpoint::{load_state, save, CheckpointPolicy, RunIdentity};
 use super::episode::{Phase, Pipeline};
-use super::output::{
-    ensure_dir, fingerprint, read_jsonl_prefix, write_json_compact_atomic, JsonlWriter, LogHash, LogPrefix,
-};
-use super::progress::bar;
+use super::error::ExperimentError;
+use super::figures::write_features_png;
+use super::output::{ensure_dir, JsonlWriter, LogHash, LogPrefix};
+use super::progress::Progress;
 use super::record::EpisodeRecord;
+use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
 use crate::cue::{Cue, VisionSpace, VisualCue};
 use crate::learn::VisualLearner;
 use crate::rng::Stage;
-use crate::vision::Feature;
 
 /// The condition name of on-line learning episodes.
 pub const ONLINE: &str = "online";
 
-/// Least wall time between two checkpoints of the learner (s) when no
-/// `--checkpoint-every` is given. Checkpoint timing does not affect results: a
-/// resumed run repeats, deterministically, every episode after the last checkpoint.
-const CHECKPOINT_SECONDS: f64 = 2.0;
-
-/// Without `--checkpoint-every`, a checkpoint also waits until the episodes since the
-/// last one, times this many bytes, reach the last checkpoint's size: the checkpoints of
-/// a run then write about this many bytes per episode in all (8 KiB against the log's
-/// ≈ 0.7 KB per episode), whatever the state's size, and a killed run repeats at most
-/// size / 8 KiB episodes (≈ 400 for a 3 MB state).
-const CHECKPOINT_BYTES_PER_EPISODE: u64 = 8 * 1024;
-
-/// Without `--checkpoint-every`, the wall time between two checkpoints is also at least
-/// this many times the last one took to encode, write and sync (≤ 5 % of the run).
-const CHECKPOINT_TIME_FACTOR: f64 = 20.0;
-
-/// When the default checkpoint policy (no `--checkpoint-every`) saves next.
-#[derive(Debug, Clone, Copy)]
-struct CheckpointPolicy {
-    /// Episodes covered by the last checkpoint.
-    episodes: u64,
-    /// Its size in bytes.
-    bytes: u64,
-    /// When it was written.
-    at: std::time::Instant,
-    /// How long it took (s).
-    took: f64,
-}
-
-impl CheckpointPolicy {
-    /// Whether a checkpoint is due after `done` episodes.
-    fn due(&self, done: u64) -> bool {
-        let wait = CHECKPOINT_SECONDS.max(CHECKPOINT_TIME_FACTOR * self.took);
-        self.at.elapsed().as_secs_f64() >= wait
-            && done.saturating_sub(self.episodes).saturating_mul(CHECKPOINT_BYTES_PER_EPISODE) >= self.bytes
-    }
-}
-
 /// How many trailing images are kept as examples for `features.png`.
 pub const EXAMPLES: usize = 24;
-
-/// The checkpoint format written by this version (3: compact JSON, occurrence records packed,
-/// see `learn::codec`).
-pub const CHECKPOINT_VERSION: u32 = 3;
-
-/// Who a run is: what a resume must match.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunIdentity {
-    /// The run seed.
-    pub seed: u64,
-    /// The scene's name.
-    pub scene: String,
-    /// FNV-1a hash of the resolved scene's canonical JSON serialisation.
-    pub scene_fingerprint: String,
-    /// The resolved scene (after `--set`), to name the keys that differ.
-    pub scene_values: serde_json::Value,
-    /// Where the hand model came from.
-    pub hand: String,
-    /// FNV-1a hash of the parsed hand model's JSON serialisation.
-    pub hand_fingerprint: String,
-}
-
-impl RunIdentity {
-    /// The identity of a pipeline's run.
-    pub fn of(p: &Pipeline<'_>) -> Result<Self, CommandError> {
-        let scene_values = serde_json::to_value(p.scene).map_err(run_err)?;
-        let scene_text = serde_json::to_string(&scene_values).map_err(run_err)?;
-        let hand_text = serde_json::to_string(&p.hand.robot).map_err(run_err)?;
-        Ok(Self {
-            seed: p.seed,
-            scene: p.scene.name.clone(),
-            scene_fingerprint: fingerprint(scene_text.as_bytes()),
-            scene_values,
-            hand: p.hand.source.clone(),
-            hand_fingerprint: fingerprint(hand_text.as_bytes()),
-        })
-    }
-}
-
-/// `learner.json`: the learner's complete state after `episodes_done` episodes.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Checkpoint<L = VisualLearner<Feature>> {
-    /// The format version ([`CHECKPOINT_VERSION`]).
-    pub version: u32,
-    /// The run this state belongs to.
-    #[serde(flatten)]
-    pub identity: RunIdentity,
-    /// Episodes already learned from.
-    pub episodes_done: u64,
-    /// Lines of `episodes.jsonl` the state covers.
-    pub log_lines: u64,
-    /// Their length in bytes.
-    pub log_bytes: u64,
-    /// Their FNV-1a hash.
-    pub log_hash: String,
-    /// The learner.
-    pub learner: L,
-}
-
-/// Why a run cannot be resumed (exit code 2).
-#[derive(Debug, thiserror::Error)]
-pub enum ResumeError {
-    /// The checkpoint cannot be read or is not one.
-    #[error("--resume: {file}: {reason}")]
-    Unreadable {
-        /// `learner.json`.
-        file: String,
-        /// Why.
-        reason: String,
-    },
-    /// The state belongs to another run.
-    #[error("--resume: {out} was made with {what}")]
-    Mismatch {
-        /// The output folder.
-        out: String,
-        /// What differs.
-        what: String,
-    },
-    /// The run would get shorter.
-    #[error("--resume: {out} already holds {done} episodes; --episodes {asked} would shrink the run")]
-    Shrink {
-        /// The output folder.
-        out: String,
-        /// Episodes in the state.
-        done: u64,
-        /// Episodes asked for.
-        asked: u64,
-    },
-    /// Log and checkpoint disagree in a way no interruption produces.
-    #[error("--resume: {log}: {reason}")]
-    Inconsistent {
-        /// `episodes.jsonl`.
-        log: String,
-        /// What disagrees.
-        reason: String,
-    },
-}
 
 /// The result of an on-line run.
 pub struct OnlineRun {
@@ -187,199 +40,97 @@ pub struct OnlineRun {
     pub log: JsonlWriter,
 }
 
-/// A new visual cue for the pipeline's scene and camera.
-pub fn new_cue(p: &Pipeline<'_>) -> Result<VisualCue, CommandError> {
-    let learner = VisualLearner::new(p.scene.learner.clone()).map_err(|e| bad_input(e.within("learner")))?;
+/// How often an on-line run checkpoints its learner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Checkpoints {
+    /// Every this many episodes (at least 1).
+    Every(u64),
+    /// By the default policy ([`CheckpointPolicy`]: by wall time and state size).
+    Auto,
+}
+
+/// A new visual cue for the pipeline's (checked) scene and camera.
+pub fn new_cue(p: &Pipeline<'_>) -> Result<VisualCue, ExperimentError> {
+    let learner = VisualLearner::new(p.scene.learner.clone()).map_err(|e| ExperimentError::params("learner", e))?;
     let space = VisionSpace { params: p.scene.vision.clone(), camera: p.renderer.camera().clone() };
     Ok(VisualCue::new(space, learner))
 }
 
-/// Writes the checkpoint (compact JSON); returns its size in bytes.
-fn save(out: &Path, id: &RunIdentity, cue: &VisualCue, done: u64, log: &LogPrefix) -> Result<u64, CommandError> {
-    let cp = Checkpoint {
-        version: CHECKPOINT_VERSION,
-        identity: id.clone(),
-        episodes_done: done,
-        log_lines: log.lines,
-        log_bytes: log.bytes,
-        log_hash: log.hash.hex(),
-        learner: &cue.learner,
-    };
-    Ok(write_json_compact_atomic(&out.join("learner.json"), &cp)?)
-}
-
-/// Dotted keys of `a` and `b` whose values differ, each with both values.
-fn differences(a: &serde_json::Value, b: &serde_json::Value, key: &str, out: &mut Vec<String>) {
-    use serde_json::Value;
-    match (a, b) {
-        (Value::Object(x), Value::Object(y)) => {
-            let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
-            for k in keys {
-                let sub = if key.is_empty() { k.clone() } else { format!("{key}.{k}") };
-                differences(x.get(k).unwrap_or(&Value::Null), y.get(k).unwrap_or(&Value::Null), &sub, out);
-            }
-        }
-        _ if a != b => out.push(format!("{key} = {a} there, {b} now")),
-        _ => {}
-    }
-}
-
-fn check_identity(cp: &RunIdentity, now: &RunIdentity, out: &Path) -> Result<(), ResumeError> {
-    let mismatch = |what: String| ResumeError::Mismatch { out: out.display().to_string(), what };
-    if cp.seed != now.seed {
-        return Err(mismatch(format!("--seed {}, not {}", cp.seed, now.seed)));
-    }
-    if cp.scene_fingerprint != now.scene_fingerprint {
-        let mut diffs = Vec::new();
-        differences(&cp.scene_values, &now.scene_values, "", &mut diffs);
-        let shown = diffs.len().min(6);
-        let more = if diffs.len() > shown { format!(" and {} more", diffs.len() - shown) } else { String::new() };
-        let list =
-            if diffs.is_empty() { "its recorded values are damaged".to_string() } else { diffs[..shown].join("; ") };
-        return Err(mismatch(format!(
-            "another scene (\"{}\" there, \"{}\" now, with --set applied): {list}{more}",
-            cp.scene, now.scene
-        )));
-    }
-    if cp.hand_fingerprint != now.hand_fingerprint {
-        return Err(mismatch(format!("another hand model ({} there, {} now)", cp.hand, now.hand)));
-    }
-    Ok(())
-}
-
-/// Reads and checks the state in `out` for a resume to `episodes` episodes;
-/// returns it with the log's covered records and prefix.
-fn load_state(
-    out: &Path,
-    id: &RunIdentity,
-    episodes: u64,
-) -> Result<(Checkpoint, Vec<EpisodeRecord>, LogPrefix), CommandError> {
-    let learner_path = out.join("learner.json");
-    let log_path = out.join("episodes.jsonl");
-    let unreadable = |reason: String| ResumeError::Unreadable { file: learner_path.display().to_string(), reason };
-    let text = std::fs::read_to_string(&learner_path).map_err(|e| unreadable(e.to_string()))?;
-    let version: serde_json::Value = serde_json::from_str(&text).map_err(|e| unreadable(e.to_string()))?;
-    match version.get("version").and_then(serde_json::Value::as_u64) {
-        Some(v) if v == CHECKPOINT_VERSION as u64 => {}
-        v => {
-            return Err(unreadable(format!(
-                "checkpoint format {} is not {CHECKPOINT_VERSION} (written by another preshape version); start afresh without --resume",
-                v.map_or("unknown".into(), |v| v.to_string())
-            ))
-            .into())
-        }
-    }
-    let cp: Checkpoint = serde_json::from_value(version).map_err(|e| unreadable(e.to_string()))?;
-    check_identity(&cp.identity, id, out)?;
-    if episodes < cp.episodes_done {
-        return Err(
-            ResumeError::Shrink { out: out.display().to_string(), done: cp.episodes_done, asked: episodes }.into()
-        );
-    }
-    let inconsistent = |reason: String| ResumeError::Inconsistent { log: log_path.display().to_string(), reason };
-    if cp.log_lines != cp.episodes_done {
-        return Err(unreadable(format!("covers {} log lines for {} episodes", cp.log_lines, cp.episodes_done)).into());
-    }
-    let (records, prefix) = if cp.log_lines == 0 && !log_path.exists() {
-        (Vec::new(), LogPrefix { lines: 0, bytes: 0, hash: LogHash::new() })
-    } else {
-        read_jsonl_prefix::<EpisodeRecord>(&log_path, cp.log_lines)?
-    };
-    if prefix.lines < cp.log_lines {
-        return Err(inconsistent(format!(
-            "holds {} complete episodes, but learner.json covers {}",
-            prefix.lines, cp.log_lines
-        ))
-        .into());
-    }
-    if prefix.bytes != cp.log_bytes || prefix.hash.hex() != cp.log_hash {
-        return Err(inconsistent(format!(
-            "its first {} episodes are not those learner.json covers (edited, or written by another run)",
-            cp.log_lines
-        ))
-        .into());
-    }
-    if let Some((i, _)) =
-        records.iter().enumerate().find(|(i, r)| r.condition != ONLINE || r.episode != *i as u64 || r.seed != id.seed)
-    {
-        return Err(inconsistent(format!("line {} is not on-line episode {i} of seed {}", i + 1, id.seed)).into());
-    }
-    Ok((cp, records, prefix))
-}
-
-/// Runs episodes `0..episodes` of on-line learning, logging to `out/episodes.jsonl`
-/// and checkpointing to `out/learner.json` (every `checkpoint_every` episodes, or
-/// every few seconds when `None`, and at the end); with `resume`, continues from
-/// them. The caller holds the folder's lock.
-pub fn run_online(
+/// The cue, the records and the open log a run starts from: the state in `out` when
+/// resuming, else empty (the checkpoint of nothing written first, so an old state can never
+/// be paired with the new log).
+fn start(
     p: &Pipeline<'_>,
-    opts: &RunOptions,
+    id: &RunIdentity,
     episodes: u64,
     out: &Path,
     resume: bool,
-    checkpoint_every: Option<u64>,
-) -> Result<OnlineRun, CommandError> {
-    ensure_dir(out)?;
+) -> Result<(VisualCue, Vec<EpisodeRecord>, JsonlWriter), ExperimentError> {
     let log_path = out.join("episodes.jsonl");
-    let id = RunIdentity::of(p)?;
-    let (mut cue, mut records, mut log) = if resume && out.join("learner.json").exists() {
-        let (cp, records, prefix) = load_state(out, &id, episodes)?;
+    let mut cue = new_cue(p)?;
+    if resume && out.join("learner.json").exists() {
+        let (cp, records, prefix) = load_state(out, id, &p.scene.learner, episodes)?;
         let log = if prefix.lines == 0 && !log_path.exists() {
             JsonlWriter::create(&log_path)?
         } else {
             JsonlWriter::resume(&log_path, &prefix)?
         };
-        let mut cue = new_cue(p)?;
         cue.learner = cp.learner;
-        (cue, records, log)
-    } else {
-        // A fresh run (or a resume killed before its first checkpoint): the
-        // checkpoint of nothing goes first, so an old state can never be paired
-        // with the new log.
-        let cue = new_cue(p)?;
-        save(out, &id, &cue, 0, &LogPrefix { lines: 0, bytes: 0, hash: LogHash::new() })?;
-        (cue, Vec::new(), JsonlWriter::create(&log_path)?)
-    };
-    let start = records.len() as u64;
+        return Ok((cue, records, log));
+    }
+    // A fresh run (or a resume killed before its first checkpoint).
+    save(out, id, &cue.learner, 0, &LogPrefix { lines: 0, bytes: 0, hash: LogHash::new() })?;
+    Ok((cue, Vec::new(), JsonlWriter::create(&log_path)?))
+}
+
+/// Runs episodes `0..episodes` of on-line learning, logging to `out/episodes.jsonl` and
+/// checkpointing to `out/learner.json` (by `checkpoints`, and at the end); with `resume`,
+/// continues from them. The caller holds the folder's lock.
+pub fn run_online(
+    p: &Pipeline<'_>,
+    progress: &dyn Progress,
+    episodes: u64,
+    out: &Path,
+    resume: bool,
+    checkpoints: Checkpoints,
+) -> Result<OnlineRun, ExperimentError> {
+    ensure_dir(out)?;
+    let id = RunIdentity::of(p)?;
+    let (mut cue, mut records, mut log) = start(p, &id, episodes, out, resume)?;
+    let first = records.len() as u64;
     // What the last checkpoint cost (for a resumed run: the size of the one it resumed from).
     let size = std::fs::metadata(out.join("learner.json")).map_or(0, |m| m.len());
-    let mut policy = CheckpointPolicy { episodes: start, bytes: size, at: std::time::Instant::now(), took: 0.0 };
-    let pb = bar(episodes, "learn", opts.quiet);
-    pb.set_position(start);
-    for i in start..episodes {
+    let mut policy = CheckpointPolicy { episodes: first, bytes: size, at: Instant::now(), took: 0.0 };
+    progress.start("learn", episodes, first);
+    for i in first..episodes {
         let trial = p.trial(Phase::Train.key(i), None);
         let view = trial.view();
         let decision = cue.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
-        let grasp = p.grasp(&trial, &decision.preshape).map_err(run_err)?;
+        let grasp = p.grasp(&trial, &decision.preshape).map_err(ExperimentError::Grasp)?;
         let learn_ms = cue.observe(&view, &decision, &grasp.observation(), &mut p.rng(trial.key, Stage::Learn));
         let record = p.record(ONLINE, i, &trial, &decision, &grasp, learn_ms);
         log.append(&record)?;
         records.push(record);
-        let due = match checkpoint_every {
-            Some(n) => (i + 1) % n.max(1) == 0,
-            None => policy.due(i + 1),
+        let due = match checkpoints {
+            Checkpoints::Every(n) => (i + 1) % n.max(1) == 0,
+            Checkpoints::Auto => policy.due(i + 1),
         };
         if i + 1 == episodes || due {
-            let t = std::time::Instant::now();
-            let bytes = save(out, &id, &cue, i + 1, &log.prefix())?;
-            policy = CheckpointPolicy {
-                episodes: i + 1,
-                bytes,
-                at: std::time::Instant::now(),
-                took: t.elapsed().as_secs_f64(),
-            };
+            let t = Instant::now();
+            let bytes = save(out, &id, &cue.learner, i + 1, &log.prefix())?;
+            policy = CheckpointPolicy { episodes: i + 1, bytes, at: Instant::now(), took: t.elapsed().as_secs_f64() };
         }
-        pb.inc(1);
+        progress.step();
     }
-    pb.finish_and_clear();
-    if start == episodes {
-        save(out, &id, &cue, episodes, &log.prefix())?;
+    progress.finish();
+    if first == episodes {
+        save(out, &id, &cue.learner, episodes, &log.prefix())?;
     }
     // Re-rendered (deterministically) so a resumed run shows the same examples.
     let examples = (episodes.saturating_sub(EXAMPLES as u64)..episodes)
         .map(|i| p.trial(Phase::Train.key(i), None).image)
         .collect();
-    Ok(OnlineRun { cue, records, resumed: start as usize, examples, log })
+    Ok(OnlineRun { cue, records, resumed: first as usize, examples, log })
 }
 
 /// `summary.json`'s `learner` entry: the size of both feature sets.
@@ -392,32 +143,29 @@ pub fn learner_summary(cue: &VisualCue) -> serde_json::Value {
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The default policy writes about `CHECKPOINT_BYTES_PER_EPISODE` per episode: a 1 MB
-    /// state waits 123 episodes, a 1 kB one only for the clock.
-    #[test]
-    fn checkpoints_wait_for_their_byte_budget_and_the_clock() {
-        let past = std::time::Instant::now() - std::time::Duration::from_secs(60);
-        let p = CheckpointPolicy { episodes: 100, bytes: 1_000_000, at: past, took: 0.01 };
-        assert!(!p.due(222) && p.due(223));
-        let small = CheckpointPolicy { bytes: 1000, ..p };
-        assert!(small.due(101));
-        let now = CheckpointPolicy { at: std::time::Instant::now(), ..small };
-        assert!(!now.due(1000), "no two checkpoints within CHECKPOINT_SECONDS");
-        let slow =
-            CheckpointPolicy { at: std::time::Instant::now() - std::time::Duration::from_secs(10), took: 1.0, ..small };
-        assert!(!slow.due(1000), "a checkpoint that took 1 s waits 20 s");
-    }
-
-    #[test]
-    fn differences_name_the_dotted_keys() {
-        let a = serde_json::json!({"render": {"width": 64, "noise_sigma": 0.02}, "name": "x"});
-        let b = serde_json::json!({"render": {"width": 64, "noise_sigma": 0.03}, "name": "x"});
-        let mut d = Vec::new();
-        differences(&a, &b, "", &mut d);
-        assert_eq!(d, vec!["render.noise_sigma = 0.02 there, 0.03 now"]);
-    }
+/// The `learn` protocol: `episodes` on-line episodes into `out` (see [`run_online`]), then
+/// every report and `features.png`. Timing covers the episodes this process ran.
+pub fn run_learn(
+    p: &Pipeline<'_>,
+    progress: &dyn Progress,
+    episodes: u64,
+    out: &Path,
+    resume: bool,
+    checkpoints: Checkpoints,
+) -> Result<Summary, ExperimentError> {
+    let t0 = Instant::now();
+    let run = run_online(p, progress, episodes, out, resume, checkpoints)?;
+    let recs = &run.records;
+    let all = || ConditionGroup { name: ONLINE.into(), records: recs.iter().collect() };
+    let n = recs.len();
+    let first = ConditionGroup { name: format!("{ONLINE}_first100"), records: recs.iter().take(100).collect() };
+    let last = ConditionGroup {
+        name: format!("{ONLINE}_last100"),
+        records: recs.iter().skip(n.saturating_sub(100)).collect(),
+    };
+    let timing = timing_summary(&recs[run.resumed..], t0.elapsed().as_secs_f64());
+    let learner = Some(learner_summary(&run.cue));
+    let summary = write_reports(out, &[all(), first, last], &[all()], &[all()], &p.scene.metrics, timing, learner)?;
+    write_features_png(p, &run.cue, &run.examples, out)?;
+    Ok(summary)
 }

@@ -1,19 +1,22 @@
-//! Progress bars on stderr, with ETA; hidden with `--quiet` or when stderr is not a terminal.
+//! How a protocol reports its progress: a trait the caller implements. The library never
+//! draws anything itself; the binary shows a bar on the terminal (`src/cli/progress.rs`).
 
-use std::io::IsTerminal;
+/// Receives a protocol's progress: one phase at a time, each of a known length.
+pub trait Progress {
+    /// A phase named `label` of `len` steps begins, `done` of them already done (a resume).
+    fn start(&self, label: &str, len: u64, done: u64);
+    /// One more step of the current phase is done.
+    fn step(&self);
+    /// The current phase is over.
+    fn finish(&self);
+}
 
-use indicatif::{ProgressBar, ProgressStyle};
+/// Progress that nobody watches.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
 
-/// A progress bar for `len` steps labelled `label`.
-pub fn bar(len: u64, label: &str, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(len);
-    let style = ProgressStyle::with_template("{prefix:>8} [{bar:32}] {pos}/{len} {per_sec} eta {eta} {msg}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-    pb.set_style(style);
-    pb.set_prefix(label.to_string());
-    pb
+impl Progress for Silent {
+    fn start(&self, _label: &str, _len: u64, _done: u64) {}
+    fn step(&self) {}
+    fn finish(&self) {}
 }

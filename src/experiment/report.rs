@@ -10,9 +10,9 @@ use super::curve::{curve_csv, curve_panels, learning_curve};
 use super::histogram::histograms_csv;
 use super::metrics::{summarize, Figures};
 use super::output::{write_atomic, write_json_atomic, write_png_atomic, OutputError};
-use super::params::MetricsParams;
 use super::plot::{histograms_png, learning_curve_png};
 use super::record::EpisodeRecord;
+use crate::grading::MetricsParams;
 
 /// Per-episode median stage times and the run's throughput.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]

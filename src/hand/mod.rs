@@ -1,4 +1,5 @@
 //! The Stanford/JPL hand: URDF loading, finger kinematics, motors, fingertip sensors.
+pub mod arm;
 pub mod contact;
 pub mod fingertips;
 pub mod kinematics;
@@ -7,6 +8,7 @@ pub mod params;
 pub mod sensor;
 pub mod urdf_check;
 
+pub use arm::ArmParams;
 pub use contact::{FingerId, HandLink, LinkContact, SensedContact, THUMB};
 pub use fingertips::{Approach, Fingertips, MotionError, Placement};
 pub use kinematics::{FingerGeometry, FingerJoints};

@@ -1,16 +1,19 @@
 //! Scene files: the typed, validated schema, the embedded default, and `--set` overrides.
 //!
 //! This module parses text; reading a scene file is `experiment::inputs::load_scene`.
+pub mod describe;
 pub mod error;
 pub mod overrides;
 pub mod schema;
 pub mod shape;
+pub mod valid;
 
 use serde::Deserialize;
 use toml::{Table, Value};
 
 pub use error::SceneError;
 pub use schema::Scene;
+pub use valid::ValidScene;
 
 /// The default scene, embedded so the binary runs from a fresh checkout.
 pub const DEFAULT_SCENE: &str = include_str!("../../scenes/default.toml");
@@ -34,7 +37,7 @@ pub fn schema_table() -> Table {
 /// has them) for the text, `--set KEY` for an override that is malformed, names
 /// no key or has the wrong type or shape, and the key (marked as set by
 /// `--set` where it was) for a value out of range.
-pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<ValidScene, SceneError> {
     let parse_err = |e: toml::de::Error| SceneError::Parse { file: file.to_string(), message: e.to_string() };
     let mut tree: Table = toml::from_str(text).map_err(parse_err)?;
     let schema = schema_table();
@@ -50,20 +53,19 @@ pub fn load_str(text: &str, file: &str, overrides: &[String]) -> Result<Scene, S
             .map_err(|e| SceneError::Override { key: key.clone(), problem: e.message().to_string() })?;
         set_keys.push(key);
     }
-    scene.validate().map_err(|e| {
+    scene.check().map_err(|e| {
         let set = set_keys
             .iter()
             .any(|k| e.key == *k || e.key.starts_with(&format!("{k}.")) || e.key.starts_with(&format!("{k}[")));
         SceneError::Invalid { file: file.to_string(), key: e.key, problem: e.problem, set }
-    })?;
-    Ok(scene)
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn load(path: Option<&std::path::Path>, overrides: &[String]) -> Result<Scene, SceneError> {
+    fn load(path: Option<&std::path::Path>, overrides: &[String]) -> Result<ValidScene, SceneError> {
         match path {
             None => load_str(DEFAULT_SCENE, DEFAULT_SCENE_NAME, overrides),
             Some(p) => load_str(&std::fs::read_to_string(p).unwrap(), &p.display().to_string(), overrides),

@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::{ArmParams, MetricsParams};
-use crate::hand::HandParams;
+use crate::grading::MetricsParams;
+use crate::hand::{ArmParams, HandParams};
 use crate::haptics::ControllerParams;
 use crate::learn::LearnerParams;
 use crate::params::ParamError;
