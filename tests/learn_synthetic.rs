@@ -9,7 +9,10 @@
 //! point (value = min of the two best similarities).
 
 use preshape::learn::von_mises::{circular_distance, folded_distance, wrap};
-use preshape::learn::{FeatureSpace, FingerClass, GraspRecord, LearnerParams, Recommendation, VisualLearner};
+use preshape::learn::{
+    AzimuthFold, ClassChoice, FeatureSpace, FingerClass, GraspRecord, LearnerParams, Recommendation, Unrecognised,
+    VisualLearner,
+};
 use preshape::rng::{standard_normal, stream, PreshapeRng, Stage};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -141,13 +144,14 @@ fn step(learner: &mut VisualLearner<Proto>, seed: u64, trial: u64) -> (Recommend
 }
 
 /// Angles are compared modulo the symmetry of the grasp the learner models (π for two
-/// fingers, 2π/3 for three; a full circle with `hand_symmetry = false`): a hand turned by
+/// fingers, 2π/3 for three; a full circle with `azimuth_fold = "full_circle"`): a hand turned by
 /// that period makes the same contacts.
 #[test]
 fn learns_angles_and_finger_classes() {
     let trials = 400;
     for (seed, symmetric) in (1u64..=10).map(|s| (s, true)).chain((1u64..=4).map(|s| (s, false))) {
-        let params = LearnerParams { hand_symmetry: symmetric, ..LearnerParams::default() };
+        let azimuth_fold = if symmetric { AzimuthFold::HandSymmetry } else { AzimuthFold::FullCircle };
+        let params = LearnerParams { azimuth_fold, ..LearnerParams::default() };
         let mut learner = VisualLearner::new(params).unwrap();
         let (mut good_angle, mut good_class, mut counted) = (0, [0, 0], [0, 0]);
         for trial in 0..trials {
@@ -290,7 +294,31 @@ fn feature_sets_and_instance_lists_stay_bounded() {
 /// as if everything had been measured.
 #[test]
 fn recommendations_measure_what_can_matter() {
-    let p = LearnerParams::default();
+    let mut left_out = 0;
+    for (name, p) in rule_sets() {
+        left_out += measured_what_can_matter(&p, name);
+    }
+    assert!(left_out > 0, "no feature was left out: the test tests nothing");
+}
+
+/// The default rules, each other class-choice rule, the coin for unrecognised images, and the
+/// dissertation's rules throughout.
+fn rule_sets() -> Vec<(&'static str, LearnerParams)> {
+    let d = LearnerParams::default;
+    let rule = |class_choice| LearnerParams { class_choice, ..d() };
+    vec![
+        ("default", d()),
+        ("local_mean_mu0", rule(ClassChoice::LocalMeanMu0)),
+        ("lowest_expected_mu0", rule(ClassChoice::LowestExpectedMu0)),
+        ("expected_mu0_of_best", rule(ClassChoice::ExpectedMu0OfBest)),
+        ("coin", LearnerParams { unrecognised: Unrecognised::Coin, ..d() }),
+        ("dissertation_literal", LearnerParams::dissertation_literal()),
+    ]
+}
+
+/// [`recommendations_measure_what_can_matter`] under the rules `p`; returns how many features
+/// were left out.
+fn measured_what_can_matter(p: &LearnerParams, name: &str) -> usize {
     let mut learner = VisualLearner::new(p.clone()).unwrap();
     for trial in 0..150 {
         step(&mut learner, 8, trial);
@@ -312,8 +340,8 @@ fn recommendations_measure_what_can_matter() {
                 assert_ne!(c, rec.class, "the recommended class is measured in full");
                 left_out += 1;
                 let Some((r, _)) = full else { continue };
-                assert!(!f.usable(r, p.min_component_points, p.ksd_confidence), "trial {trial}: feature {}", f.id);
-                assert!(f.quality_mu0.is_none() || r <= f.quality.alpha, "trial {trial}: feature {}", f.id);
+                assert!(!f.usable(r, p.min_component_points, p.ksd_confidence), "{name} {trial}: feature {}", f.id);
+                assert!(f.quality_mu0.is_none() || r <= f.quality.alpha, "{name} {trial}: feature {}", f.id);
             }
         }
         // A grasp of the other class learns from all of that class's features.
@@ -338,7 +366,29 @@ fn recommendations_measure_what_can_matter() {
         full.unmeasured[other.index()].clear();
         let mut b = learner.clone();
         b.learn(&Toy, &image, &full, &g, &mut stream(8, trial, Stage::Learn));
-        assert_eq!(a, b, "trial {trial}");
+        assert_eq!(a, b, "{name} trial {trial}");
     }
-    assert!(left_out > 0, "no feature was left out: the test tests nothing");
+    left_out
+}
+
+/// Every rule set learns within its caps, and a learner restored from its state decides as
+/// the original does.
+#[test]
+fn every_rule_set_learns_within_its_caps_and_restores_exactly() {
+    for (name, p) in rule_sets() {
+        let mut learner = VisualLearner::new(LearnerParams { feature_cap: 8, instance_cap: 60, ..p }).unwrap();
+        for trial in 0..160 {
+            step(&mut learner, 4, trial);
+        }
+        let sizes = FingerClass::ALL.map(|c| learner.features(c).len());
+        assert!(sizes.iter().all(|&n| (1..=8).contains(&n)), "{name}: {sizes:?}");
+        let mut restored: VisualLearner<Proto> =
+            serde_json::from_str(&serde_json::to_string(&learner).unwrap()).unwrap();
+        assert_eq!(restored, learner, "{name}");
+        for trial in 160..180 {
+            let a = step(&mut learner, 4, trial).0;
+            let b = step(&mut restored, 4, trial).0;
+            assert_eq!(a, b, "{name} trial {trial}");
+        }
+    }
 }

@@ -29,7 +29,7 @@ pub fn expected_mu0(pairs: &[(f64, f64)], kappa: f64) -> Option<f64> {
 
 /// Ê(μ0) as the plain mean of the μ0 of the instances on which the feature was present.
 ///
-/// Deviation from Eq. 6.8 (the default, `expected_mu0_weighted = false`): the error weights
+/// Deviation from Eq. 6.8 (the default, `expected_mu0 = "instance_mean"`): the error weights
 /// assume that a grasp far from the feature's prediction failed *because* it was placed far
 /// away. On-line that is not so: when a class does not suit an object (three fingers on a
 /// cube) the haptic controller wanders, θ_H lands far from any prediction, and Eq. 6.8 gives

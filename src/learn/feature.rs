@@ -10,7 +10,7 @@ use super::codec;
 use super::expected::{expected_mu0, mean_mu0};
 use super::ksd::{response_key, threshold_presorted, Tally, Threshold};
 use super::mixture::{fit_data, mode_model, refine_data, CircularData, FitOptions, Mixture};
-use super::params::LearnerParams;
+use super::params::{AngleLabel, CorrectWhen, ExpectedMu0, LearnerParams};
 use super::von_mises::{folded_distance, wrap};
 use crate::rng::PreshapeRng;
 
@@ -77,8 +77,9 @@ impl Occurrence {
 /// A feature of F_c with its model (Algorithm 6.1 output) and bookkeeping.
 ///
 /// Serialised field by field, except the occurrence record, which is one compact string
-/// ([`super::codec`]); the caches (`order`, `memo`) are not serialised.
-#[derive(Debug, Clone, PartialEq)]
+/// ([`super::codec`]); the caches (`order`, `memo`) are not serialised and take no part in
+/// `==`, which compares the state.
+#[derive(Debug, Clone)]
 pub struct LearnedFeature<F> {
     /// Unique id (over both classes).
     pub id: u64,
@@ -97,7 +98,7 @@ pub struct LearnedFeature<F> {
     /// Ê(μ0(f)) (Eq. 6.8).
     pub expected_mu0: Option<f64>,
     /// The quality threshold: α and KSD from the labels "μ0 < `mu0_good`" over every
-    /// occurrence (angle ignored), for the class choice (see [`LearnerParams::class_by_quality`]).
+    /// occurrence (angle ignored), for the class choice (see [`LearnerParams::class_choice`]).
     pub quality: Threshold,
     /// Mean μ0 over occurrences above the quality threshold, while its KSD lower bound is
     /// positive (the feature then says "this class does well here").
@@ -210,6 +211,26 @@ impl<'de, F: Deserialize<'de>> Deserialize<'de> for LearnedFeature<F> {
     }
 }
 
+impl<F: PartialEq> PartialEq for LearnedFeature<F> {
+    /// Equal state: every field but the caches `order` and `memo`, which a restored feature
+    /// rebuilds.
+    fn eq(&self, o: &Self) -> bool {
+        self.id == o.id
+            && self.feature == o.feature
+            && self.created == o.created
+            && self.times_chosen == o.times_chosen
+            && self.times_present == o.times_present
+            && self.threshold == o.threshold
+            && self.mixture == o.mixture
+            && self.expected_mu0 == o.expected_mu0
+            && self.quality == o.quality
+            && self.quality_mu0 == o.quality_mu0
+            && self.n_at_selection == o.n_at_selection
+            && self.occurrences == o.occurrences
+            && self.fold == o.fold
+    }
+}
+
 /// Everything a refit that took the lazy (non-characteristic) path or found no data read:
 /// the same occurrences (none recorded or forgotten since: the memo is dropped then), the same
 /// labelling modes, t_Δθ, fold and parameters. Such a refit draws no random numbers and does
@@ -221,12 +242,6 @@ struct RefitMemo {
     fold: u32,
     modes: Vec<u64>,
     params: LearnerParams,
-}
-
-impl PartialEq for RefitMemo {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
 }
 
 /// Sorted `(response key, absolute position)` of a feature's occurrences plus refit scratch.
@@ -243,12 +258,6 @@ struct ResponseOrder {
     labels: Vec<u8>,
     /// Scratch: keys handed to the KS scan.
     keys: Vec<u64>,
-}
-
-impl PartialEq for ResponseOrder {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
 }
 
 impl ResponseOrder {
@@ -335,8 +344,8 @@ impl<F> LearnedFeature<F> {
         // Modes of the current model that predict at the t_Δθ resolution (real-angle spread
         // 1/(n√κ) ≤ t_Δθ) and model ≥ min_component_points points.
         let n_fold = self.fold as f64;
-        let modes: Vec<f64> = match (&self.mixture, p.label_any_mode) {
-            (Some(m), true) => m
+        let modes: Vec<f64> = match (&self.mixture, p.angle_label) {
+            (Some(m), AngleLabel::AnyMode) => m
                 .components
                 .iter()
                 .filter(|c| m.n * c.weight >= p.min_component_points - 1e-9)
@@ -350,7 +359,10 @@ impl<F> LearnedFeature<F> {
             let any_mode = o
                 .offset
                 .map_or(PI, |off| modes.iter().map(|&mu| folded_distance(off, mu, 1) / n_fold).fold(PI, f64::min));
-            Some((o.response, e.min(any_mode) < t_delta_theta && o.mu0 < p.mu0_good))
+            Some((
+                o.response,
+                e.min(any_mode) < t_delta_theta && (p.correct_when == CorrectWhen::Angle || o.mu0 < p.mu0_good),
+            ))
         };
         let mode_bits: Vec<u64> = modes.iter().map(|m| m.to_bits()).collect();
         if let Some(m) = &self.memo {
@@ -430,7 +442,7 @@ impl<F> LearnedFeature<F> {
                 }
             }
         };
-        if p.class_by_quality {
+        if p.class_choice.by_quality() {
             order.keys.clear();
             if q_tally.needs_keys() {
                 let (labels, base) = (&order.labels, order.base);
@@ -451,7 +463,7 @@ impl<F> LearnedFeature<F> {
         self.expected_mu0 = match self.offset(p.min_component_points) {
             Some(_) if !characteristic => None,
             None => None,
-            Some((_, kappa)) if p.expected_mu0_weighted => {
+            Some((_, kappa)) if p.expected_mu0 == ExpectedMu0::ErrorWeighted => {
                 let pairs: Vec<(f64, f64)> = self
                     .occurrences
                     .iter()

@@ -7,28 +7,34 @@
 //! cannot be chosen yet and warm-started EM between full ICL selections
 //! ([`LearnedFeature::refit`]); hand azimuths modulo the grasp's symmetry
 //! ([`LearnedFeature::fold`]); KSD labels that also require a good μ0 and accept any
-//! concentrated mode ([`LearnerParams::mu0_good`], [`LearnerParams::label_any_mode`]); Ê(μ0)
+//! concentrated mode ([`CorrectWhen`], [`AngleLabel`]); Ê(μ0)
 //! as a plain mean ([`expected::mean_mu0`]); the class chosen by quality thresholds with a
 //! local poor-rate estimate, a silent class scored by the grasps its features did not cover,
 //! and a decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
-//! ([`LearnerParams::generate_on_poor`]); failed grasps and μ0 = ∞ as `mu0_poor`
+//! ([`Generate`]); failed grasps and μ0 = ∞ as `mu0_poor`
 //! ([`VisualLearner::learn`]); a KSD-based pruning rule; and caps on the features per class
 //! (with trial slots for young features), the occurrences per feature and the primitives per
 //! compound that bound a long run's cost and state (`docs/learner.md`).
+pub mod class_choice;
 pub mod codec;
 pub mod expected;
 pub mod feature;
 pub mod ksd;
 pub mod learner;
 pub mod mixture;
+pub mod modes;
 pub mod params;
+pub mod pruning;
 pub mod space;
+pub mod state;
 pub mod summary;
 pub mod von_mises;
 
 pub use feature::{LearnedFeature, Occurrence};
-pub use learner::{ClassState, GraspRecord, Instance, LearnReport, Measurement, Recommendation, VisualLearner};
+pub use learner::VisualLearner;
 pub use mixture::{CircularData, Component, FitOptions, Mixture};
+pub use modes::{AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, Unrecognised};
 pub use params::LearnerParams;
 pub use space::{FeatureSpace, FingerClass};
+pub use state::{ClassState, GraspRecord, Instance, LearnReport, Measurement, Recommendation};
 pub use summary::FeatureSummary;

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::modes::{AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, Unrecognised};
 use crate::params::{check_int_range, check_range, ParamError};
 
 /// Online learner settings (docs/algorithms.md §7 defaults).
@@ -50,56 +51,28 @@ pub struct LearnerParams {
     /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
     /// and in the class exploration score; larger measured μ0 are capped at it.
     pub mu0_poor: f64,
-    /// A grasp is a *correct* recommendation only if, besides Δθ < t_Δθ, its μ0 is below this
-    /// (KSD labels of Algorithm 6.1 step 1 and the error test of Algorithm 6.2 step 6). The
-    /// dissertation labels by angle alone because it trained each class off-line on the objects
-    /// that class suits; on-line, a class's instance list also holds the objects it does not suit
-    /// (where θ_H still often lands near the prediction), and only a quality-aware label lets α_f
-    /// separate those images. A value above `mu0_poor` restores the angle-only label.
+    /// A grasp is good when μ0 is below this, poor otherwise (at most `mu0_poor`): the quality
+    /// labels of the quality thresholds, the poor rate of `local_poor_rate`, and, with
+    /// `correct_when = "angle_and_quality"`, part of what makes a recommendation correct.
     pub mu0_good: f64,
-    /// Ê(μ0) by the error-density weights of Eq. 6.8 (true) or as the plain mean μ0 over the
-    /// present instances (false, the default; see [`super::expected`] for why).
-    pub expected_mu0_weighted: bool,
-    /// Whether a grasp of poor quality (μ0 ≥ `mu0_good`, failed, or ∞) may add features to its
-    /// class (Algorithm 6.2 step 10). Off by default: features sampled from an image on which
-    /// the class did poorly describe objects the class does not suit and can never be correct.
-    pub generate_on_poor: bool,
-    /// Model hand azimuths modulo the grasp's rotational symmetry (π for two fingers, 2π/3 for
-    /// three; see [`super::LearnedFeature::fold`]); false = full-circle offsets as in the
-    /// dissertation.
-    pub hand_symmetry: bool,
-    /// Score a class by the lowest Ê(μ0) among its usable features present in the image (true)
-    /// rather than by Ê(μ0(f*_c)) of the argmax-KSD feature (Algorithm 6.2 step 2c; false).
-    /// KSD_f ranks how well a feature predicts the *angle*; which feature best predicts the
-    /// *quality* a class will give on this image is a different question, and a non-specific
-    /// feature with the best angle record would otherwise decide the class.
-    pub class_by_lowest_expected: bool,
-    /// Label an occurrence correct (Algorithm 6.1 step 1) when θ_H lies within t_Δθ of the
-    /// recorded prediction *or* of any other concentrated mode of the feature's current mixture.
-    /// An object symmetry (a cube's face pairs 90° apart) gives a feature several valid
-    /// offsets; the haptic controller converges to whichever is nearest its start, so a grasp
-    /// started from another feature's prediction lands on any of them and the single recorded
-    /// prediction would call half the feature's correct cases false.
-    pub label_any_mode: bool,
-    /// While learning, choose the class of an image on which no usable feature of either class
-    /// is present by a fair coin (see [`super::VisualLearner::recommend`]).
-    pub explore_unrecognised: bool,
-    /// Choose the class by quality-thresholded features (true): each feature also gets a KSD
-    /// threshold from the labels "μ0 < `mu0_good`" over *all* its class's grasps, and a class
-    /// scores the lowest mean μ0 above that threshold among its features present in the image
-    /// (the absent score when none is). Algorithm 6.2 (false) scores a class by Ê(μ0) above
-    /// the *angle* threshold, so a class is only judged where its features already predict
-    /// angles, and a class whose object symmetry makes angles slow to learn (a cube's four
-    /// faces) is starved of grasps. The angle choice (θ_h from f*_c) is unchanged.
-    pub class_by_quality: bool,
+    /// What makes a recommendation correct (see [`CorrectWhen`]).
+    pub correct_when: CorrectWhen,
+    /// Which predictions a final azimuth is compared with when labelling (see [`AngleLabel`]).
+    pub angle_label: AngleLabel,
+    /// The class-choice rule (see [`ClassChoice`]).
+    pub class_choice: ClassChoice,
+    /// How Ê(μ0) is estimated (see [`ExpectedMu0`]; read by the Ê-based class choices only).
+    pub expected_mu0: ExpectedMu0,
+    /// When a still-wrong grasp adds features (see [`Generate`]).
+    pub generate: Generate,
+    /// Which hand azimuths offsets are modelled over (see [`AzimuthFold`] and
+    /// [`super::LearnedFeature::fold`]).
+    pub azimuth_fold: AzimuthFold,
+    /// The class of an image no usable feature recognises (see [`Unrecognised`]).
+    pub unrecognised: Unrecognised,
     /// Occurrences (nearest in response) averaged for a feature's local quality estimate in
-    /// the class choice (see `class_by_quality`).
+    /// the quality-based class choices.
     pub quality_neighbours: usize,
-    /// With `class_by_quality`, score classes by their estimated rate of poor grasps
-    /// (μ0 ≥ `mu0_good`) instead of their mean μ0: the mean mixes in how well the angle was
-    /// aimed (a class whose record holds early blind grasps looks worse than one whose record
-    /// holds aimed ones), while the class choice asks only whether the class suits the object.
-    pub class_score_good_rate: bool,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -136,15 +109,14 @@ impl Default for LearnerParams {
             prune_min_ksd: 0.2,
             mu0_poor: 1.0,
             mu0_good: 0.35,
-            expected_mu0_weighted: false,
-            generate_on_poor: false,
-            hand_symmetry: true,
-            class_by_lowest_expected: true,
-            label_any_mode: true,
-            explore_unrecognised: false,
-            class_by_quality: true,
+            correct_when: CorrectWhen::AngleAndQuality,
+            angle_label: AngleLabel::AnyMode,
+            class_choice: ClassChoice::LocalPoorRate,
+            expected_mu0: ExpectedMu0::InstanceMean,
+            generate: Generate::UnlessPoor,
+            azimuth_fold: AzimuthFold::HandSymmetry,
+            unrecognised: Unrecognised::ByScore,
             quality_neighbours: 15,
-            class_score_good_rate: true,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
@@ -157,6 +129,26 @@ impl Default for LearnerParams {
 }
 
 impl LearnerParams {
+    /// The dissertation's rules wherever the learner has an alternative (Algorithm 6.2 as
+    /// written: Ê(μ0(f*_c)) by Eq. 6.8, full-circle offsets, labels by the recorded prediction's
+    /// angle alone, features after every still-wrong grasp, the plain KSD, no ε-exploration);
+    /// every other key at its default. `scenes/dissertation_literal.toml` states the same.
+    pub fn dissertation_literal() -> Self {
+        Self {
+            class_choice: ClassChoice::ExpectedMu0OfBest,
+            expected_mu0: ExpectedMu0::ErrorWeighted,
+            azimuth_fold: AzimuthFold::FullCircle,
+            angle_label: AngleLabel::RecordedPrediction,
+            correct_when: CorrectWhen::Angle,
+            generate: Generate::Always,
+            unrecognised: Unrecognised::ByScore,
+            ksd_confidence: 0.0,
+            explore_start: 0.0,
+            explore_end: 0.0,
+            ..Self::default()
+        }
+    }
+
     /// Checks every range; keys are relative to `learner`.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("t_delta_theta_start_deg", self.t_delta_theta_start_deg, 0.1, 180.0)?;
@@ -175,7 +167,12 @@ impl LearnerParams {
         check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
         // μ0 is a friction coefficient: values beyond 100 mean nothing physically.
         check_range("mu0_poor", self.mu0_poor, 0.0, 100.0)?;
-        check_range("mu0_good", self.mu0_good, 0.0, 100.0)?;
+        // A threshold above mu0_poor would call every grasp good (μ0 is capped at mu0_poor) and
+        // silently switch the quality rules off; the angle-only label is `correct_when`.
+        check_range("mu0_good", self.mu0_good, 0.0, self.mu0_poor).map_err(|e| {
+            ParamError::new(e.key, format!("{} (for labels by angle alone, set correct_when = \"angle\")", e.problem))
+        })?;
+        self.check_modes()?;
         check_int_range("quality_neighbours", self.quality_neighbours as u64, 1, 1_000_000)?;
         check_range("explore_start", self.explore_start, 0.0, 1.0)?;
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
@@ -187,14 +184,37 @@ impl LearnerParams {
         Ok(())
     }
 
-    /// The cost the class choice minimises for a grasp of effective μ0 `mu0` (see
-    /// `class_score_good_rate`).
+    /// Rejects combinations in which a rule has no effect.
+    fn check_modes(&self) -> Result<(), ParamError> {
+        if self.expected_mu0 == ExpectedMu0::ErrorWeighted && !self.class_choice.by_expected() {
+            return Err(ParamError::new(
+                "expected_mu0",
+                "\"error_weighted\" has no effect unless class_choice is \"lowest_expected_mu0\" or \"expected_mu0_of_best\"",
+            ));
+        }
+        if self.correct_when == CorrectWhen::Angle && self.generate == Generate::UnlessPoor {
+            return Err(ParamError::new(
+                "generate",
+                "\"unless_poor\" has no effect with correct_when = \"angle\" (no grasp is poor then): set generate = \"always\"",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The cost the class choice minimises for a grasp of effective μ0 `mu0`: poor (1) or good
+    /// (0) for [`ClassChoice::LocalPoorRate`], μ0 itself for the other rules.
     pub fn grasp_cost(&self, mu0: f64) -> f64 {
-        if self.class_by_quality && self.class_score_good_rate {
+        if self.class_choice == ClassChoice::LocalPoorRate {
             (mu0 >= self.mu0_good) as u8 as f64
         } else {
             mu0
         }
+    }
+
+    /// Whether a grasp of effective μ0 `mu0` is poor, which makes it a wrong recommendation
+    /// (never with `correct_when = "angle"`).
+    pub fn is_poor(&self, mu0: f64) -> bool {
+        self.correct_when == CorrectWhen::AngleAndQuality && mu0 >= self.mu0_good
     }
 
     /// ε, the probability of exploring the other finger class after `episodes` episodes.
@@ -227,7 +247,17 @@ mod tests {
         assert_eq!(bad.validate().unwrap_err().key, "mu0_poor");
         let bad = LearnerParams { occurrence_cap: 5, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "occurrence_cap");
-        let bad = LearnerParams { reselect_below: usize::MAX, ..p };
+        let bad = LearnerParams { reselect_below: usize::MAX, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "reselect_below");
+        let bad = LearnerParams { mu0_good: 2.0, ..p.clone() };
+        assert!(bad.validate().unwrap_err().problem.contains("correct_when"));
+        let bad = LearnerParams { expected_mu0: ExpectedMu0::ErrorWeighted, ..p.clone() };
+        assert_eq!(bad.validate().unwrap_err().key, "expected_mu0");
+        let bad = LearnerParams { correct_when: CorrectWhen::Angle, ..p.clone() };
+        assert_eq!(bad.validate().unwrap_err().key, "generate");
+        let ok = LearnerParams { correct_when: CorrectWhen::Angle, generate: Generate::Always, ..p };
+        ok.validate().unwrap();
+        LearnerParams::dissertation_literal().validate().unwrap();
+        assert!(!ok.is_poor(1.0));
     }
 }

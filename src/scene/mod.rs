@@ -87,6 +87,21 @@ mod tests {
     }
 
     #[test]
+    fn the_dissertation_literal_scene_selects_the_dissertation_rules() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        let s = load(Some(&std::path::Path::new(root).join("scenes/dissertation_literal.toml")), &[]).unwrap();
+        assert_eq!(s.learner, crate::learn::LearnerParams::dissertation_literal());
+    }
+
+    #[test]
+    fn old_learner_switches_name_their_replacement() {
+        let err = load_str("[learner]\nclass_by_quality = false\n", "old.toml", &[]).unwrap_err().to_string();
+        assert!(err.contains("learner.class_by_quality") && err.contains("class_choice"), "{err}");
+        let err = load(None, &["learner.hand_symmetry=false".into()]).unwrap_err().to_string();
+        assert!(err.contains("azimuth_fold") && err.contains("full_circle"), "{err}");
+    }
+
+    #[test]
     fn overrides_apply_and_are_validated() {
         let s = load(None, &["render.noise_sigma=0.03".into()]).unwrap();
         assert_eq!(s.render.noise_sigma, 0.03);

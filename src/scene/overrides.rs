@@ -33,7 +33,13 @@ pub fn parse_assignment(text: &str) -> Result<(String, Value), SceneError> {
 /// their default weight 1, where an empty table would have given them 0).
 pub fn apply(tree: &mut Table, schema: &Table, key: &str, value: Value) -> Result<(), SceneError> {
     let parts: Vec<&str> = key.split('.').collect();
-    let unknown = |at: &str| SceneError::Override { key: key.to_string(), problem: format!("no scene key `{at}`") };
+    let unknown = |at: &str| SceneError::Override {
+        key: key.to_string(),
+        problem: match super::shape::replaced(at) {
+            Some(hint) => format!("`{at}` was {hint}"),
+            None => format!("no scene key `{at}`"),
+        },
+    };
     let mut schema_node = schema;
     let mut node = tree;
     for (i, part) in parts.iter().enumerate() {

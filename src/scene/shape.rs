@@ -22,6 +22,11 @@ fn kind(v: &Value) -> &'static str {
     }
 }
 
+/// What replaced a key that scenes had before (`None`: never a scene key).
+pub fn replaced(key: &str) -> Option<&'static str> {
+    key.strip_prefix("learner.").and_then(crate::learn::modes::replaced_key)
+}
+
 /// Checks `value` (at the dotted `key`) against `schema`; the error is the
 /// offending key and the problem.
 pub fn check(value: &Value, schema: &Value, key: &str) -> Result<(), (String, String)> {
@@ -29,8 +34,13 @@ pub fn check(value: &Value, schema: &Value, key: &str) -> Result<(), (String, St
     match (schema, value) {
         (Value::Table(s), Value::Table(v)) => {
             for (k, child) in v {
-                if let Some(sc) = s.get(k) {
-                    check(child, sc, &join(k))?;
+                match s.get(k) {
+                    Some(sc) => check(child, sc, &join(k))?,
+                    None => {
+                        if let Some(hint) = replaced(&join(k)) {
+                            return Err((join(k), hint.to_string()));
+                        }
+                    }
                 }
             }
             Ok(())

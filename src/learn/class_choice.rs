@@ -1,0 +1,218 @@
+//! The class choice (Algorithm 6.2 steps 2–4): f*_c, each class's score under the rule
+//! [`ClassChoice`] names, and the decision between the two classes.
+
+use super::feature::LearnedFeature;
+use super::params::{ClassChoice, LearnerParams};
+use super::space::FingerClass;
+use super::state::{ClassState, Measurement};
+
+/// f*_c = argmax KSD over usable measured features (ranked by the KSD lower confidence bound,
+/// see [`LearnedFeature::score`]); returns (index in F_c, θ_h).
+pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(usize, f64)> {
+    let min_points = p.min_component_points;
+    let mut best: Option<(usize, f64, f64)> = None;
+    for m in meas {
+        let Some(i) = features.iter().position(|f| f.id == m.id) else { continue };
+        let f = &features[i];
+        if !f.usable(m.response, min_points, p.ksd_confidence) {
+            continue;
+        }
+        let Some(h) = f.predict(m.orientation, min_points) else { continue };
+        let score = f.score(p.ksd_confidence);
+        if best.is_none_or(|b| score > b.2) {
+            best = Some((i, h, score));
+        }
+    }
+    best.map(|b| (b.0, b.1))
+}
+
+/// The class's quality score in this image: over the features whose quality threshold the
+/// image passes, the lowest local estimate of the grasp cost ([`LearnerParams::grasp_cost`]:
+/// poor = 1 / good = 0 for `local_poor_rate`, μ0 for `local_mean_mu0`) given f_f = r — the mean cost of the
+/// `quality_neighbours` occurrences whose responses are nearest the measured r (a
+/// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
+/// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
+/// that feature (equal costs: the more characteristic feature wins). None when no feature is
+/// present.
+pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(f64, f64)> {
+    let k = p.quality_neighbours.max(1);
+    let mut d: Vec<(f64, f64)> = Vec::new();
+    meas.iter()
+        .filter_map(|m| {
+            let f = features.iter().find(|f| f.id == m.id)?;
+            f.quality_mu0?;
+            if m.response <= f.quality.alpha {
+                return None;
+            }
+            d.clear();
+            d.extend(f.occurrences.iter().map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))));
+            let k = k.min(d.len());
+            if k < d.len() {
+                d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+            }
+            let cost = d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64;
+            Some((cost, f.quality.lower_bound(p.ksd_confidence)))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)))
+}
+
+/// The lowest Ê(μ0) over the usable features present in the image (None when none is).
+pub fn lowest_expected<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<f64> {
+    meas.iter()
+        .filter_map(|m| {
+            let f = features.iter().find(|f| f.id == m.id)?;
+            f.usable(m.response, p.min_component_points, p.ksd_confidence).then_some(f.expected_mu0?)
+        })
+        .min_by(f64::total_cmp)
+}
+
+/// What a class's score is read from in one image (each `None` when not available or not
+/// needed by the rule).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence {
+    /// The local quality estimate of its best quality feature present ([`quality_score`]).
+    pub quality: Option<f64>,
+    /// f*_c was found, with its Ê(μ0) (`Some(None)`: found, without an Ê(μ0)).
+    pub best_expected: Option<Option<f64>>,
+    /// The lowest Ê(μ0) over its usable features present ([`lowest_expected`]).
+    pub lowest_expected: Option<f64>,
+    /// The class's absent score ([`super::VisualLearner::absent_score`]).
+    pub absent: f64,
+}
+
+/// A class's score in an image under `rule` (lower is better). A rule with nothing to read
+/// scores the class by `absent`, except that an Ê-based rule with f*_c but no Ê(μ0) scores
+/// `mu0_poor`.
+pub fn rule_score(rule: ClassChoice, e: &Evidence, mu0_poor: f64) -> f64 {
+    match (rule, e.best_expected) {
+        (ClassChoice::LocalPoorRate | ClassChoice::LocalMeanMu0, _) => e.quality.unwrap_or(e.absent),
+        (_, None) => e.absent,
+        (ClassChoice::LowestExpectedMu0, Some(_)) => e.lowest_expected.unwrap_or(mu0_poor),
+        (ClassChoice::ExpectedMu0OfBest, Some(best)) => best.unwrap_or(mu0_poor),
+    }
+}
+
+/// The class to execute from both classes' `scores` and `strength` (the quality-KSD lower
+/// bound of the deciding feature, −1 for none) and a fair `coin`: the lower score, on a tie
+/// the stronger feature, then the coin. With `coin_decides` (an unrecognised image while the
+/// coin rule is on and learning) the coin alone decides.
+pub fn choose(scores: [f64; 2], strength: [f64; 2], coin: bool, coin_decides: bool) -> FingerClass {
+    let two = if coin_decides {
+        coin
+    } else {
+        scores[0] < scores[1]
+            || (scores[0] == scores[1] && (strength[0] > strength[1] || (strength[0] == strength[1] && coin)))
+    };
+    if two {
+        FingerClass::Two
+    } else {
+        FingerClass::Three
+    }
+}
+
+/// The μ0 the learner scores a grasp by: μ0 = ∞, a non-finite value or a failed grasp count
+/// as `poor`, larger values are capped at it.
+pub fn effective_mu0(final_azimuth: Option<f64>, mu0: Option<f64>, poor: f64) -> f64 {
+    match final_azimuth {
+        Some(t) if t.is_finite() => mu0.filter(|m| m.is_finite()).unwrap_or(poor).clamp(0.0, poor),
+        _ => poor,
+    }
+}
+
+/// Recomputes [`ClassState::absent_mu0`]: an instance is covered when some feature that could
+/// be chosen now (positive score, a component to predict from) responded above its α_f on it.
+pub fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
+    let Some(first) = cls.instances.front().map(|i| i.seq) else {
+        cls.absent_mu0 = (0.0, 0);
+        return;
+    };
+    let mut covered = vec![false; cls.instances.len()];
+    for f in cls.features.iter_mut() {
+        let alpha = if p.class_choice.by_quality() {
+            if f.quality_mu0.is_none() {
+                continue;
+            }
+            f.quality.alpha
+        } else {
+            if f.score(p.ksd_confidence) <= 0.0 || f.offset(p.min_component_points).is_none() {
+                continue;
+            }
+            f.threshold.alpha
+        };
+        // Only the occurrences above α are visited (a suffix of the feature's response order).
+        f.for_each_seq_above(alpha, |seq| {
+            if let Some(c) = seq.checked_sub(first).and_then(|k| covered.get_mut(k as usize)) {
+                *c = true;
+            }
+        });
+    }
+    let (mut sum, mut n) = (0.0, 0u64);
+    for (inst, c) in cls.instances.iter().zip(&covered) {
+        if !c {
+            sum += p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
+            n += 1;
+        }
+    }
+    cls.absent_mu0 = (if n > 0 { sum / n as f64 } else { 0.0 }, n);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use FingerClass::{Three, Two};
+
+    /// Truth table of the score per rule over what is available.
+    #[test]
+    fn each_rule_reads_its_own_evidence() {
+        let (q, b, l, a, poor) = (0.1, 0.2, 0.3, 0.4, 1.0);
+        let with =
+            |quality, best_expected, lowest_expected| Evidence { quality, best_expected, lowest_expected, absent: a };
+        use ClassChoice::*;
+        let table = [
+            // (evidence, LocalPoorRate / LocalMeanMu0, LowestExpectedMu0, ExpectedMu0OfBest)
+            (with(Some(q), Some(Some(b)), Some(l)), q, l, b),
+            (with(None, Some(Some(b)), Some(l)), a, l, b),
+            (with(Some(q), None, None), q, a, a),
+            (with(None, None, None), a, a, a),
+            (with(None, Some(None), None), a, poor, poor),
+        ];
+        for (e, quality, lowest, best) in table {
+            assert_eq!(rule_score(LocalPoorRate, &e, poor), quality, "{e:?}");
+            assert_eq!(rule_score(LocalMeanMu0, &e, poor), quality, "{e:?}");
+            assert_eq!(rule_score(LowestExpectedMu0, &e, poor), lowest, "{e:?}");
+            assert_eq!(rule_score(ExpectedMu0OfBest, &e, poor), best, "{e:?}");
+        }
+    }
+
+    /// Truth table of the decision.
+    #[test]
+    fn the_lower_score_wins_then_the_stronger_feature_then_the_coin() {
+        let table = [
+            // (scores, strength, coin, coin_decides, class)
+            ([0.1, 0.2], [-1.0, 0.9], false, false, Two),
+            ([0.3, 0.2], [0.9, -1.0], true, false, Three),
+            ([0.2, 0.2], [0.5, 0.1], false, false, Two),
+            ([0.2, 0.2], [0.1, 0.5], true, false, Three),
+            ([0.2, 0.2], [0.5, 0.5], true, false, Two),
+            ([0.2, 0.2], [0.5, 0.5], false, false, Three),
+            ([0.1, 0.9], [0.9, -1.0], false, true, Three),
+            ([0.9, 0.1], [-1.0, 0.9], true, true, Two),
+        ];
+        for (scores, strength, coin, coin_decides, want) in table {
+            assert_eq!(
+                choose(scores, strength, coin, coin_decides),
+                want,
+                "{scores:?} {strength:?} {coin} {coin_decides}"
+            );
+        }
+    }
+
+    #[test]
+    fn effective_mu0_caps_and_counts_failures_as_poor() {
+        assert_eq!(effective_mu0(Some(0.0), Some(0.3), 1.0), 0.3);
+        assert_eq!(effective_mu0(Some(0.0), Some(7.0), 1.0), 1.0);
+        assert_eq!(effective_mu0(Some(0.0), None, 1.0), 1.0);
+        assert_eq!(effective_mu0(None, Some(0.1), 1.0), 1.0);
+        assert_eq!(effective_mu0(Some(f64::NAN), Some(0.1), 1.0), 1.0);
+    }
+}

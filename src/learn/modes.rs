@@ -1,0 +1,130 @@
+//! The learner's rules that have alternatives, each an enum naming the rule (`[learner]` keys
+//! `class_choice`, `expected_mu0`, `azimuth_fold`, `angle_label`, `correct_when`, `generate`,
+//! `unrecognised`). The first variant of each is the default; the dissertation's rule is named
+//! in each doc comment, and `scenes/dissertation_literal.toml` selects all of them.
+//!
+//! These replace eight booleans whose effects depended on one another; the old keys are
+//! rejected with the new key to use ([`replaced_key`]).
+
+use serde::{Deserialize, Serialize};
+
+/// How the finger class is chosen from the class scores (Algorithm 6.2 step 2c and beyond).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClassChoice {
+    /// A class scores the lowest local rate of poor grasps (μ0 ≥ `mu0_good`) among its
+    /// features whose *quality* threshold the image passes (the default): it asks only whether
+    /// the class suits the object, not how well the angle was aimed.
+    #[default]
+    LocalPoorRate,
+    /// As [`ClassChoice::LocalPoorRate`], scoring the local mean μ0 instead of the poor rate.
+    LocalMeanMu0,
+    /// A class scores the lowest Ê(μ0) among its usable features present in the image.
+    LowestExpectedMu0,
+    /// A class scores Ê(μ0(f*_c)) of its argmax-KSD feature: the dissertation's rule.
+    ExpectedMu0OfBest,
+}
+
+impl ClassChoice {
+    /// Whether the rule reads the features' quality thresholds (then the learner fits them).
+    pub fn by_quality(self) -> bool {
+        matches!(self, Self::LocalPoorRate | Self::LocalMeanMu0)
+    }
+
+    /// Whether the rule reads Ê(μ0) (then [`ExpectedMu0`] matters).
+    pub fn by_expected(self) -> bool {
+        !self.by_quality()
+    }
+}
+
+/// How a feature's Ê(μ0) is estimated (read by the Ê-based class choices only).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExpectedMu0 {
+    /// The plain mean μ0 over the instances the feature is present in (the default; see
+    /// `learn::expected` for why).
+    #[default]
+    InstanceMean,
+    /// Weighted by the error density, Eq. 6.8 (the dissertation).
+    ErrorWeighted,
+}
+
+/// Which hand azimuths a feature's offsets are modelled over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AzimuthFold {
+    /// Modulo the grasp's rotational symmetry: π for two fingers, 2π/3 for three (the default).
+    #[default]
+    HandSymmetry,
+    /// The full circle (the dissertation).
+    FullCircle,
+}
+
+/// Which predictions an occurrence's final azimuth is compared with when it is labelled
+/// (Algorithm 6.1 step 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AngleLabel {
+    /// The recorded prediction or any concentrated mode of the feature's current mixture (the
+    /// default): an object symmetry gives a feature several valid offsets.
+    #[default]
+    AnyMode,
+    /// The recorded prediction only (the dissertation).
+    RecordedPrediction,
+}
+
+/// What makes a grasp a correct recommendation (KSD labels of Algorithm 6.1 step 1 and the
+/// error test of Algorithm 6.2 step 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CorrectWhen {
+    /// The angle erred by less than t_Δθ *and* μ0 < `mu0_good` (the default): on-line, a
+    /// class's instance list also holds the objects it does not suit.
+    #[default]
+    AngleAndQuality,
+    /// The angle erred by less than t_Δθ (the dissertation, which trained each class off-line
+    /// on the objects it suits). No grasp is then poor.
+    Angle,
+}
+
+/// When a still-wrong grasp adds features to its class (Algorithm 6.2 step 10).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Generate {
+    /// Unless the grasp was poor (the default): features sampled from an image on which the
+    /// class did poorly describe objects it does not suit.
+    #[default]
+    UnlessPoor,
+    /// After every still-wrong grasp (the dissertation).
+    Always,
+}
+
+/// How the class of an image is chosen when no usable feature of either class is present.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unrecognised {
+    /// By the class scores, as any image (the default).
+    #[default]
+    ByScore,
+    /// By a fair coin while learning (both classes keep being sampled where the features say
+    /// nothing).
+    Coin,
+}
+
+/// The key that replaced an old `[learner]` key, with how to translate it; `None` for a key
+/// that was never a learner key.
+pub fn replaced_key(old: &str) -> Option<&'static str> {
+    Some(match old {
+        "class_by_quality" | "class_score_good_rate" | "class_by_lowest_expected" => {
+            "replaced by `class_choice`: \"local_poor_rate\" (class_by_quality and class_score_good_rate), \
+             \"local_mean_mu0\" (class_by_quality alone), \"lowest_expected_mu0\" (class_by_lowest_expected \
+             alone), \"expected_mu0_of_best\" (none of them, the dissertation)"
+        }
+        "expected_mu0_weighted" => "replaced by `expected_mu0`: \"error_weighted\" (true) or \"instance_mean\" (false)",
+        "hand_symmetry" => "replaced by `azimuth_fold`: \"hand_symmetry\" (true) or \"full_circle\" (false)",
+        "label_any_mode" => "replaced by `angle_label`: \"any_mode\" (true) or \"recorded_prediction\" (false)",
+        "generate_on_poor" => "replaced by `generate`: \"always\" (true) or \"unless_poor\" (false)",
+        "explore_unrecognised" => "replaced by `unrecognised`: \"coin\" (true) or \"by_score\" (false)",
+        _ => return None,
+    })
+}
