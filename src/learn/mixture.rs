@@ -32,9 +32,9 @@ pub struct Mixture {
     pub components: Vec<Component>,
     /// Total weight of the data the mixture was fitted to (N_f).
     pub n: f64,
-    /// Log-likelihood of that data (0 for a [`mode_model`]).
+    /// Log-likelihood of that data (0 for a [`super::mode_model::mode_model`]).
     pub log_likelihood: f64,
-    /// The ICL criterion value of this fit, lower is better (0 for a [`mode_model`]).
+    /// The ICL criterion value of this fit, lower is better (0 for a [`super::mode_model::mode_model`]).
     pub icl: f64,
 }
 
@@ -80,11 +80,11 @@ impl Mixture {
 /// Angles with their cos/sin and weights, shared by every EM run of a fit.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CircularData {
-    angles: Vec<f64>,
-    cos: Vec<f64>,
-    sin: Vec<f64>,
-    w: Vec<f64>,
-    total: f64,
+    pub(super) angles: Vec<f64>,
+    pub(super) cos: Vec<f64>,
+    pub(super) sin: Vec<f64>,
+    pub(super) w: Vec<f64>,
+    pub(super) total: f64,
 }
 
 impl CircularData {
@@ -282,7 +282,7 @@ fn icl(ll: f64, entropy: f64, k: usize, n: f64) -> f64 {
     -2.0 * ll + (3 * k - 1) as f64 * n.max(1.0).ln() + 2.0 * entropy
 }
 
-fn finish(mut comps: Vec<Component>, ll: f64, entropy: f64, total: f64) -> Mixture {
+pub(super) fn finish(mut comps: Vec<Component>, ll: f64, entropy: f64, total: f64) -> Mixture {
     for c in comps.iter_mut() {
         c.mu = wrap(c.mu);
     }
@@ -291,12 +291,8 @@ fn finish(mut comps: Vec<Component>, ll: f64, entropy: f64, total: f64) -> Mixtu
     Mixture { components: comps, n: total, log_likelihood: ll, icl: icl(ll, entropy, k, total) }
 }
 
-/// Fits K = `k` components by EM with `restarts` seeded restarts (best likelihood kept).
-pub fn fit_k(angles: &[f64], weights: Option<&[f64]>, k: usize, opt: &FitOptions, rng: &mut impl RngExt) -> Mixture {
-    fit_k_data(&Data::new(angles, weights), k, opt, rng)
-}
-
-/// [`fit_k`] on prepared data.
+/// Fits K = `k` components to prepared data by EM with `restarts` seeded restarts (best
+/// likelihood kept).
 pub fn fit_k_data(data: &Data, k: usize, opt: &FitOptions, rng: &mut impl RngExt) -> Mixture {
     let k = k.max(1);
     if k == 1 || data.len() < 2 {
@@ -323,81 +319,10 @@ pub fn fit_k_data(data: &Data, k: usize, opt: &FitOptions, rng: &mut impl RngExt
     finish(comps, ll, ent, data.total)
 }
 
-/// Refines an existing mixture by EM on new data (warm start, same K, no model selection).
-pub fn refine(angles: &[f64], weights: Option<&[f64]>, start: &Mixture, opt: &FitOptions) -> Mixture {
-    refine_data(&Data::new(angles, weights), start, opt)
-}
-
-/// [`refine`] on prepared data.
+/// Refines an existing mixture by EM on prepared data (warm start, same K, no model selection).
 pub fn refine_data(data: &Data, start: &Mixture, opt: &FitOptions) -> Mixture {
     let (comps, ll, ent) = em(data, start.components.clone(), opt);
     finish(comps, ll, ent, data.total)
-}
-
-/// `x.floor() as isize` without the libm call (the baseline x86-64 target has no rounding
-/// instruction): the truncation, one lower for negative non-integers; identical for every x
-/// (NaN → 0, saturating at both ends).
-#[inline]
-fn floor_isize(x: f64) -> isize {
-    let t = x as isize;
-    if (t as f64) > x {
-        t.saturating_sub(1)
-    } else {
-        t
-    }
-}
-
-/// A cheap mode-seeking model, O(N): the densest 30° arc of a 36-bin circular histogram,
-/// refined by two mean shifts over the points within ±`half_window` of it, becomes one
-/// concentrated component (weight = its share of the points, κ = A⁻¹ of their R̄); the rest
-/// is a uniform (κ = 0) component. Used for features that cannot be chosen yet, so that they
-/// keep recording sensible predictions (the offset mode, as k* of a full fit would give)
-/// without paying for EM. Its `log_likelihood` and `icl` are not evaluated (left at 0): that
-/// pass would cost more than the model itself, and nothing selects among lazy models.
-pub fn mode_model(data: &Data, half_window: f64, kappa_max: f64) -> Option<Mixture> {
-    if data.is_empty() || data.total <= 0.0 {
-        return None;
-    }
-    const B: usize = 36;
-    let mut hist = [0.0; B];
-    for i in 0..data.len() {
-        let b = floor_isize((data.angles[i] + std::f64::consts::PI) / TAU * B as f64).rem_euclid(B as isize);
-        hist[b as usize] += data.w[i];
-    }
-    let peak = (0..B)
-        .max_by(|&x, &y| {
-            let s = |j: usize| hist[(j + B - 1) % B] + hist[j] + hist[(j + 1) % B];
-            s(x).total_cmp(&s(y)).then(y.cmp(&x))
-        })
-        .unwrap_or(0);
-    let mut mu = -std::f64::consts::PI + (peak as f64 + 0.5) * TAU / B as f64;
-    let cos_w = half_window.cos();
-    let (mut inside, mut r) = (0.0, 1.0);
-    for _ in 0..2 {
-        let (mc, ms) = (mu.cos(), mu.sin());
-        let (mut c, mut s, mut n) = (0.0, 0.0, 0.0);
-        for i in 0..data.len() {
-            if data.cos[i] * mc + data.sin[i] * ms >= cos_w {
-                c += data.w[i] * data.cos[i];
-                s += data.w[i] * data.sin[i];
-                n += data.w[i];
-            }
-        }
-        if n <= 0.0 {
-            break;
-        }
-        mu = s.atan2(c);
-        inside = n;
-        r = ((c * c + s * s).sqrt() / n).min(1.0);
-    }
-    let share = (inside / data.total).clamp(1e-12, 1.0);
-    let mut comps = vec![Component { weight: share, mu, kappa: a_inverse(r).min(kappa_max) }];
-    if share < 1.0 {
-        comps.push(Component { weight: 1.0 - share, mu: 0.0, kappa: 0.0 });
-    }
-    let mut m = finish(comps, 0.0, 0.0, data.total);
-    m.icl = 0.0;
-    Some(m)
 }
 
 /// Fits K = 1..K_max and returns the fit with the lowest ICL; None for empty data.
@@ -426,90 +351,5 @@ pub fn fit_data(data: &Data, opt: &FitOptions, rng: &mut impl RngExt) -> Option<
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::learn::von_mises::{circular_distance, sample};
-    use crate::rng::{stream, Stage};
-    use rand::RngExt;
-
-    #[test]
-    fn degenerate_data_is_defined() {
-        let mut rng = stream(1, 0, Stage::Learn);
-        let opt = FitOptions::default();
-        for data in [vec![0.7], vec![0.7, 0.7], vec![1.0; 50], vec![0.2, 0.4]] {
-            let m = fit(&data, None, &opt, &mut rng).unwrap();
-            assert_eq!(m.components.len(), 1);
-            let c = m.components[0];
-            assert!(c.mu.is_finite() && c.kappa.is_finite() && m.icl.is_finite() && m.log_likelihood.is_finite());
-            assert!(c.kappa <= opt.kappa_max);
-        }
-        assert!(fit(&[], None, &opt, &mut rng).is_none());
-    }
-
-    /// Recovers K and the means for 1, 2 and 4 well separated components in ≥ 90 % of 50 seeds.
-    #[test]
-    fn icl_recovers_known_mixtures() {
-        let truths: [&[(f64, f64, f64)]; 3] = [
-            &[(1.0, 0.8, 30.0)],
-            &[(0.5, -2.0, 25.0), (0.5, 1.0, 40.0)],
-            &[(0.25, -2.5, 40.0), (0.25, -1.0, 30.0), (0.25, 0.6, 50.0), (0.25, 2.2, 35.0)],
-        ];
-        let opt = FitOptions::default();
-        for truth in truths {
-            let mut hits = 0;
-            for seed in 0..50 {
-                let mut rng = stream(seed, truth.len() as u64, Stage::Learn);
-                let mut xs = Vec::new();
-                for &(w, mu, kappa) in truth {
-                    for _ in 0..(w * 200.0) as usize {
-                        xs.push(sample(mu, kappa, &mut rng));
-                    }
-                }
-                let m = fit(&xs, None, &opt, &mut rng).unwrap();
-                let means_ok = m.components.len() == truth.len()
-                    && truth
-                        .iter()
-                        .all(|t| m.components.iter().any(|c| circular_distance(c.mu, t.1) < 5f64.to_radians()));
-                if means_ok {
-                    hits += 1;
-                }
-            }
-            assert!(hits >= 45, "K={}: {hits}/50", truth.len());
-        }
-    }
-
-    #[test]
-    fn mode_model_finds_the_cluster_over_clutter() {
-        let mut rng = stream(3, 0, Stage::Learn);
-        let mut xs: Vec<f64> = (0..60).map(|_| sample(-1.2, 100.0, &mut rng)).collect();
-        xs.extend((0..140).map(|_| wrap(rng.random::<f64>() * TAU)));
-        let m = mode_model(&CircularData::new(&xs, None), 20f64.to_radians(), 1000.0).unwrap();
-        let k = m.most_concentrated(3.0).unwrap();
-        assert!(circular_distance(k.mu, -1.2) < 2f64.to_radians(), "{m:?}");
-    }
-
-    #[test]
-    fn weights_act_as_repetitions() {
-        let mut rng = stream(2, 0, Stage::Learn);
-        let opt = FitOptions { k_max: 1, ..FitOptions::default() };
-        let a = fit(&[0.1, 0.3, 0.3], None, &opt, &mut rng).unwrap();
-        let b = fit(&[0.1, 0.3], Some(&[1.0, 2.0]), &opt, &mut rng).unwrap();
-        assert!((a.components[0].mu - b.components[0].mu).abs() < 1e-12);
-        assert!((a.components[0].kappa - b.components[0].kappa).abs() < 1e-9 * a.components[0].kappa);
-    }
-
-    /// The fast floor agrees with `f64::floor` everywhere, including the edges.
-    #[test]
-    fn floor_isize_matches_floor() {
-        let edge = [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 35.999999, -1e-300, 1e300, -1e300, 9.3e18, -9.3e18];
-        let special = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MAX, f64::MIN, f64::EPSILON];
-        for &x in edge.iter().chain(&special) {
-            assert_eq!(floor_isize(x), x.floor() as isize, "{x}");
-        }
-        let mut x = -100.0;
-        while x < 100.0 {
-            assert_eq!(floor_isize(x), x.floor() as isize, "{x}");
-            x += 0.013;
-        }
-    }
-}
+#[path = "mixture_tests.rs"]
+mod tests;

@@ -22,6 +22,7 @@ pub mod feature;
 pub mod ksd;
 pub mod learner;
 pub mod mixture;
+pub mod mode_model;
 pub mod modes;
 pub mod params;
 pub mod pruning;
