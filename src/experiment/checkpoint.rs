@@ -15,10 +15,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::episode::Pipeline;
-use super::error::ExperimentError;
-use super::online::ONLINE;
+use super::error::{ExperimentError, ResumeError};
 use super::output::{fingerprint, read_jsonl_prefix, write_json_compact_atomic, LogHash, LogPrefix};
-use super::record::EpisodeRecord;
+use super::record::{EpisodeRecord, ONLINE};
 use crate::learn::{LearnerParams, VisualLearner};
 use crate::vision::Feature;
 
@@ -119,45 +118,6 @@ pub struct Checkpoint<L = VisualLearner<Feature>> {
     pub log_hash: String,
     /// The learner.
     pub learner: L,
-}
-
-/// Why a run cannot be resumed (exit code 2).
-#[derive(Debug, thiserror::Error)]
-pub enum ResumeError {
-    /// The checkpoint cannot be read or is not one.
-    #[error("--resume: {file}: {reason}")]
-    Unreadable {
-        /// `learner.json`.
-        file: String,
-        /// Why.
-        reason: String,
-    },
-    /// The state belongs to another run.
-    #[error("--resume: {out} was made with {what}")]
-    Mismatch {
-        /// The output folder.
-        out: String,
-        /// What differs.
-        what: String,
-    },
-    /// The run would get shorter.
-    #[error("--resume: {out} already holds {done} episodes; --episodes {asked} would shrink the run")]
-    Shrink {
-        /// The output folder.
-        out: String,
-        /// Episodes in the state.
-        done: u64,
-        /// Episodes asked for.
-        asked: u64,
-    },
-    /// Log and checkpoint disagree in a way no interruption produces.
-    #[error("--resume: {log}: {reason}")]
-    Inconsistent {
-        /// `episodes.jsonl`.
-        log: String,
-        /// What disagrees.
-        reason: String,
-    },
 }
 
 /// Writes the checkpoint (compact JSON); returns its size in bytes.

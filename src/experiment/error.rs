@@ -1,7 +1,6 @@
 //! Why an experiment failed, as a typed value: the binary decides how to show it and which
 //! exit code it means ([`ExperimentError::is_bad_input`]).
 
-use super::checkpoint::ResumeError;
 use super::inputs::ImageInputError;
 use super::output::OutputError;
 use crate::hand::HandError;
@@ -66,4 +65,43 @@ impl ExperimentError {
     pub fn params(section: &str, e: ParamError) -> Self {
         Self::Params(e.within(section))
     }
+}
+
+/// Why a run cannot be resumed (exit code 2).
+#[derive(Debug, thiserror::Error)]
+pub enum ResumeError {
+    /// The checkpoint cannot be read or is not one.
+    #[error("--resume: {file}: {reason}")]
+    Unreadable {
+        /// `learner.json`.
+        file: String,
+        /// Why.
+        reason: String,
+    },
+    /// The state belongs to another run.
+    #[error("--resume: {out} was made with {what}")]
+    Mismatch {
+        /// The output folder.
+        out: String,
+        /// What differs.
+        what: String,
+    },
+    /// The run would get shorter.
+    #[error("--resume: {out} already holds {done} episodes; --episodes {asked} would shrink the run")]
+    Shrink {
+        /// The output folder.
+        out: String,
+        /// Episodes in the state.
+        done: u64,
+        /// Episodes asked for.
+        asked: u64,
+    },
+    /// Log and checkpoint disagree in a way no interruption produces.
+    #[error("--resume: {log}: {reason}")]
+    Inconsistent {
+        /// `episodes.jsonl`.
+        log: String,
+        /// What disagrees.
+        reason: String,
+    },
 }

@@ -20,8 +20,7 @@ use crate::cue::{Cue, VisionSpace, VisualCue};
 use crate::learn::VisualLearner;
 use crate::rng::Stage;
 
-/// The condition name of on-line learning episodes.
-pub const ONLINE: &str = "online";
+pub use super::record::ONLINE;
 
 /// How many trailing images are kept as examples for `features.png`.
 pub const EXAMPLES: usize = 24;

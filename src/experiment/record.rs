@@ -4,6 +4,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::world::Category;
 
+/// The condition name of on-line learning episodes.
+pub const ONLINE: &str = "online";
+
 /// Milliseconds spent in each stage of one episode.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageTiming {
@@ -67,7 +70,9 @@ pub struct EpisodeRecord {
     pub feature_id: Option<u64>,
     /// Circular distance between the cued azimuth and the final θ_H (deg).
     pub prediction_error_deg: Option<f64>,
-    /// How the controller ended (`converged`, `max_probes`, `missed`, …).
+    /// How the controller ended: the `kind` of `haptics::HapticStatus` (`converged_tolerance`,
+    /// `converged_stalled`, `converged_local_minimum`, `probe_limit`, `invalid_input`,
+    /// `preshape_failed`, `approach_missed`, `contact_lost`, `motion_failed`, `bad_contacts`).
     pub status: String,
     /// Per-stage time (ms).
     pub timing_ms: StageTiming,

@@ -1,6 +1,7 @@
 //! The Stanford/JPL hand: URDF loading, finger kinematics, motors, fingertip sensors.
 pub mod arm;
 pub mod contact;
+pub mod error;
 pub mod fingertips;
 pub mod kinematics;
 pub mod model;

@@ -7,7 +7,6 @@ use rapier3d_urdf::urdf_rs::{self, Geometry, JointType, Robot};
 
 use super::kinematics::FingerGeometry;
 use super::urdf_check;
-use crate::params::ParamError;
 
 /// Number of fingers of the Stanford/JPL hand.
 pub const NUM_FINGERS: usize = 3;
@@ -25,42 +24,7 @@ pub fn finger_joints(i: usize) -> [String; 4] {
     ["abduction", "flex1", "flex2", "tip_fixed"].map(|s| format!("f{i}_{s}"))
 }
 
-/// Why a hand could not be built: names the file, the element and the reason.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum HandError {
-    /// The URDF file could not be read.
-    #[error("{file}: cannot read the URDF: {reason}")]
-    Io {
-        /// The file.
-        file: String,
-        /// The operating system's reason.
-        reason: String,
-    },
-    /// The text is not well-formed URDF XML.
-    #[error("{file}: malformed URDF: {reason}")]
-    Xml {
-        /// The file (or source name).
-        file: String,
-        /// The parser's reason.
-        reason: String,
-    },
-    /// The URDF parses but does not describe the hand preshape needs.
-    #[error("{file}: {element}: {reason}")]
-    Model {
-        /// The file (or source name).
-        file: String,
-        /// The element, e.g. `<link name="f1_tip">`.
-        element: String,
-        /// What is wrong or missing.
-        reason: String,
-    },
-    /// The hand parameters are invalid.
-    #[error("hand.{0}")]
-    Params(ParamError),
-    /// The object cannot be placed in the world.
-    #[error("object: {0}")]
-    Object(String),
-}
+pub use super::error::HandError;
 
 /// A loaded, checked hand model (the URDF and the geometry of its fingers).
 #[derive(Debug, Clone)]

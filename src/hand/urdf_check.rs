@@ -30,7 +30,7 @@ use std::collections::{HashMap, HashSet};
 use quick_xml::events::Event;
 use rapier3d_urdf::urdf_rs::{Geometry, Inertial, Joint, JointType, Link, Pose, Robot};
 
-use super::model::HandError;
+use super::error::HandError;
 use crate::params::fmt_number as num;
 
 /// Largest URDF file accepted (bytes).
