@@ -3,7 +3,48 @@
 //! Each module owns its parameter struct (`render::RenderParams`, …); the scene
 //! composes them and prefixes the section name onto the key of any error.
 
+use std::cell::RefCell;
+
 use thiserror::Error;
+
+/// The ranges recorded so far, each as (dotted key, range).
+type Ranges = Vec<(String, String)>;
+
+thread_local! {
+    /// While [`record_ranges`] runs: the section prefix and the ranges checked so far.
+    static RECORDER: RefCell<Option<(String, Ranges)>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` and returns, with its result, the range of every key the `check_*` helpers
+/// checked meanwhile (dotted key, range as text): validation is the one place that knows the
+/// ranges, so a printed scene shows exactly what is enforced.
+pub fn record_ranges<T>(f: impl FnOnce() -> T) -> (T, Ranges) {
+    RECORDER.with(|r| *r.borrow_mut() = Some((String::new(), Vec::new())));
+    let out = f();
+    let ranges = RECORDER.with(|r| r.borrow_mut().take()).map_or_else(Vec::new, |(_, v)| v);
+    (out, ranges)
+}
+
+/// Runs the validation `f` of the section `name`: an error's key gets `name.` in front, and
+/// the ranges [`record_ranges`] collects are named by the full key.
+pub fn in_section(name: &str, f: impl FnOnce() -> Result<(), ParamError>) -> Result<(), ParamError> {
+    let outer = RECORDER
+        .with(|r| r.borrow_mut().as_mut().map(|(prefix, _)| std::mem::replace(prefix, format!("{prefix}{name}."))));
+    let result = f().map_err(|e| e.within(name));
+    if let Some(outer) = outer {
+        RECORDER.with(|r| r.borrow_mut().as_mut().map(|(prefix, _)| *prefix = outer));
+    }
+    result
+}
+
+/// Notes the range `text` of `key` when [`record_ranges`] is running.
+fn note(key: &str, text: impl FnOnce() -> String) {
+    RECORDER.with(|r| {
+        if let Some((prefix, ranges)) = r.borrow_mut().as_mut() {
+            ranges.push((format!("{prefix}{key}"), text()));
+        }
+    });
+}
 
 /// A parameter that failed validation: the dotted key (relative to its section
 /// until the scene prefixes it) and what is wrong with it.
@@ -41,6 +82,7 @@ pub fn fmt_number(x: f64) -> String {
 
 /// Checks `lo <= value <= hi` (and finiteness) for the parameter `key`.
 pub fn check_range(key: &str, value: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
+    note(key, || format!("[{}, {}]", fmt_number(lo), fmt_number(hi)));
     if !value.is_finite() || value < lo || value > hi {
         let (lo, hi, value) = (fmt_number(lo), fmt_number(hi), fmt_number(value));
         return Err(ParamError::new(key, format!("must be in [{lo}, {hi}], got {value}")));
@@ -50,6 +92,7 @@ pub fn check_range(key: &str, value: f64, lo: f64, hi: f64) -> Result<(), ParamE
 
 /// Checks `value > 0` (and finiteness) for the parameter `key`.
 pub fn check_positive(key: &str, value: f64) -> Result<(), ParamError> {
+    note(key, || "> 0".into());
     if !value.is_finite() || value <= 0.0 {
         return Err(ParamError::new(key, format!("must be a positive number, got {}", fmt_number(value))));
     }
@@ -59,6 +102,7 @@ pub fn check_positive(key: &str, value: f64) -> Result<(), ParamError> {
 /// Checks `value >= 0` (and finiteness) for the real parameter `key` (an
 /// integer count is checked with [`check_int_range`]: it is never negative).
 pub fn check_non_negative(key: &str, value: f64) -> Result<(), ParamError> {
+    note(key, || ">= 0".into());
     if !value.is_finite() || value < 0.0 {
         return Err(ParamError::new(key, format!("must be zero or positive, got {}", fmt_number(value))));
     }
@@ -67,6 +111,7 @@ pub fn check_non_negative(key: &str, value: f64) -> Result<(), ParamError> {
 
 /// Checks `lo <= value <= hi` for the integer parameter `key`.
 pub fn check_int_range(key: &str, value: u64, lo: u64, hi: u64) -> Result<(), ParamError> {
+    note(key, || format!("integer in [{lo}, {hi}]"));
     if value < lo || value > hi {
         return Err(ParamError::new(key, format!("must be an integer in [{lo}, {hi}], got {value}")));
     }
@@ -88,5 +133,18 @@ mod tests {
         assert!(check_int_range("k", 0, 1, 10).is_err());
         assert!(check_int_range("k", u64::MAX, 1, 10).unwrap_err().problem.contains("18446744073709551615"));
         assert!(check_int_range("k", 10, 1, 10).is_ok());
+    }
+
+    #[test]
+    fn ranges_are_recorded_with_their_section() {
+        let (r, ranges) = record_ranges(|| {
+            in_section("a", || {
+                check_range("x", 0.5, 0.0, 1.0)?;
+                in_section("b", || check_int_range("n", 3, 1, 10))
+            })
+        });
+        assert_eq!(r, Ok(()));
+        assert_eq!(ranges, [("a.x".to_string(), "[0, 1]".to_string()), ("a.b.n".into(), "integer in [1, 10]".into())]);
+        assert_eq!(in_section("a", || check_positive("y", 0.0)).unwrap_err().key, "a.y");
     }
 }

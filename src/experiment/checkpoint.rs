@@ -60,8 +60,8 @@ impl CheckpointPolicy {
 }
 
 /// The checkpoint format written by this version (3: compact JSON, occurrence records packed,
-/// see `learn::codec`).
-pub const CHECKPOINT_VERSION: u32 = 3;
+/// see `learn::codec`; 4: the learner's rules as named modes, see `learn::modes`).
+pub const CHECKPOINT_VERSION: u32 = 4;
 
 /// Who a run is: what a resume must match.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -128,3 +128,36 @@ pub fn replaced_key(old: &str) -> Option<&'static str> {
         _ => return None,
     })
 }
+
+/// The values each mode key of `[learner]` takes, default first (for the printed scene).
+pub const CHOICES: &[(&str, &[&str])] = &[
+    ("class_choice", &["local_poor_rate", "local_mean_mu0", "lowest_expected_mu0", "expected_mu0_of_best"]),
+    ("expected_mu0", &["instance_mean", "error_weighted"]),
+    ("azimuth_fold", &["hand_symmetry", "full_circle"]),
+    ("angle_label", &["any_mode", "recorded_prediction"]),
+    ("correct_when", &["angle_and_quality", "angle"]),
+    ("generate", &["unless_poor", "always"]),
+    ("unrecognised", &["by_score", "coin"]),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::LearnerParams;
+
+    /// Every listed value parses, the first is the default, and every mode key is listed.
+    #[test]
+    fn the_choices_are_the_serialised_names() {
+        let defaults = toml::Value::try_from(LearnerParams::default()).unwrap();
+        for (key, values) in CHOICES {
+            assert_eq!(defaults[*key].as_str(), Some(values[0]), "{key}");
+            for v in *values {
+                let text = format!("{key} = \"{v}\"");
+                let parsed: Result<LearnerParams, _> = toml::from_str(&text);
+                assert!(parsed.is_ok(), "{text}: {parsed:?}");
+            }
+        }
+        let strings = defaults.as_table().unwrap().values().filter(|v| v.is_str()).count();
+        assert_eq!(strings, CHOICES.len());
+    }
+}

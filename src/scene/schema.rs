@@ -6,7 +6,7 @@ use crate::grading::MetricsParams;
 use crate::hand::{ArmParams, HandParams};
 use crate::haptics::ControllerParams;
 use crate::learn::LearnerParams;
-use crate::params::ParamError;
+use crate::params::{in_section, ParamError};
 use crate::render::RenderParams;
 use crate::vision::VisionParams;
 use crate::world::ObjectParams;
@@ -41,13 +41,13 @@ pub struct Scene {
 impl Scene {
     /// Validates every section; the error's key is the full dotted key.
     pub fn validate(&self) -> Result<(), ParamError> {
-        self.objects.validate().map_err(|e| e.within("objects"))?;
-        self.hand.validate().map_err(|e| e.within("hand"))?;
-        self.arm.validate().map_err(|e| e.within("arm"))?;
-        self.controller.validate().map_err(|e| e.within("controller"))?;
-        self.render.validate().map_err(|e| e.within("render"))?;
-        self.vision.validate().map_err(|e| e.within("vision"))?;
-        self.learner.validate().map_err(|e| e.within("learner"))?;
-        self.metrics.validate().map_err(|e| e.within("metrics"))
+        in_section("objects", || self.objects.validate())?;
+        in_section("hand", || self.hand.validate())?;
+        in_section("arm", || self.arm.validate())?;
+        in_section("controller", || self.controller.validate())?;
+        in_section("render", || self.render.validate())?;
+        in_section("vision", || self.vision.validate())?;
+        in_section("learner", || self.learner.validate())?;
+        in_section("metrics", || self.metrics.validate())
     }
 }
