@@ -6,6 +6,7 @@ pub mod angles;
 pub mod cue;
 pub mod draw;
 pub mod experiment;
+pub mod geometry;
 pub mod grading;
 pub mod hand;
 pub mod haptics;

@@ -31,7 +31,7 @@ impl Cue for Oracle {
             (Category::Cube, Some(a)) => (FingerClass::Two, a),
             _ => (FingerClass::Two, rng.random::<f64>() * TAU),
         };
-        Decision::fixed(Preshape { class, azimuth: azimuth.rem_euclid(TAU), cued: false, feature_id: None })
+        Decision::fixed(Preshape { class, azimuth: crate::angles::wrap_0_2pi(azimuth), cued: false, feature_id: None })
     }
 
     fn observe(&mut self, _: &View<'_>, _: &Decision<()>, _: &GraspObservation, _: &mut PreshapeRng) -> f64 {

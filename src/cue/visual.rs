@@ -59,7 +59,7 @@ impl Cue for VisualCue {
         let preshape = match &recommendation {
             Some(r) => Preshape {
                 class: r.class,
-                azimuth: r.azimuth.map_or(blind_azimuth, |a| a.rem_euclid(TAU)),
+                azimuth: r.azimuth.map_or(blind_azimuth, crate::angles::wrap_0_2pi),
                 cued: r.azimuth.is_some(),
                 feature_id: r.feature,
             },

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::record::EpisodeRecord;
+use crate::angles::median_of_sorted;
 use crate::grading::MetricsParams;
 
 /// The figures reported per condition (and per object category within it).
@@ -39,16 +40,8 @@ pub struct Figures {
 }
 
 /// Median of an ascending slice (NaN when empty).
-pub(crate) fn median(sorted: &[f64]) -> f64 {
-    let n = sorted.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0
-    }
+fn median(sorted: &[f64]) -> f64 {
+    median_of_sorted(sorted).unwrap_or(f64::NAN)
 }
 
 fn figures_of(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {

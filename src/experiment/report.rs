@@ -45,13 +45,9 @@ pub struct Summary {
     pub learner: Option<serde_json::Value>,
 }
 
+/// The median, 0 when there is nothing.
 fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        0.0
-    } else {
-        super::metrics::median(&v)
-    }
+    crate::angles::median(&mut v).unwrap_or(0.0)
 }
 
 /// Median stage times over `records` (each stage over the episodes that ran it:

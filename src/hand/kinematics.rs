@@ -30,14 +30,9 @@ pub struct FingerGeometry {
     pub limits: [[f64; 2]; 3],
 }
 
-/// Wraps an angle to (−π, π].
-pub fn wrap_angle(a: f64) -> f64 {
-    let mut x = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if x <= -PI {
-        x += 2.0 * PI;
-    }
-    x
-}
+/// Wraps an angle to (−π, π] (the crate's one such wrap, [`crate::angles::wrap_pm_pi`];
+/// `world::physical_hand` imports it under this name).
+pub use crate::angles::wrap_pm_pi as wrap_angle;
 
 impl FingerGeometry {
     /// Horizontal unit vector of the finger plane's inward direction for abduction `q1`.

@@ -5,6 +5,9 @@ use rapier3d::geometry::{ColliderHandle, ColliderSet, NarrowPhase};
 
 use super::contact::{FingerId, SensedContact};
 use super::params::HandParams;
+use crate::geometry::cross;
+/// Re-exported for `world::physical_hand`, which imports it from here.
+pub(crate) use crate::geometry::normalize;
 use crate::rng::{standard_normal, PreshapeRng};
 
 /// Largest mismatch (m) between a contact point's distance from the fingertip centre and the
@@ -123,21 +126,6 @@ pub fn add_noise(c: SensedContact, params: &HandParams, rng: &mut PreshapeRng) -
         position: [0, 1, 2].map(|k| c.position[k] + params.noise_position * g[k]),
         normal: noisy_n,
         force: (c.force * (1.0 + params.noise_force * g[5])).max(0.0),
-    }
-}
-
-/// Cross product.
-pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-/// Unit vector (the zero vector stays zero).
-pub(crate) fn normalize(v: [f64; 3]) -> [f64; 3] {
-    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if n > 0.0 {
-        v.map(|x| x / n)
-    } else {
-        v
     }
 }
 

@@ -84,15 +84,8 @@ impl FingerSet {
     }
 }
 
-/// Wraps an angle to [0, 2π).
-pub fn wrap_angle(a: f64) -> f64 {
-    let w = a.rem_euclid(std::f64::consts::TAU);
-    if w >= std::f64::consts::TAU {
-        0.0
-    } else {
-        w
-    }
-}
+/// Wraps an angle to [0, 2π) (the crate's one such wrap, [`crate::angles::wrap_0_2pi`]).
+pub use crate::angles::wrap_0_2pi as wrap_angle;
 
 #[cfg(test)]
 mod tests {

@@ -22,6 +22,7 @@
 
 use std::f64::consts::PI;
 
+use crate::geometry::{cross2 as cross, dot2 as dot};
 use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact};
 use crate::params::{check_range, ParamError};
 use crate::rng::{standard_normal, PreshapeRng};
@@ -351,14 +352,6 @@ impl Fingertips for GeometricHand {
         let c = self.fingers.get(finger).and_then(|f| f.contact)?;
         Some(self.noisy(c))
     }
-}
-
-fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
 }
 
 /// Outward unit normal of the edge a→b of a counter-clockwise polygon.

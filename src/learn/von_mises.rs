@@ -8,18 +8,8 @@ use std::f64::consts::{PI, TAU};
 
 use rand::RngExt;
 
-/// Wraps an angle to (−π, π].
-pub fn wrap(angle: f64) -> f64 {
-    // `angle.rem_euclid(TAU)` with the fmod call skipped when it is exact anyway (|angle| < 2π:
-    // the remainder is the angle itself), the common case for differences of wrapped angles.
-    let r = if angle.abs() < TAU { angle } else { angle % TAU };
-    let a = if r < 0.0 { r + TAU } else { r };
-    if a > PI {
-        a - TAU
-    } else {
-        a
-    }
-}
+/// Wraps an angle to (−π, π] (the crate's one such wrap, [`crate::angles::wrap_pm_pi`]).
+pub use crate::angles::wrap_pm_pi as wrap;
 
 /// Circular distance |a − b| on the circle, in [0, π].
 pub fn circular_distance(a: f64, b: f64) -> f64 {

@@ -7,9 +7,9 @@
 //! at (col, row) — the convention of `crate::draw` — so the principal point is
 //! ((W − 1)/2, (H − 1)/2).
 
-use std::f64::consts::{PI, TAU};
 
 use super::params::RenderParams;
+use crate::angles::{wrap_0_2pi, wrap_pm_pi};
 
 /// A pinhole camera looking straight down at the table (intrinsics in pixels, extrinsics fixed).
 #[derive(Debug, Clone, PartialEq)]
@@ -109,18 +109,13 @@ impl Camera {
     /// atan2(d_row, d_col) in pixel coordinates (row down). The map is θ ↦ −θ: image rows
     /// run along −y, so image angles turn clockwise where azimuths turn counter-clockwise.
     pub fn image_angle_to_azimuth(&self, theta_img: f64) -> f64 {
-        (-theta_img).rem_euclid(TAU)
+        wrap_0_2pi(-theta_img)
     }
 
     /// The image angle atan2(d_row, d_col) in (−π, π] of the world azimuth `azimuth`
     /// (inverse of [`Camera::image_angle_to_azimuth`]).
     pub fn azimuth_to_image_angle(&self, azimuth: f64) -> f64 {
-        let a = (-azimuth).rem_euclid(TAU);
-        if a > PI {
-            a - TAU
-        } else {
-            a
-        }
+        wrap_pm_pi(-azimuth)
     }
 }
 

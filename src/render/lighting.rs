@@ -7,6 +7,7 @@
 use std::f64::consts::PI;
 
 use super::params::RenderParams;
+use crate::geometry::{cross, normalize};
 
 /// The light of the scene, with its shadow-ray directions pre-computed.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,15 +105,6 @@ fn disc_directions(axis: [f64; 3], radius: f64, count: usize) -> Vec<[f32; 3]> {
             [v[0] as f32, v[1] as f32, v[2] as f32]
         })
         .collect()
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-fn normalize(v: [f64; 3]) -> [f64; 3] {
-    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    [v[0] / n, v[1] / n, v[2] / n]
 }
 
 #[cfg(test)]
