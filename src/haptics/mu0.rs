@@ -84,7 +84,9 @@ pub(crate) struct MaxNormFit {
 pub(crate) fn least_max_norm(g: &DMatrix<f64>, rho: &DVector<f64>) -> Option<MaxNormFit> {
     let n = g.ncols();
     let k = n / 2;
-    // One-sided Jacobi SVD (accurate for repeated and vanishing singular values):
+    // A full SVD because the null space needs a basis: for four contacts G_t is 6×8, and
+    // nalgebra's SVD of a wide matrix returns the thin Vᵀ (its first 6 rows only), which spans
+    // no part of null(G_t). The one-sided Jacobi SVD gives the complete orthogonal 8×8 V:
     // G V = W with orthogonal columns w_j, σ_j = |w_j|.
     let (w_cols, v) = jacobi_svd(g)?;
     let sigmas: Vec<f64> = (0..n).map(|j| w_cols.column(j).norm()).collect();
