@@ -1,6 +1,6 @@
 //! The four grasp controllers' finger subsets and their pre-shape placements
-//! (docs/algorithms.md §2–3; Piater ch. 6.3.1: "each of these finger combinations
-//! c gives rise to an individual grasp controller π_c").
+//! (docs/algorithms.md §2–3; Piater ch. 6.3.1: one grasp controller π_c per finger
+//! combination c).
 
 use std::f64::consts::PI;
 

@@ -15,7 +15,7 @@ pub struct ControllerParams {
     /// an antipodal offset of ≈ 4 mm on a 50 mm cube (μ0 ≈ 0.03–0.08).
     pub epsilon_tol: f64,
     /// Step gain α (dimensionless). The step is Δ_i = −α·(L²/2)·g_i: the
-    /// doc's −α g_i with α measured in units of L²/2, so that α = 1 is the
+    /// −α g_i of docs/algorithms.md §3 with α measured in units of L²/2, so that α = 1 is the
     /// one-finger Gauss–Newton step that cancels a pure moment residual.
     pub alpha: f64,
     /// Smallest step length (m): shorter steps are lengthened to this.
