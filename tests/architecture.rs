@@ -25,19 +25,9 @@ const MAX_FN_LINES: usize = 80;
 /// Files over the limits that belong to work in progress elsewhere (`world/`, `vision/`),
 /// listed so that they are known; the test fails when one of them is back within the limits
 /// (remove it here) and for any other file.
-const KNOWN_LONG_FILES: &[&str] = &[
-    "world/grasp_world.rs",
-    "world/physical_hand.rs",
-    "hand/urdf_check.rs",
-    "haptics/controller.rs",
-    "haptics/geometric_hand.rs",
-];
-const KNOWN_LONG_FNS: &[&str] = &[
-    "world/grasp_world.rs: new",
-    "world/physical_hand.rs: lift_test",
-    "vision/compound.rs: best_bounded",
-    "haptics/controller.rs: execute",
-];
+const KNOWN_LONG_FILES: &[&str] = &["world/grasp_world.rs", "world/physical_hand.rs"];
+const KNOWN_LONG_FNS: &[&str] =
+    &["world/grasp_world.rs: new", "world/physical_hand.rs: lift_test", "vision/compound.rs: best_bounded"];
 
 fn src() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")

@@ -8,6 +8,7 @@ pub mod model;
 pub mod params;
 pub mod sensor;
 pub mod urdf_check;
+pub mod urdf_xml;
 
 pub use arm::ArmParams;
 pub use contact::{FingerId, HandLink, LinkContact, SensedContact, THUMB};

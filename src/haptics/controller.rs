@@ -38,142 +38,23 @@
 //! of three-finger triangle grasps end with two contacts on one face (μ0 = ∞);
 //! with it 3 % (geometric hand, `tests/haptics_report.rs`).
 
-use serde::{Deserialize, Serialize};
-
 use super::finger_set::{wrap_angle, FingerSet};
 use super::mu0::mu0;
 use super::orientation::hand_orientation;
+use super::outcome::{GraspPlan, HapticOutcome, HapticStatus, ProbeRecord};
 use super::params::ControllerParams;
 use super::step::{best_step_excluding, ForceModel};
 use super::wrench::GraspWrench;
 use crate::hand::{Approach, FingerId, Fingertips, SensedContact};
 
-/// What the arm and pre-shape do before touching.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GraspPlan {
-    /// Grasp centre on the table (world x, y; m): the approach axis.
-    pub center: [f64; 2],
-    /// Height of the fingertips (m), e.g. the object's mid-height.
-    pub contact_height: f64,
-    /// Radius of the open pre-shape circle (m), outside the object.
-    pub open_radius: f64,
-    /// The controller's finger subset.
-    pub fingers: FingerSet,
-    /// Initial hand azimuth θ_h (rad).
-    pub azimuth: f64,
-}
-
-/// How a grasp ended.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum HapticStatus {
-    /// ε fell below ε_tol.
-    ConvergedTolerance,
-    /// ε did not improve on its best value for `stall_probes` consecutive probes.
-    ConvergedStalled,
-    /// The best predicted decrease of ε fell below `convergence_fraction`·ε (or no finger can move).
-    ConvergedLocalMinimum,
-    /// `max_probes` probes without convergence.
-    ProbeLimit,
-    /// The plan or the parameters are invalid.
-    InvalidInput {
-        /// What is wrong.
-        reason: String,
-    },
-    /// The hand refused the pre-shape.
-    PreshapeFailed {
-        /// The hand's error.
-        reason: String,
-    },
-    /// A finger's initial guarded approach reached its travel limit without touching.
-    ApproachMissed {
-        /// The finger.
-        finger: FingerId,
-    },
-    /// A finger lost contact (or a probe missed) and re-approaching did not regain it.
-    ContactLost {
-        /// The finger.
-        finger: FingerId,
-    },
-    /// A motion primitive failed during probing.
-    MotionFailed {
-        /// The finger commanded.
-        finger: FingerId,
-        /// The hand's error.
-        reason: String,
-    },
-    /// The sensed contacts yield no wrench (non-finite or zero normals).
-    BadContacts {
-        /// The wrench error.
-        reason: String,
-    },
-}
-
-impl HapticStatus {
-    /// Whether the controller converged (any of the three convergence rules).
-    pub fn converged(&self) -> bool {
-        matches!(self, Self::ConvergedTolerance | Self::ConvergedStalled | Self::ConvergedLocalMinimum)
-    }
-
-    /// Whether the grasp ended with a complete contact configuration (converged or probe limit).
-    pub fn completed(&self) -> bool {
-        self.converged() || matches!(self, Self::ProbeLimit)
-    }
-}
-
-/// One configuration of the trace: after the initial approach (probe 1) or after a probe.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ProbeRecord {
-    /// Probe number (1 = the initial contact configuration).
-    pub probe: u32,
-    /// The finger displaced (None for the initial approach).
-    pub finger: Option<FingerId>,
-    /// The commanded displacement (m; zero for the initial approach).
-    pub delta: [f64; 3],
-    /// The predicted decrease of ε that chose this probe (0 for the initial approach).
-    pub predicted_decrease: f64,
-    /// Whether the step used the curvature assumption (true for the initial record).
-    pub curvature: bool,
-    /// ε of the configuration reached.
-    pub epsilon: f64,
-    /// Its force part ρ_fᵀρ_f.
-    pub force_error: f64,
-}
-
-/// The result of one haptic grasp.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct HapticOutcome {
-    /// The controller's finger subset.
-    pub fingers: FingerSet,
-    /// Initial hand azimuth θ_h (rad, wrapped to [0, 2π)).
-    pub initial_azimuth: f64,
-    /// Hand orientation θ_H of the final configuration (rad), None without a complete configuration.
-    pub final_azimuth: Option<f64>,
-    /// Probes executed (the initial contact is probe 1; 0 if it never completed).
-    pub probes: u32,
-    /// μ0 of the final configuration; None = +∞ (or no configuration).
-    pub mu0: Option<f64>,
-    /// ε of the final configuration.
-    pub epsilon: Option<f64>,
-    /// Unresolved residual ε_res of the μ0 computation.
-    pub epsilon_res: Option<f64>,
-    /// Whether a convergence rule ended the grasp.
-    pub converged: bool,
-    /// How the grasp ended.
-    pub status: HapticStatus,
-    /// Final contacts, in the order of `fingers.fingers()` (may be partial after a failure).
-    pub contacts: Vec<SensedContact>,
-    /// ε after every probe, starting with the initial configuration.
-    pub trace: Vec<ProbeRecord>,
-    /// How many times a re-sensed finger had lost its contact (each was re-approached).
-    #[serde(default)]
-    pub contact_losses: u32,
-}
-
 /// Runs the controller π_c of `plan.fingers` on `hand` (docs/algorithms.md §3).
 pub fn run_grasp<F: Fingertips>(hand: &mut F, plan: &GraspPlan, params: &ControllerParams) -> HapticOutcome {
     let mut run = Run::new(plan);
-    let mut status = run.execute(hand, plan, params);
+    // The one check of the parameters for callers that did not build them from a checked scene.
+    let mut status = match params.validate() {
+        Ok(()) => run.execute(hand, plan, params),
+        Err(e) => HapticStatus::InvalidInput { reason: e.to_string() },
+    };
     if status.completed() {
         // The configuration μ0 is computed from is read afresh after the last motion.
         if let Err(s) = run.resense(hand, None, params) {
@@ -207,31 +88,50 @@ impl Run {
         }
     }
 
+    /// The whole grasp: pre-shape, approach, then probes until a stopping rule holds.
     fn execute<F: Fingertips>(&mut self, hand: &mut F, plan: &GraspPlan, params: &ControllerParams) -> HapticStatus {
-        if let Err(e) = params.validate() {
-            return HapticStatus::InvalidInput { reason: e.to_string() };
+        match self.start(hand, plan, params) {
+            Ok(eps) => self.probe_until_done(hand, eps, params),
+            Err(s) => s,
         }
+    }
+
+    /// Checks the plan, pre-shapes, approaches every finger and records the first contact
+    /// configuration (probe 1); returns its ε.
+    fn start<F: Fingertips>(
+        &mut self,
+        hand: &mut F,
+        plan: &GraspPlan,
+        params: &ControllerParams,
+    ) -> Result<f64, HapticStatus> {
         let finite = plan.center.iter().all(|x| x.is_finite()) && plan.contact_height.is_finite();
         let radius_ok = plan.open_radius.is_finite() && plan.open_radius > 0.0;
         if !(finite && plan.azimuth.is_finite() && radius_ok) {
-            return HapticStatus::InvalidInput { reason: format!("non-finite or non-positive plan: {plan:?}") };
+            return Err(HapticStatus::InvalidInput { reason: format!("non-finite or non-positive plan: {plan:?}") });
         }
         let placements = plan.fingers.placements(plan.azimuth);
         if let Err(e) = hand.preshape(plan.center, plan.contact_height, plan.open_radius, &placements) {
-            return HapticStatus::PreshapeFailed { reason: e.to_string() };
+            return Err(HapticStatus::PreshapeFailed { reason: e.to_string() });
         }
         for (slot, &finger) in plan.fingers.fingers().iter().enumerate() {
             match hand.approach(finger) {
                 Ok(Approach::Touch(c)) => self.contacts[slot] = Some(c),
-                Ok(Approach::Miss { .. }) => return HapticStatus::ApproachMissed { finger },
-                Err(e) => return HapticStatus::MotionFailed { finger, reason: e.to_string() },
+                Ok(Approach::Miss { .. }) => return Err(HapticStatus::ApproachMissed { finger }),
+                Err(e) => return Err(HapticStatus::MotionFailed { finger, reason: e.to_string() }),
             }
         }
         self.probes = 1;
-        let mut eps = match self.record(None, [0.0; 3], 0.0, true, params) {
-            Ok(e) => e,
-            Err(s) => return s,
-        };
+        self.record(None, [0.0; 3], 0.0, true, params)
+    }
+
+    /// The probing loop from the first contacts at `eps` (docs/algorithms.md §3): returns how
+    /// it ended.
+    fn probe_until_done<F: Fingertips>(
+        &mut self,
+        hand: &mut F,
+        mut eps: f64,
+        params: &ControllerParams,
+    ) -> HapticStatus {
         let mut model = if params.curvature_patience == 0 { ForceModel::Flat } else { ForceModel::Curvature };
         let (mut best, mut stall) = (eps, 0u32);
         let (mut best_f, mut force_stall) = (self.force_error(params), 0u32);
@@ -292,14 +192,7 @@ impl Run {
             let undo = params.undo_worse_probes && !curvature && eps > prev_eps && self.probes < params.max_probes;
             if let (true, Some(old), Some(new)) = (undo, prev_contact, self.contacts[step.contact]) {
                 // The linear model failed (an overshoot, or an edge crossed): go back, try another finger.
-                let back = [old.position[0] - new.position[0], old.position[1] - new.position[1], 0.0];
-                if let Err(s) = self.probe(hand, step.contact, back, params) {
-                    return s;
-                }
-                if let Err(s) = self.resense(hand, Some(step.contact), params) {
-                    return s;
-                }
-                eps = match self.record(Some(finger), back, 0.0, false, params) {
+                eps = match self.undo(hand, step.contact, old.position, new.position, params) {
                     Ok(e) => e,
                     Err(s) => return s,
                 };
@@ -309,6 +202,23 @@ impl Run {
                 blocked = Some(step.contact);
             }
         }
+    }
+
+    /// Probes contact `slot` back from `new` to `old` (horizontally) and records the result
+    /// (one more probe); returns the new ε.
+    fn undo<F: Fingertips>(
+        &mut self,
+        hand: &mut F,
+        slot: usize,
+        old: [f64; 3],
+        new: [f64; 3],
+        params: &ControllerParams,
+    ) -> Result<f64, HapticStatus> {
+        let finger = self.fingers.fingers()[slot];
+        let back = [old[0] - new[0], old[1] - new[1], 0.0];
+        self.probe(hand, slot, back, params)?;
+        self.resense(hand, Some(slot), params)?;
+        self.record(Some(finger), back, 0.0, false, params)
     }
 
     /// Probe contact `slot` by `delta`. On a miss the finger is off the

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::world::Category;
+use std::f64::consts::PI;
 
 fn square(side: f64) -> ObjectSpec {
     let h = side / 2.0;

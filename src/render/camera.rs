@@ -7,7 +7,6 @@
 //! at (col, row) — the convention of `crate::draw` — so the principal point is
 //! ((W − 1)/2, (H − 1)/2).
 
-
 use super::params::RenderParams;
 use crate::angles::{wrap_0_2pi, wrap_pm_pi};
 
