@@ -30,9 +30,17 @@ pub struct FingerGeometry {
     pub limits: [[f64; 2]; 3],
 }
 
-/// Wraps an angle to (−π, π] (the crate's one such wrap, [`crate::angles::wrap_pm_pi`];
-/// `world::physical_hand` imports it under this name).
-pub use crate::angles::wrap_pm_pi as wrap_angle;
+/// Wraps an angle to (−π, π] by shifting by π first. This is not [`crate::angles::wrap_pm_pi`]:
+/// the two differ in the last bit for some angles, and the hand's kinematics and physics (via
+/// `world::physical_hand`) were tuned and recorded with this one; replacing it changes the
+/// simulated grasps in the last digits, so it is left for a change that may alter results.
+pub fn wrap_angle(a: f64) -> f64 {
+    let mut x = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if x <= -PI {
+        x += 2.0 * PI;
+    }
+    x
+}
 
 impl FingerGeometry {
     /// Horizontal unit vector of the finger plane's inward direction for abduction `q1`.
