@@ -298,3 +298,22 @@ fn the_printed_scene_reproduces_the_run_it_describes() {
     assert_eq!(la, lb);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_dissertation_literal_scene_runs_and_resumes() {
+    // The learner by the dissertation's rules: a short on-line run, then a resume to more.
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dissertation_literal.toml");
+    let out = out_dir("dissertation-literal");
+    let args = ["learn", "--scene", scene.to_str().unwrap(), "--seed", "2", "--out", out.to_str().unwrap()];
+    run(&[&args[..], &["--episodes", "4"]].concat());
+    run(&[&args[..], &["--episodes", "6", "--resume"]].concat());
+    let recs = lines(&out.join("episodes.jsonl"));
+    assert_eq!(recs.len(), 6);
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("learner.json")).unwrap()).unwrap();
+    assert_eq!(state["learner"]["params"]["class_choice"], "expected_mu0_of_best");
+    assert_eq!(state["episodes_done"], 6);
+    let printed = run(&["scene", "--scene", scene.to_str().unwrap()]);
+    assert!(printed.contains("correct_when = \"angle\""), "{printed}");
+    let _ = std::fs::remove_dir_all(&out);
+}

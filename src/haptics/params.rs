@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_positive, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError};
 
 /// Haptic controller settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,30 +80,15 @@ impl ControllerParams {
         check_range("alpha", self.alpha, 1e-3, 10.0)?;
         check_range("d_min", self.d_min, 0.0, 0.01)?;
         check_range("d_max", self.d_max, self.d_min.max(1e-4), 0.05)?;
-        if !(1..=1000).contains(&self.max_probes) {
-            return Err(ParamError::new("max_probes", format!("must be in [1, 1000], got {}", self.max_probes)));
-        }
+        check_int_range("max_probes", self.max_probes as u64, 1, 1000)?;
         check_range("length_floor", self.length_floor, 1e-4, 0.1)?;
         check_range("curvature_scale", self.curvature_scale, 0.1, 100.0)?;
-        check_positive("curvature_min", self.curvature_min)?;
         check_range("curvature_min", self.curvature_min, 1e-4, 1.0)?;
         check_range("convergence_fraction", self.convergence_fraction, 0.0, 1.0)?;
-        if !(1..=100).contains(&self.stall_probes) {
-            return Err(ParamError::new("stall_probes", format!("must be in [1, 100], got {}", self.stall_probes)));
-        }
-        if self.curvature_patience > 100 {
-            return Err(ParamError::new(
-                "curvature_patience",
-                format!("must be at most 100, got {}", self.curvature_patience),
-            ));
-        }
+        check_int_range("stall_probes", self.stall_probes as u64, 1, 100)?;
+        check_int_range("curvature_patience", self.curvature_patience as u64, 0, 100)?;
         check_range("mu0_residual_tol", self.mu0_residual_tol, 0.0, 1.0)?;
-        if self.reapproach_attempts > 10 {
-            return Err(ParamError::new(
-                "reapproach_attempts",
-                format!("must be at most 10, got {}", self.reapproach_attempts),
-            ));
-        }
+        check_int_range("reapproach_attempts", self.reapproach_attempts as u64, 0, 10)?;
         Ok(())
     }
 }

@@ -93,6 +93,29 @@ mod tests {
         assert_eq!(s.learner, crate::learn::LearnerParams::dissertation_literal());
     }
 
+    /// NaN (and infinity) is rejected for every real-valued key, whatever its range.
+    #[test]
+    fn every_real_key_rejects_nan_and_infinity() {
+        fn floats(t: &Table, prefix: &str, out: &mut Vec<String>) {
+            for (k, v) in t {
+                match v {
+                    Value::Table(s) => floats(s, &format!("{prefix}{k}."), out),
+                    Value::Float(_) => out.push(format!("{prefix}{k}")),
+                    _ => {}
+                }
+            }
+        }
+        let mut keys = Vec::new();
+        floats(&schema_table(), "", &mut keys);
+        assert!(keys.len() > 80, "{keys:?}");
+        for key in keys {
+            for bad in ["nan", "inf", "-inf"] {
+                let err = load(None, &[format!("{key}={bad}")]);
+                assert!(err.is_err(), "{key} = {bad} was accepted");
+            }
+        }
+    }
+
     #[test]
     fn old_learner_switches_name_their_replacement() {
         let err = load_str("[learner]\nclass_by_quality = false\n", "old.toml", &[]).unwrap_err().to_string();
