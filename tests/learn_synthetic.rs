@@ -381,7 +381,8 @@ fn every_rule_set_learns_within_its_caps_and_restores_exactly() {
             step(&mut learner, 4, trial);
         }
         let sizes = FingerClass::ALL.map(|c| learner.features(c).len());
-        assert!(sizes.iter().all(|&n| (1..=8).contains(&n)), "{name}: {sizes:?}");
+        // (The dissertation's rules without ε-exploration may never try one class on-line.)
+        assert!(sizes.iter().all(|&n| n <= 8) && sizes.iter().sum::<usize>() > 0, "{name}: {sizes:?}");
         let mut restored: VisualLearner<Proto> =
             serde_json::from_str(&serde_json::to_string(&learner).unwrap()).unwrap();
         assert_eq!(restored, learner, "{name}");
