@@ -3,9 +3,10 @@
 //! squeezes and no load, and a property test of the returned forces.
 
 use preshape::hand::SensedContact;
-use preshape::haptics::lift_friction::{lift_friction, lift_peak_acceleration, LiftContact, LiftFriction};
+use preshape::haptics::lift_friction::{lift_friction, LiftContact, LiftFriction};
 use preshape::haptics::mu0::{mu0, RESIDUAL_TOL};
 use preshape::haptics::wrench::{GraspWrench, LENGTH_FLOOR};
+use preshape::world::lift_profile::lift_peak_acceleration;
 use proptest::prelude::*;
 use rapier3d::na::Vector3;
 

@@ -10,9 +10,9 @@ use super::curve::{curve_csv, curve_panels, learning_curve};
 use super::histogram::histograms_csv;
 use super::metrics::{summarize, Figures};
 use super::output::{write_atomic, write_json_atomic, write_png_atomic, OutputError};
-use super::params::MetricsParams;
 use super::plot::{histograms_png, learning_curve_png};
 use super::record::EpisodeRecord;
+use crate::grading::MetricsParams;
 
 /// Per-episode median stage times and the run's throughput.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -45,13 +45,9 @@ pub struct Summary {
     pub learner: Option<serde_json::Value>,
 }
 
+/// The median, 0 when there is nothing.
 fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        0.0
-    } else {
-        super::metrics::median(&v)
-    }
+    crate::angles::median(&mut v).unwrap_or(0.0)
 }
 
 /// Median stage times over `records` (each stage over the episodes that ran it:

@@ -1,12 +1,16 @@
 //! The Stanford/JPL hand: URDF loading, finger kinematics, motors, fingertip sensors.
+pub mod arm;
 pub mod contact;
+pub mod error;
 pub mod fingertips;
 pub mod kinematics;
 pub mod model;
 pub mod params;
 pub mod sensor;
 pub mod urdf_check;
+pub mod urdf_xml;
 
+pub use arm::ArmParams;
 pub use contact::{FingerId, HandLink, LinkContact, SensedContact, THUMB};
 pub use fingertips::{Approach, Fingertips, MotionError, Placement};
 pub use kinematics::{FingerGeometry, FingerJoints};

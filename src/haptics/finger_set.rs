@@ -1,6 +1,6 @@
 //! The four grasp controllers' finger subsets and their pre-shape placements
-//! (docs/algorithms.md §2–3; Piater ch. 6.3.1: "each of these finger combinations
-//! c gives rise to an individual grasp controller π_c").
+//! (docs/algorithms.md §2–3; Piater ch. 6.3.1: one grasp controller π_c per finger
+//! combination c).
 
 use std::f64::consts::PI;
 
@@ -84,15 +84,8 @@ impl FingerSet {
     }
 }
 
-/// Wraps an angle to [0, 2π).
-pub fn wrap_angle(a: f64) -> f64 {
-    let w = a.rem_euclid(std::f64::consts::TAU);
-    if w >= std::f64::consts::TAU {
-        0.0
-    } else {
-        w
-    }
-}
+/// Wraps an angle to [0, 2π) (the crate's one such wrap, [`crate::angles::wrap_0_2pi`]).
+pub use crate::angles::wrap_0_2pi as wrap_angle;
 
 #[cfg(test)]
 mod tests {

@@ -209,7 +209,7 @@ pub(crate) fn max_norm_within(
     tolerance: f64,
 ) -> Option<(f64, DVector<f64>)> {
     let (rows, n) = g.shape();
-    if blocks.iter().sum::<usize>() != n || rho.len() != rows || !(tolerance > 0.0) {
+    if blocks.iter().sum::<usize>() != n || rho.len() != rows || tolerance.is_nan() || tolerance <= 0.0 {
         return None;
     }
     if g.iter().chain(rho.iter()).any(|x| !x.is_finite()) {

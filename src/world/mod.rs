@@ -1,5 +1,6 @@
 //! The physical world: table, procedural objects, and (with the hand) stepping.
 pub mod grasp_world;
+pub mod lift_profile;
 pub mod object;
 pub mod object_params;
 pub mod physical_hand;

@@ -27,7 +27,7 @@ use rapier3d::parry::query;
 use rapier3d::parry::shape::Ball;
 
 use super::grasp_world::{GraspFrame, GraspWorld, PalmPose};
-use crate::haptics::{lift_peak_acceleration, lift_profile};
+use super::lift_profile::{lift_peak_acceleration, lift_profile};
 use super::sliding::{ContactPoses, SlidingMeter};
 use super::spin_friction::spin_radius;
 use crate::hand::kinematics::{wrap_angle, FingerJoints};
@@ -41,7 +41,8 @@ const NOMINAL_AZIMUTH: [f64; NUM_FINGERS] = [0.0, 2.0 * std::f64::consts::PI / 3
 /// Result of the lift test (docs/algorithms.md §4) and what predicting it needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LiftOutcome {
-    /// The object rose with the hand (by more than half the lift) and slipped less than `max_slip`.
+    /// The object rose with the hand (by more than half the lift), slipped less than `max_slip`
+    /// and never slid faster than `max_sliding_speed`: held without sliding, what `mu_lift` predicts.
     pub held: bool,
     /// How far the object rose (m).
     pub rise: f64,
@@ -302,7 +303,7 @@ impl GraspWorld {
 
     /// Lift test (docs/algorithms.md §4): grip each touching finger with `grip_force` along its
     /// freshly sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by
-    /// `lift_height` with a minimum-jerk profile (`haptics::lift_profile`) and hold for `hold_time`.
+    /// `lift_height` with a minimum-jerk profile (`lift_profile`) and hold for `hold_time`.
     ///
     /// Rise and slip are those of the object's material point at the contact centroid (the
     /// grasped point): an object swinging about the axis through two point contacts (rapier's
@@ -399,7 +400,9 @@ impl GraspWorld {
         outcome.sliding_speed = sliding.fastest();
         // The palm only translates, so the object's own rotation is its rotation in the hand.
         outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
-        outcome.held = outcome.rise > 0.5 * p.lift_height && outcome.slip < p.max_slip;
+        outcome.held = outcome.rise > 0.5 * p.lift_height
+            && outcome.slip < p.max_slip
+            && outcome.sliding_speed < p.max_sliding_speed;
         outcome
     }
 
