@@ -2,7 +2,8 @@
 //! rotated kernels; the pyramid method agrees with direct convolution at large σ.
 mod vision_support;
 
-use preshape::vision::filters::{derivatives_direct, oriented_derivative_direct, steer1, steer2, Plane, Pyramid};
+use preshape::vision::filters::{derivatives_direct, oriented_derivative_direct, steer1, steer2, Plane};
+use preshape::vision::scale_space::derivatives;
 use vision_support::{Scene, Shape};
 
 fn test_plane(size: u32) -> Plane {
@@ -56,18 +57,17 @@ fn first_derivative_of_a_ramp_is_its_slope() {
     let i = 32 * w + 32;
     assert!((d.planes[0].data[i] - 0.01).abs() < 1e-5);
     assert!((d.planes[1].data[i] + 0.004).abs() < 1e-5);
-    // The truncated (⌈4σ⌉) sampled second-derivative kernel leaks a DC term of order 1e-4.
+    // The renormalised second-derivative kernels sum to zero: no DC leak.
     for k in 2..5 {
-        assert!(d.planes[k].data[i].abs() < 1e-4);
+        assert!(d.planes[k].data[i].abs() < 1e-6);
     }
 }
 
 #[test]
 fn pyramid_matches_direct_convolution_at_large_scales() {
     let plane = test_plane(128);
-    let pyr = Pyramid::new(&plane);
     for sigma in [4.0, 5.657, 8.0, 11.31, 16.0, 22.63] {
-        let a = pyr.derivatives(sigma);
+        let a = derivatives(&plane, sigma);
         let b = derivatives_direct(&plane, sigma);
         for k in 0..5 {
             let e = rel_err(&a.planes[k], &b.planes[k]);

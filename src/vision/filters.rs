@@ -1,19 +1,27 @@
 //! Gaussian-derivative filters (dissertation §3.2, Eq. 3.8): the five steerable basis responses
-//! I_x, I_y, I_xx, I_xy, I_yy by separable convolution, a pyramid method whose cost does not
-//! grow with σ, and steering to any orientation.
+//! I_x, I_y, I_xx, I_xy, I_yy by separable convolution, and steering to any orientation. The
+//! pyramid that serves the large scales at a cost that does not grow with σ is in `pyramid`.
 //!
-//! Border rule: the image is extended by replicating its edge pixels (clamp-to-edge), so a
-//! uniform background produces no spurious border response. Kernels are the sampled analytic
-//! Gaussian derivatives truncated at radius ⌈4σ⌉ (no renormalisation), so the sampled
-//! separable bases steer exactly onto the sampled rotated kernels. Salient points are kept
-//! only where their support disc (radius max(σ, `border_margin`)) lies inside the image, so
-//! the replicated border never creates salient points by itself.
+//! Border rule: the image is extended by replicating its edge pixels (clamp-to-edge, scipy's
+//! `mode='nearest'`), so a uniform background produces no spurious border response. Kernels
+//! are the sampled analytic Gaussian derivatives truncated at radius ⌈5σ⌉ and renormalised
+//! so that they are exact on polynomials up to their order (the smoothing kernel sums to 1;
+//! the first-derivative kernel maps the ramp x to 1; the second-derivative kernel sums to 0
+//! and maps x²/2 to 1). Past 5σ the second-derivative kernel's tail holds about 1e-5 of its
+//! mass, so these agree with the untruncated Gaussian derivatives to about 1e-5 of the
+//! response range (docs/algorithms.md §6); the separable bases steer onto the sampled
+//! rotated kernels to the same precision. Salient points are kept only where their support
+//! disc (radius max(σ, `border_margin`)) lies inside the image, so the replicated border never
+//! creates salient points by itself.
 //!
 //! Coordinates: x = column (to the right), y = row (down); an angle θ is measured from +x
 //! towards +y, so the gradient orientation is atan2(I_y, I_x).
 
+/// Kernels are truncated at ⌈TRUNCATE · σ⌉ samples.
+pub const TRUNCATE: f64 = 5.0;
+
 /// A single-channel floating-point image, row-major.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Plane {
     /// Columns.
     pub width: usize,
@@ -52,32 +60,54 @@ pub struct Derivatives {
     pub planes: [Plane; 5],
 }
 
+/// The kernel radius ⌈5σ⌉ (at least 1) of scale `sigma` as [`kernel_taps`] raises it.
+pub fn kernel_radius(sigma: f64) -> usize {
+    (TRUNCATE * clamp_sigma(sigma)).ceil().max(1.0) as usize
+}
+
+fn clamp_sigma(sigma: f64) -> f64 {
+    if sigma.is_finite() {
+        sigma.max(0.25)
+    } else {
+        0.25
+    }
+}
+
 /// Taps of the correlation kernel equal to convolution with the 1-D Gaussian derivative of
-/// `order` (0, 1, 2) at scale `sigma`: c[t] = g⁽ᵈ⁾(r − t), t = 0..=2r, r = ⌈4σ⌉.
-/// Scales below 0.25 px (or non-finite) are raised to 0.25 px.
+/// `order` (0, 1, 2) at scale `sigma`: c[t] = g⁽ᵈ⁾(r − t), t = 0..=2r, r = ⌈5σ⌉, renormalised
+/// to be exact on polynomials up to degree `order` (see the module comment). Scales below
+/// 0.25 px (or non-finite) are raised to 0.25 px.
 pub fn kernel_taps(sigma: f64, order: usize) -> Vec<f32> {
-    let sigma = if sigma.is_finite() { sigma.max(0.25) } else { 0.25 };
-    let r = (4.0 * sigma).ceil().max(1.0) as i64;
+    let sigma = clamp_sigma(sigma);
+    let r = kernel_radius(sigma) as i64;
     let s2 = sigma * sigma;
-    let norm = 1.0 / ((std::f64::consts::TAU).sqrt() * sigma);
-    (0..=2 * r)
-        .map(|t| {
-            let x = (r - t) as f64; // convolution: kernel evaluated at −offset
-            let g = norm * (-x * x / (2.0 * s2)).exp();
-            let v = match order {
-                0 => g,
-                1 => -x / s2 * g,
-                _ => (x * x / (s2 * s2) - 1.0 / s2) * g,
-            };
-            v as f32
-        })
-        .collect()
+    let xs: Vec<f64> = (0..=2 * r).map(|t| (r - t) as f64).collect(); // kernel at −offset
+    let g: Vec<f64> = xs.iter().map(|x| (-x * x / (2.0 * s2)).exp()).collect();
+    let sum: f64 = g.iter().sum();
+    let g: Vec<f64> = g.iter().map(|v| v / sum).collect();
+    let taps: Vec<f64> = match order {
+        0 => g,
+        1 => {
+            let k: Vec<f64> = xs.iter().zip(&g).map(|(x, g)| -x / s2 * g).collect();
+            // Convolving the ramp x gives −Σ x k(x); make it 1.
+            let m: f64 = -xs.iter().zip(&k).map(|(x, k)| x * k).sum::<f64>();
+            k.iter().map(|k| k / m).collect()
+        }
+        _ => {
+            let k: Vec<f64> = xs.iter().zip(&g).map(|(x, g)| (x * x / (s2 * s2) - 1.0 / s2) * g).collect();
+            let dc: f64 = k.iter().sum();
+            let k: Vec<f64> = k.iter().zip(&g).map(|(k, g)| k - dc * g).collect();
+            let m: f64 = xs.iter().zip(&k).map(|(x, k)| 0.5 * x * x * k).sum();
+            k.iter().map(|k| k / m).collect()
+        }
+    };
+    taps.into_iter().map(|v| v as f32).collect()
 }
 
 /// Accumulates Σ_t taps[t] · src(i + t − r) into `out` for every i, where `src` holds the
 /// clamp-extended signal (length out.len() + 2r). The kernels are even or odd, so
 /// symmetric pairs share one multiply.
-fn correlate_into(out: &mut [f32], src: &[f32], taps: &[f32], odd: bool) {
+pub(crate) fn correlate_into(out: &mut [f32], src: &[f32], taps: &[f32], odd: bool) {
     let r = taps.len() / 2;
     let n = out.len();
     let c0 = taps[r];
@@ -99,17 +129,49 @@ fn correlate_into(out: &mut [f32], src: &[f32], taps: &[f32], odd: bool) {
     }
 }
 
+/// Fills `buf` with row[clamp(start + i)] for i in 0..len.
+pub(crate) fn fill_clamped(row: &[f32], start: i64, len: usize, buf: &mut Vec<f32>) {
+    let last = row.len() as i64 - 1;
+    buf.clear();
+    buf.extend((0..len as i64).map(|i| row[(start + i).clamp(0, last) as usize]));
+}
+
+/// Correlates the column signal of a `w`-wide plane `src` (rows clamped to its height) at
+/// row position `y` with `taps` (odd length, even or odd symmetry), for every column.
+pub(crate) fn column_at(src: &[f32], w: usize, y: i64, taps: &[f32], odd: bool, out: &mut [f32]) {
+    let last = (src.len() / w) as i64 - 1;
+    let r = taps.len() as i64 / 2;
+    let row = |y: i64| {
+        let yy = y.clamp(0, last) as usize;
+        &src[yy * w..(yy + 1) * w]
+    };
+    let c0 = taps[r as usize];
+    for (ov, &v) in out.iter_mut().zip(row(y)) {
+        *ov = c0 * v;
+    }
+    for d in 1..=r {
+        let c = taps[(r + d) as usize];
+        let (lo, hi) = (row(y - d), row(y + d));
+        if odd {
+            for ((ov, &l), &hv) in out.iter_mut().zip(lo).zip(hi) {
+                *ov += c * (hv - l);
+            }
+        } else {
+            for ((ov, &l), &hv) in out.iter_mut().zip(lo).zip(hi) {
+                *ov += c * (hv + l);
+            }
+        }
+    }
+}
+
 /// Correlates every row with `taps` (odd length, even or odd symmetry), clamp-to-edge.
 fn rows(src: &Plane, taps: &[f32], odd: bool) -> Plane {
     let r = taps.len() / 2;
     let w = src.width;
     let mut out = Plane::zeros(w, src.height);
-    let mut buf = vec![0.0f32; w + 2 * r];
+    let mut buf = Vec::with_capacity(w + 2 * r);
     for y in 0..src.height {
-        let row = &src.data[y * w..(y + 1) * w];
-        for (i, b) in buf.iter_mut().enumerate() {
-            *b = row[(i as i64 - r as i64).clamp(0, w as i64 - 1) as usize];
-        }
+        fill_clamped(&src.data[y * w..(y + 1) * w], -(r as i64), w + 2 * r, &mut buf);
         correlate_into(&mut out.data[y * w..(y + 1) * w], &buf, taps, odd);
     }
     out
@@ -117,32 +179,10 @@ fn rows(src: &Plane, taps: &[f32], odd: bool) -> Plane {
 
 /// Correlates every column with `taps` (odd length, even or odd symmetry), clamp-to-edge.
 fn cols(src: &Plane, taps: &[f32], odd: bool) -> Plane {
-    let r = taps.len() as i64 / 2;
-    let (w, h) = (src.width, src.height);
-    let mut out = Plane::zeros(w, h);
-    let row = |y: i64| {
-        let yy = y.clamp(0, h as i64 - 1) as usize;
-        &src.data[yy * w..(yy + 1) * w]
-    };
-    for y in 0..h as i64 {
-        let o = &mut out.data[y as usize * w..(y as usize + 1) * w];
-        let c0 = taps[r as usize];
-        for (ov, &v) in o.iter_mut().zip(row(y)) {
-            *ov = c0 * v;
-        }
-        for d in 1..=r {
-            let c = taps[(r + d) as usize];
-            let (lo, hi) = (row(y - d), row(y + d));
-            if odd {
-                for ((ov, &l), &hv) in o.iter_mut().zip(lo).zip(hi) {
-                    *ov += c * (hv - l);
-                }
-            } else {
-                for ((ov, &l), &hv) in o.iter_mut().zip(lo).zip(hi) {
-                    *ov += c * (hv + l);
-                }
-            }
-        }
+    let w = src.width;
+    let mut out = Plane::zeros(w, src.height);
+    for (y, o) in out.data.chunks_exact_mut(w).enumerate() {
+        column_at(&src.data, w, y as i64, taps, odd, o);
     }
     out
 }
@@ -170,11 +210,11 @@ pub fn derivatives_direct(src: &Plane, sigma: f64) -> Derivatives {
 }
 
 /// Direct (non-separable) convolution with the rotated Gaussian derivative G_d^θ of order
-/// `order` (1 or 2), clamp-to-edge. Slow (cost ∝ σ²); the reference the steering is checked
-/// against.
+/// `order` (1 or 2), sampled analytically on the square of radius ⌈5σ⌉, clamp-to-edge. Slow
+/// (cost ∝ σ²); the reference the steering is checked against.
 pub fn oriented_derivative_direct(src: &Plane, sigma: f64, order: usize, theta: f64) -> Plane {
-    let sigma = if sigma.is_finite() { sigma.max(0.25) } else { 0.25 };
-    let r = (4.0 * sigma).ceil().max(1.0) as i64;
+    let sigma = clamp_sigma(sigma);
+    let r = kernel_radius(sigma) as i64;
     let s2 = sigma * sigma;
     let norm = 1.0 / (std::f64::consts::TAU * s2);
     let (c, s) = (theta.cos(), theta.sin());
@@ -203,128 +243,6 @@ pub fn oriented_derivative_direct(src: &Plane, sigma: f64, order: usize, theta: 
         }
     }
     out
-}
-
-/// Takes every second sample in both directions: sample j of the result is sample 2j.
-fn decimate(src: &Plane) -> Plane {
-    let (w, h) = (src.width.div_ceil(2), src.height.div_ceil(2));
-    let mut out = Plane::zeros(w, h);
-    for y in 0..h {
-        for x in 0..w {
-            out.data[y * w + x] = src.data[2 * y * src.width + 2 * x];
-        }
-    }
-    out
-}
-
-/// Cubic (Catmull–Rom) upsampling of a pyramid plane of level `k` (sample j ↔ original
-/// pixel 2ᵏ (j − off)) to `width` × `height`, clamp-to-edge; separable, rows first.
-fn upsample(src: &Plane, k: u32, off: f32, width: usize, height: usize) -> Plane {
-    let f = 1.0 / (1u32 << k) as f32;
-    let xs: Vec<([usize; 4], [f32; 4])> = (0..width).map(|x| cubic_taps(x as f32 * f + off, src.width)).collect();
-    let mut tmp = Plane::zeros(width, src.height);
-    for y in 0..src.height {
-        let row = &src.data[y * src.width..(y + 1) * src.width];
-        for (o, (ix, wx)) in tmp.data[y * width..(y + 1) * width].iter_mut().zip(&xs) {
-            *o = wx[0] * row[ix[0]] + wx[1] * row[ix[1]] + wx[2] * row[ix[2]] + wx[3] * row[ix[3]];
-        }
-    }
-    let mut out = Plane::zeros(width, height);
-    for y in 0..height {
-        let (iy, wy) = cubic_taps(y as f32 * f + off, src.height);
-        let o = &mut out.data[y * width..(y + 1) * width];
-        for (t, &wt) in iy.iter().zip(&wy) {
-            for (ov, &v) in o.iter_mut().zip(&tmp.data[t * width..(t + 1) * width]) {
-                *ov += wt * v;
-            }
-        }
-    }
-    out
-}
-
-/// Catmull–Rom sample indices (clamped to 0..n) and weights at coordinate `t`.
-fn cubic_taps(t: f32, n: usize) -> ([usize; 4], [f32; 4]) {
-    let i = t.floor();
-    let u = t - i;
-    let idx = [-1i64, 0, 1, 2].map(|d| (i as i64 + d).clamp(0, n as i64 - 1) as usize);
-    let (u2, u3) = (u * u, u * u * u);
-    let w = [
-        0.5 * (-u3 + 2.0 * u2 - u),
-        0.5 * (3.0 * u3 - 5.0 * u2 + 2.0),
-        0.5 * (-3.0 * u3 + 4.0 * u2 + u),
-        0.5 * (u3 - u2),
-    ];
-    (idx, w)
-}
-
-/// A Gaussian pyramid for scale-independent filtering cost.
-///
-/// Level k (k ≥ 1) is the image blurred to σ = 2ᵏ original pixels (1 pixel of its own grid)
-/// and decimated by 2ᵏ. A response at scale σ is computed on the coarsest level k with
-/// σ ≥ 2ᵏ⁺¹ using the exact residual σ_r = √((σ/2ᵏ)² − 1) (Gaussians compose in variance),
-/// rescaled by 2⁻ᵏᵈ for derivative order d and upsampled bilinearly. The residual kernels
-/// stay between √3 and √7 level pixels, so the work per level is bounded and the total is
-/// a geometric series in the image area. Aliasing at decimation is below 1 % (the
-/// pre-decimation blur of 2 level pixels attenuates the new Nyquist frequency by e^{−π²/2}).
-#[derive(Debug, Clone)]
-pub struct Pyramid {
-    /// Level 0 is the unpadded image; levels k ≥ 1 are built from it padded by `pad` pixels
-    /// of clamp-to-edge extension on every side, so that the coarse levels see the same
-    /// border extension as direct filtering (pad is a multiple of 2ᵏ for every level).
-    levels: Vec<Plane>,
-    pad: usize,
-}
-
-/// Clamp-to-edge extension of `src` by `pad` pixels on every side.
-fn pad_clamped(src: &Plane, pad: usize) -> Plane {
-    let (w, h) = (src.width + 2 * pad, src.height + 2 * pad);
-    let mut out = Plane::zeros(w, h);
-    for y in 0..h {
-        for x in 0..w {
-            out.data[y * w + x] = src.at_clamped(x as i64 - pad as i64, y as i64 - pad as i64);
-        }
-    }
-    out
-}
-
-impl Pyramid {
-    /// Builds coarser levels while the image side at that level stays at least 8 samples.
-    pub fn new(src: &Plane) -> Self {
-        let mut k_max = 0;
-        while src.width.min(src.height) >> (k_max + 1) >= 8 {
-            k_max += 1;
-        }
-        let pad = (2usize << k_max).min(64).max(1 << k_max);
-        let mut levels = vec![src.clone()];
-        let mut prev = pad_clamped(src, pad);
-        for k in 1..=k_max {
-            let add = if k == 1 { 2.0 } else { 3f64.sqrt() };
-            prev = decimate(&blur(&prev, add));
-            levels.push(prev.clone());
-        }
-        Self { levels, pad }
-    }
-
-    /// The five basis responses at `sigma` (original pixels), at full resolution.
-    pub fn derivatives(&self, sigma: f64) -> Derivatives {
-        let full = &self.levels[0];
-        let wanted = if sigma < 4.0 { 0 } else { (sigma / 2.0).log2().floor() as usize };
-        let k = wanted.min(self.levels.len() - 1);
-        if k == 0 {
-            return derivatives_direct(full, sigma);
-        }
-        let f = (1u32 << k) as f64;
-        let resid = ((sigma / f).powi(2) - 1.0).max(0.25).sqrt();
-        let d = derivatives_direct(&self.levels[k], resid);
-        let [a, b, c, e, g] = d.planes;
-        let off = (self.pad >> k) as f32;
-        let scale = |mut p: Plane, order: i32| {
-            let m = f.powi(-order) as f32;
-            p.data.iter_mut().for_each(|v| *v *= m); // on the coarse grid: fewer samples
-            upsample(&p, k as u32, off, full.width, full.height)
-        };
-        Derivatives { sigma, planes: [scale(a, 1), scale(b, 1), scale(c, 2), scale(e, 2), scale(g, 2)] }
-    }
 }
 
 /// First-derivative response steered to θ (Eq. 3.8): cos θ I_x + sin θ I_y.

@@ -6,7 +6,8 @@ use thiserror::Error;
 use super::features::{edgel_vector, texel_vector, PrimitiveKind};
 use super::filters::Plane;
 use super::params::VisionParams;
-use super::salient::{edgels, project_edges, texels, SalientKind, SalientPoint};
+use super::pyramid::FilterScratch;
+use super::salient::{salient_points, SalientKind, SalientPoint, SalientScratch};
 use super::scale_space::{scale_count, ScaleSpace};
 use crate::params::ParamError;
 
@@ -32,20 +33,58 @@ pub struct Measurements {
     own: Vec<Vec<f64>>,
 }
 
-impl Measurements {
-    /// Computes the scale space (σ from σ_0 up to `max_sigma_fraction` of the smaller side, at
-    /// half-octave steps) and extracts the salient edgels and texels.
-    pub fn new(image: &image::GrayImage, params: &VisionParams) -> Result<Self, VisionError> {
+/// Scratch memory for measuring images (rapier-style: the pipeline owns the scratch, the
+/// image and parameters are passed in): the image plane, the pyramid and filter planes and
+/// the salient-point planes, grown to the largest image seen and reused, so that measuring a
+/// stream of images does not reallocate them. Results never depend on what a workspace held
+/// before: every buffer is overwritten before it is read.
+#[derive(Debug, Clone, Default)]
+pub struct VisionWorkspace {
+    plane: Plane,
+    filters: FilterScratch,
+    salient: SalientScratch,
+}
+
+impl VisionWorkspace {
+    /// An empty workspace (buffers grow on first use).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Measures `image` (see [`Measurements::new`]) with this workspace's scratch memory.
+    pub fn measure(&mut self, image: &image::GrayImage, params: &VisionParams) -> Result<Measurements, VisionError> {
         params.validate()?;
         if image.width() < 8 || image.height() < 8 {
             return Err(VisionError::TooSmall(image.width(), image.height()));
         }
-        let plane = Plane::from_gray(image);
+        self.plane.width = image.width() as usize;
+        self.plane.height = image.height() as usize;
+        self.plane.data.clear();
+        self.plane.data.extend(image.as_raw().iter().map(|&v| v as f32 / 255.0));
         let max_sigma = params.max_sigma_fraction * image.width().min(image.height()) as f64;
-        let space = ScaleSpace::new(&plane, params.sigma_0, scale_count(params.sigma_0, max_sigma));
-        let proj = project_edges(&space);
-        let mut points = edgels(&space, &proj, params);
-        points.extend(texels(&space, &proj, params));
+        let mut space = ScaleSpace::default();
+        space.recompute(&self.plane, params.sigma_0, scale_count(params.sigma_0, max_sigma), &mut self.filters);
+        let points = salient_points(&space, params, &mut self.salient);
+        Ok(Measurements::from_points(space, points))
+    }
+}
+
+thread_local! {
+    static WORKSPACE: std::cell::RefCell<VisionWorkspace> = std::cell::RefCell::new(VisionWorkspace::new());
+}
+
+impl Measurements {
+    /// Computes the scale space (σ from σ_0 up to `max_sigma_fraction` of the smaller side, at
+    /// half-octave steps) and extracts the salient edgels and texels. Uses a workspace private
+    /// to the calling thread ([`VisionWorkspace::measure`] with one's own is the same).
+    pub fn new(image: &image::GrayImage, params: &VisionParams) -> Result<Self, VisionError> {
+        WORKSPACE.with(|ws| match ws.try_borrow_mut() {
+            Ok(mut ws) => ws.measure(image, params),
+            Err(_) => VisionWorkspace::new().measure(image, params),
+        })
+    }
+
+    fn from_points(space: ScaleSpace, points: Vec<SalientPoint>) -> Self {
         let mut m = Self { space, points, edgels: Vec::new(), texels: Vec::new(), own: Vec::new() };
         for (i, p) in m.points.iter().enumerate() {
             let v = match PrimitiveKind::of(p.kind) {
@@ -60,7 +99,7 @@ impl Measurements {
             };
             m.own.push(v);
         }
-        Ok(m)
+        m
     }
 
     /// The scale space.

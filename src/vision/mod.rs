@@ -8,8 +8,10 @@
 //! Choices beyond, or different from, the dissertation (each documented where it is made):
 //! - responses are scale-normalised (σᵈ I_d, γ = 1) before they enter feature vectors, so
 //!   texel vectors mixing orders and scales are comparable across zoom (`scale_space`);
-//! - scales σ ≥ 4 px are filtered on a padded Gaussian pyramid with exact residual σ and
-//!   cubic upsampling (≤ 2.5 % of the response range from direct convolution; `filters`);
+//! - kernels reach to 5σ and are renormalised; scales σ ≥ 4 px are filtered on a Gaussian
+//!   pyramid with exact clamp-to-edge borders, exact residual σ and cubic B-spline
+//!   upsampling (`filters`, `pyramid`; accuracy against full Gaussian derivatives in
+//!   docs/algorithms.md §6);
 //! - border rule: clamp-to-edge extension; salient points are kept only where their support
 //!   disc (radius σ) lies inside the image (`salient`);
 //! - salient positions and scales are refined to sub-pixel / sub-level precision by parabolas;
@@ -24,12 +26,13 @@ pub mod filters;
 pub mod generate;
 pub mod measurements;
 pub mod params;
+pub mod pyramid;
 pub mod salient;
 pub mod scale_space;
 
 pub use compound::{Feature, FeatureMatch, Link, Placement, Primitive};
 pub use features::PrimitiveKind;
 pub use generate::{expand_feature, sample_feature};
-pub use measurements::{Measurements, VisionError};
+pub use measurements::{Measurements, VisionError, VisionWorkspace};
 pub use params::VisionParams;
 pub use salient::{SalientKind, SalientPoint};

@@ -41,7 +41,7 @@ pub struct SalientPoint {
 }
 
 /// The scale-space projection of s_edge: per pixel the maximum over σ and its level.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct EdgeProjection {
     /// max_σ s_edge per pixel.
     pub value: Vec<f32>,
@@ -49,11 +49,30 @@ pub struct EdgeProjection {
     pub level: Vec<u8>,
 }
 
+/// Scratch memory of salient-point extraction, reused across images: the projection, the
+/// per-level s_blob and s_corner planes and a sorting buffer.
+#[derive(Debug, Clone, Default)]
+pub struct SalientScratch {
+    proj: EdgeProjection,
+    blob: Vec<Vec<f32>>,
+    corner: Vec<Vec<f32>>,
+    sorted: Vec<f32>,
+}
+
 /// Projects s_edge onto the image plane (maximum over the scales, remembering the arg-max).
 pub fn project_edges(ss: &ScaleSpace) -> EdgeProjection {
+    let mut proj = EdgeProjection::default();
+    project_into(ss, &mut proj);
+    proj
+}
+
+fn project_into(ss: &ScaleSpace, proj: &mut EdgeProjection) {
     let n = ss.width() * ss.height();
-    let mut value = vec![f32::NEG_INFINITY; n];
-    let mut level = vec![0u8; n];
+    let (value, level) = (&mut proj.value, &mut proj.level);
+    value.clear();
+    value.resize(n, f32::NEG_INFINITY);
+    level.clear();
+    level.resize(n, 0);
     // Compare squared values (s_edge² = |σ∇I|² / σ), one square root per pixel at the end.
     for (l, &sigma) in ss.sigmas().iter().enumerate() {
         let inv = 1.0 / sigma as f32;
@@ -66,7 +85,16 @@ pub fn project_edges(ss: &ScaleSpace) -> EdgeProjection {
         }
     }
     value.iter_mut().for_each(|v| *v = v.max(0.0).sqrt());
-    EdgeProjection { value, level }
+}
+
+/// All salient points of a scale space, edgels first, then blobs and corners (as
+/// [`edgels`] followed by [`texels`]), with `scratch` for the intermediate planes.
+pub fn salient_points(ss: &ScaleSpace, p: &VisionParams, scratch: &mut SalientScratch) -> Vec<SalientPoint> {
+    project_into(ss, &mut scratch.proj);
+    let mut out = edgels_with(ss, &scratch.proj, p, &mut scratch.sorted);
+    texel_planes(ss, &mut scratch.blob, &mut scratch.corner);
+    out.extend(texels_from(ss, &scratch.proj, &scratch.blob, &scratch.corner, p));
+    out
 }
 
 /// Vertex offset of the parabola through (−1, a), (0, b), (1, c), clamped to ±½.
@@ -105,13 +133,18 @@ fn sigma_at(ss: &ScaleSpace, t: f64) -> f64 {
 /// max(edgel_threshold · max, edgel_noise_factor · median), strongest first, at most
 /// `max_edgels`.
 pub fn edgels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<SalientPoint> {
+    edgels_with(ss, proj, p, &mut Vec::new())
+}
+
+fn edgels_with(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams, sorted: &mut Vec<f32>) -> Vec<SalientPoint> {
     let (w, h) = (ss.width(), ss.height());
     let margin = p.border_margin.max(1.0).ceil() as usize;
     if w <= 2 * margin || h <= 2 * margin {
         return Vec::new();
     }
     let vmax = proj.value.iter().cloned().fold(0.0f32, f32::max) as f64;
-    let mut sorted = proj.value.clone();
+    sorted.clear();
+    sorted.extend_from_slice(&proj.value);
     let mid = sorted.len() / 2;
     let median = *sorted.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1 as f64;
     let thr = (p.edgel_threshold * vmax).max(p.edgel_noise_factor * median).max(0.4 * p.min_contrast);
@@ -230,22 +263,36 @@ fn scale_space_maxima(
 /// (Chomat's rule). Where two maxima project onto the same pixel the larger-scale
 /// one is nudged by one pixel. Strongest first per kind, at most `max_texels` in all.
 pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<SalientPoint> {
-    let margin = p.border_margin.max(1.0).ceil() as usize;
+    let (mut blob, mut corner) = (Vec::new(), Vec::new());
+    texel_planes(ss, &mut blob, &mut corner);
+    texels_from(ss, proj, &blob, &corner, p)
+}
+
+/// s_blob and s_corner of every level, into reused planes.
+fn texel_planes(ss: &ScaleSpace, blob: &mut Vec<Vec<f32>>, corner: &mut Vec<Vec<f32>>) {
     let n = ss.sigmas().len();
-    let (mut blob, mut corner) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    for l in 0..n {
+    blob.resize_with(n, Vec::new);
+    corner.resize_with(n, Vec::new);
+    for ((l, bl), co) in (0..n).zip(blob.iter_mut()).zip(corner.iter_mut()) {
         let lev = ss.level(l);
-        let (mut bl, mut co) = (Vec::with_capacity(lev.len()), Vec::with_capacity(lev.len()));
-        for r in lev {
-            bl.push(s_blob(r));
-            co.push(s_corner(r));
-        }
-        blob.push(bl);
-        corner.push(co);
+        bl.clear();
+        bl.extend(lev.iter().map(s_blob));
+        co.clear();
+        co.extend(lev.iter().map(s_corner));
     }
-    let mut b = scale_space_maxima(ss, &blob, p.blob_threshold, 0.5 * p.min_contrast, margin, SalientKind::Blob);
+}
+
+fn texels_from(
+    ss: &ScaleSpace,
+    proj: &EdgeProjection,
+    blob: &[Vec<f32>],
+    corner: &[Vec<f32>],
+    p: &VisionParams,
+) -> Vec<SalientPoint> {
+    let margin = p.border_margin.max(1.0).ceil() as usize;
+    let mut b = scale_space_maxima(ss, blob, p.blob_threshold, 0.5 * p.min_contrast, margin, SalientKind::Blob);
     let mut c =
-        scale_space_maxima(ss, &corner, p.corner_threshold, 0.03 * p.min_contrast.powi(3), margin, SalientKind::Corner);
+        scale_space_maxima(ss, corner, p.corner_threshold, 0.03 * p.min_contrast.powi(3), margin, SalientKind::Corner);
     b.retain(|q| supported(ss, q, p.border_margin));
     c.retain(|q| supported(ss, q, p.border_margin));
     // Share the budget in proportion to the counts, strongest of each kind first.

@@ -5,7 +5,8 @@
 //! structure zoomed by a factor s yields the same numbers at scale sσ; this is what makes the
 //! feature vectors scale-invariant and interpolation between scale levels meaningful.
 
-use super::filters::{Plane, Pyramid};
+use super::filters::{Derivatives, Plane};
+use super::pyramid::{FilterScratch, RowSink};
 
 /// The number of half-octave scales σ_0 2^{i/2} that stay at or below `max_sigma` (at least 3,
 /// so that scale-space maxima can be strictly enclosed).
@@ -16,7 +17,7 @@ pub fn scale_count(sigma_0: f64, max_sigma: f64) -> usize {
 
 /// Scale-normalised basis responses at every scale: per level, per pixel
 /// [σ I_x, σ I_y, σ² I_xx, σ² I_xy, σ² I_yy].
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct ScaleSpace {
     width: usize,
     height: usize,
@@ -25,25 +26,66 @@ pub struct ScaleSpace {
     levels: Vec<Vec<[f32; 5]>>,
 }
 
+/// Writes the five rows of a scale into one level, interleaved per pixel.
+struct Interleave<'a> {
+    width: usize,
+    out: &'a mut [[f32; 5]],
+}
+
+impl RowSink for Interleave<'_> {
+    fn row(&mut self, y: usize, p: [&[f32]; 5]) {
+        let o = &mut self.out[y * self.width..(y + 1) * self.width];
+        for (x, v) in o.iter_mut().enumerate() {
+            *v = [p[0][x], p[1][x], p[2][x], p[3][x], p[4][x]];
+        }
+    }
+}
+
+/// Collects the five rows of a scale into planes.
+struct Planes(Derivatives);
+
+impl RowSink for Planes {
+    fn row(&mut self, y: usize, p: [&[f32]; 5]) {
+        for (plane, row) in self.0.planes.iter_mut().zip(p) {
+            let w = plane.width;
+            plane.data[y * w..(y + 1) * w].copy_from_slice(row);
+        }
+    }
+}
+
+/// The five raw basis responses at `sigma`, computed as the scale space computes them: by
+/// direct convolution below σ = 4, on the pyramid (`pyramid`) from σ = 4 on.
+pub fn derivatives(plane: &Plane, sigma: f64) -> Derivatives {
+    let mut scratch = FilterScratch::default();
+    scratch.build_pyramid(plane);
+    let z = Plane::zeros(plane.width, plane.height);
+    let mut sink = Planes(Derivatives { sigma, planes: std::array::from_fn(|_| z.clone()) });
+    scratch.filter_scale(sigma, 1.0, &mut sink);
+    sink.0
+}
+
 impl ScaleSpace {
     /// Filters `plane` at σ_i = σ_0 2^{i/2}, i = 0..n.
     pub fn new(plane: &Plane, sigma_0: f64, n: usize) -> Self {
-        let pyr = Pyramid::new(plane);
-        let sigmas: Vec<f64> = (0..n).map(|i| sigma_0 * 2f64.powf(i as f64 / 2.0)).collect();
-        let levels = sigmas
-            .iter()
-            .map(|&s| {
-                let d = pyr.derivatives(s);
-                let (s1, s2) = (s as f32, (s * s) as f32);
-                let [a, b, c, e, g] = &d.planes;
-                let mut out = Vec::with_capacity(a.data.len());
-                for ((((&a, &b), &c), &e), &g) in a.data.iter().zip(&b.data).zip(&c.data).zip(&e.data).zip(&g.data) {
-                    out.push([s1 * a, s1 * b, s2 * c, s2 * e, s2 * g]);
-                }
-                out
-            })
-            .collect();
-        Self { width: plane.width, height: plane.height, sigma_0, sigmas, levels }
+        let mut s = Self::default();
+        s.recompute(plane, sigma_0, n, &mut FilterScratch::default());
+        s
+    }
+
+    /// As [`Self::new`], into this scale space's own memory and with `scratch` for the
+    /// intermediate planes, so that filtering a stream of images allocates nothing once the
+    /// buffers have grown to the image size. The result does not depend on what the buffers
+    /// held before.
+    pub fn recompute(&mut self, plane: &Plane, sigma_0: f64, n: usize, scratch: &mut FilterScratch) {
+        (self.width, self.height, self.sigma_0) = (plane.width, plane.height, sigma_0);
+        self.sigmas.clear();
+        self.sigmas.extend((0..n).map(|i| sigma_0 * 2f64.powf(i as f64 / 2.0)));
+        self.levels.resize_with(n, Vec::new);
+        scratch.build_pyramid(plane);
+        for (lev, &s) in self.levels.iter_mut().zip(&self.sigmas) {
+            lev.resize(plane.data.len(), [0.0; 5]);
+            scratch.filter_scale(s, s, &mut Interleave { width: plane.width, out: lev });
+        }
     }
 
     /// Image columns.
