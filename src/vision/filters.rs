@@ -131,9 +131,15 @@ pub(crate) fn correlate_into(out: &mut [f32], src: &[f32], taps: &[f32], odd: bo
 
 /// Fills `buf` with row[clamp(start + i)] for i in 0..len.
 pub(crate) fn fill_clamped(row: &[f32], start: i64, len: usize, buf: &mut Vec<f32>) {
-    let last = row.len() as i64 - 1;
+    let n = row.len() as i64;
+    let end = start + len as i64;
     buf.clear();
-    buf.extend((0..len as i64).map(|i| row[(start + i).clamp(0, last) as usize]));
+    // Left extension, the row itself, right extension.
+    let left = (0.min(end) - start).max(0) as usize;
+    buf.extend(std::iter::repeat_n(row[0], left));
+    let (a, b) = (start.clamp(0, n), end.clamp(0, n));
+    buf.extend_from_slice(&row[a as usize..b.max(a) as usize]);
+    buf.resize(len, row[row.len() - 1]);
 }
 
 /// Correlates the column signal of a `w`-wide plane `src` (rows clamped to its height) at

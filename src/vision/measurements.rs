@@ -7,7 +7,7 @@ use super::features::{edgel_vector, texel_vector, PrimitiveKind};
 use super::filters::Plane;
 use super::params::VisionParams;
 use super::pyramid::FilterScratch;
-use super::salient::{salient_points, SalientKind, SalientPoint, SalientScratch};
+use super::salient::{SalientKind, SalientPoint, SalientScratch};
 use super::scale_space::{scale_count, ScaleSpace};
 use crate::params::ParamError;
 
@@ -62,9 +62,15 @@ impl VisionWorkspace {
         self.plane.data.clear();
         self.plane.data.extend(image.as_raw().iter().map(|&v| v as f32 / 255.0));
         let max_sigma = params.max_sigma_fraction * image.width().min(image.height()) as f64;
+        let n = scale_count(params.sigma_0, max_sigma);
         let mut space = ScaleSpace::default();
-        space.recompute(&self.plane, params.sigma_0, scale_count(params.sigma_0, max_sigma), &mut self.filters);
-        let points = salient_points(&space, params, &mut self.salient);
+        let sal = &mut self.salient;
+        sal.begin(n, self.plane.width, self.plane.height);
+        let sigmas: Vec<f64> = (0..n).map(|i| params.sigma_0 * 2f64.powf(i as f64 / 2.0)).collect();
+        space.recompute_with(&self.plane, params.sigma_0, n, &mut self.filters, |l, y, row| {
+            sal.absorb(l, sigmas[l], y, row)
+        });
+        let points = sal.finish(&space, params);
         Ok(Measurements::from_points(space, points))
     }
 }

@@ -27,6 +27,7 @@ pub mod generate;
 pub mod measurements;
 pub mod params;
 pub mod pyramid;
+pub mod saliency;
 pub mod salient;
 pub mod scale_space;
 

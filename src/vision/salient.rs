@@ -10,7 +10,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::params::VisionParams;
-use super::scale_space::{s_blob, s_corner, s_edge, ScaleSpace};
+pub use super::saliency::SalientScratch;
+use super::scale_space::{s_edge, ScaleSpace};
 
 /// The type of a salient point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -47,54 +48,22 @@ pub struct EdgeProjection {
     pub value: Vec<f32>,
     /// The level index attaining it.
     pub level: Vec<u8>,
-}
-
-/// Scratch memory of salient-point extraction, reused across images: the projection, the
-/// per-level s_blob and s_corner planes and a sorting buffer.
-#[derive(Debug, Clone, Default)]
-pub struct SalientScratch {
-    proj: EdgeProjection,
-    blob: Vec<Vec<f32>>,
-    corner: Vec<Vec<f32>>,
-    sorted: Vec<f32>,
+    /// The largest value (0 when all are smaller).
+    pub max: f32,
 }
 
 /// Projects s_edge onto the image plane (maximum over the scales, remembering the arg-max).
 pub fn project_edges(ss: &ScaleSpace) -> EdgeProjection {
-    let mut proj = EdgeProjection::default();
-    project_into(ss, &mut proj);
-    proj
-}
-
-fn project_into(ss: &ScaleSpace, proj: &mut EdgeProjection) {
-    let n = ss.width() * ss.height();
-    let (value, level) = (&mut proj.value, &mut proj.level);
-    value.clear();
-    value.resize(n, f32::NEG_INFINITY);
-    level.clear();
-    level.resize(n, 0);
-    // Compare squared values (s_edge² = |σ∇I|² / σ), one square root per pixel at the end.
-    for (l, &sigma) in ss.sigmas().iter().enumerate() {
-        let inv = 1.0 / sigma as f32;
-        for ((r, v), lv) in ss.level(l).iter().zip(value.iter_mut()).zip(level.iter_mut()) {
-            let e2 = (r[0] * r[0] + r[1] * r[1]) * inv;
-            if e2 > *v {
-                *v = e2;
-                *lv = l as u8;
-            }
-        }
-    }
-    value.iter_mut().for_each(|v| *v = v.max(0.0).sqrt());
+    let mut sc = SalientScratch::default();
+    sc.absorb_all(ss);
+    sc.finish_projection().clone()
 }
 
 /// All salient points of a scale space, edgels first, then blobs and corners (as
 /// [`edgels`] followed by [`texels`]), with `scratch` for the intermediate planes.
 pub fn salient_points(ss: &ScaleSpace, p: &VisionParams, scratch: &mut SalientScratch) -> Vec<SalientPoint> {
-    project_into(ss, &mut scratch.proj);
-    let mut out = edgels_with(ss, &scratch.proj, p, &mut scratch.sorted);
-    texel_planes(ss, &mut scratch.blob, &mut scratch.corner);
-    out.extend(texels_from(ss, &scratch.proj, &scratch.blob, &scratch.corner, p));
-    out
+    scratch.absorb_all(ss);
+    scratch.finish(ss, p)
 }
 
 /// Vertex offset of the parabola through (−1, a), (0, b), (1, c), clamped to ±½.
@@ -136,13 +105,18 @@ pub fn edgels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<S
     edgels_with(ss, proj, p, &mut Vec::new())
 }
 
-fn edgels_with(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams, sorted: &mut Vec<f32>) -> Vec<SalientPoint> {
+pub(crate) fn edgels_with(
+    ss: &ScaleSpace,
+    proj: &EdgeProjection,
+    p: &VisionParams,
+    sorted: &mut Vec<f32>,
+) -> Vec<SalientPoint> {
     let (w, h) = (ss.width(), ss.height());
     let margin = p.border_margin.max(1.0).ceil() as usize;
     if w <= 2 * margin || h <= 2 * margin {
         return Vec::new();
     }
-    let vmax = proj.value.iter().cloned().fold(0.0f32, f32::max) as f64;
+    let vmax = proj.max as f64;
     sorted.clear();
     sorted.extend_from_slice(&proj.value);
     let mid = sorted.len() / 2;
@@ -199,7 +173,7 @@ fn strongest(mut pts: Vec<SalientPoint>, k: usize) -> Vec<SalientPoint> {
 /// broken by scan order), with sub-pixel and sub-level refinement.
 fn scale_space_maxima(
     ss: &ScaleSpace,
-    f: &[Vec<f32>],
+    (f, vmax): (&[Vec<f32>], f32),
     rel_threshold: f64,
     floor: f64,
     margin: usize,
@@ -210,7 +184,6 @@ fn scale_space_maxima(
     if n < 3 || w <= 2 * margin || h <= 2 * margin {
         return out;
     }
-    let vmax = f[1..n - 1].iter().flat_map(|l| l.iter()).cloned().fold(0.0f32, f32::max);
     let thr = (rel_threshold as f32 * vmax).max(floor as f32).max(f32::MIN_POSITIVE);
     for l in 1..n - 1 {
         for y in margin..h - margin {
@@ -263,30 +236,18 @@ fn scale_space_maxima(
 /// (Chomat's rule). Where two maxima project onto the same pixel the larger-scale
 /// one is nudged by one pixel. Strongest first per kind, at most `max_texels` in all.
 pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<SalientPoint> {
-    let (mut blob, mut corner) = (Vec::new(), Vec::new());
-    texel_planes(ss, &mut blob, &mut corner);
-    texels_from(ss, proj, &blob, &corner, p)
+    let mut sc = SalientScratch::default();
+    sc.absorb_all(ss);
+    texels_from(ss, proj, sc.blob(), sc.corner(), p)
 }
 
-/// s_blob and s_corner of every level, into reused planes.
-fn texel_planes(ss: &ScaleSpace, blob: &mut Vec<Vec<f32>>, corner: &mut Vec<Vec<f32>>) {
-    let n = ss.sigmas().len();
-    blob.resize_with(n, Vec::new);
-    corner.resize_with(n, Vec::new);
-    for ((l, bl), co) in (0..n).zip(blob.iter_mut()).zip(corner.iter_mut()) {
-        let lev = ss.level(l);
-        bl.clear();
-        bl.extend(lev.iter().map(s_blob));
-        co.clear();
-        co.extend(lev.iter().map(s_corner));
-    }
-}
-
-fn texels_from(
+/// Texels from precomputed planes: per scale function its per-level values and the largest
+/// value over the inner levels 1..n−1.
+pub(crate) fn texels_from(
     ss: &ScaleSpace,
     proj: &EdgeProjection,
-    blob: &[Vec<f32>],
-    corner: &[Vec<f32>],
+    blob: (&[Vec<f32>], f32),
+    corner: (&[Vec<f32>], f32),
     p: &VisionParams,
 ) -> Vec<SalientPoint> {
     let margin = p.border_margin.max(1.0).ceil() as usize;

@@ -26,18 +26,20 @@ pub struct ScaleSpace {
     levels: Vec<Vec<[f32; 5]>>,
 }
 
-/// Writes the five rows of a scale into one level, interleaved per pixel.
-struct Interleave<'a> {
-    width: usize,
-    out: &'a mut [[f32; 5]],
+/// Appends the five rows of a scale to one level, interleaved per pixel, and hands each
+/// finished row on.
+struct Interleave<'a, F> {
+    level: usize,
+    out: &'a mut Vec<[f32; 5]>,
+    each_row: &'a mut F,
 }
 
-impl RowSink for Interleave<'_> {
+impl<F: FnMut(usize, usize, [&[f32]; 5])> RowSink for Interleave<'_, F> {
     fn row(&mut self, y: usize, p: [&[f32]; 5]) {
-        let o = &mut self.out[y * self.width..(y + 1) * self.width];
-        for (x, v) in o.iter_mut().enumerate() {
-            *v = [p[0][x], p[1][x], p[2][x], p[3][x], p[4][x]];
-        }
+        debug_assert_eq!(self.out.len(), y * p[0].len(), "rows arrive in order");
+        let px = p[0].iter().zip(p[1]).zip(p[2]).zip(p[3]).zip(p[4]);
+        self.out.extend(px.map(|((((&a, &b), &c), &d), &e)| [a, b, c, d, e]));
+        (self.each_row)(self.level, y, p);
     }
 }
 
@@ -77,14 +79,31 @@ impl ScaleSpace {
     /// buffers have grown to the image size. The result does not depend on what the buffers
     /// held before.
     pub fn recompute(&mut self, plane: &Plane, sigma_0: f64, n: usize, scratch: &mut FilterScratch) {
+        self.recompute_with(plane, sigma_0, n, scratch, |_, _, _| {});
+    }
+
+    /// As [`Self::recompute`], calling `each_row(level, y, bases)` with every row of every
+    /// level as soon as it is complete (levels in increasing order, rows top to bottom; one
+    /// slice per basis, as stored in [`Self::level`]), so that per-pixel work on the responses
+    /// can be done while they are in cache.
+    pub fn recompute_with(
+        &mut self,
+        plane: &Plane,
+        sigma_0: f64,
+        n: usize,
+        scratch: &mut FilterScratch,
+        mut each_row: impl FnMut(usize, usize, [&[f32]; 5]),
+    ) {
         (self.width, self.height, self.sigma_0) = (plane.width, plane.height, sigma_0);
         self.sigmas.clear();
         self.sigmas.extend((0..n).map(|i| sigma_0 * 2f64.powf(i as f64 / 2.0)));
         self.levels.resize_with(n, Vec::new);
+        self.levels.truncate(n);
         scratch.build_pyramid(plane);
-        for (lev, &s) in self.levels.iter_mut().zip(&self.sigmas) {
-            lev.resize(plane.data.len(), [0.0; 5]);
-            scratch.filter_scale(s, s, &mut Interleave { width: plane.width, out: lev });
+        for (l, (lev, &s)) in self.levels.iter_mut().zip(&self.sigmas).enumerate() {
+            lev.clear();
+            lev.reserve(plane.data.len());
+            scratch.filter_scale(s, s, &mut Interleave { level: l, out: lev, each_row: &mut each_row });
         }
     }
 
