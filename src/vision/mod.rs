@@ -26,6 +26,7 @@ pub mod filters;
 pub mod generate;
 pub mod measurements;
 pub mod params;
+mod passes;
 pub mod pyramid;
 pub mod saliency;
 pub mod salient;

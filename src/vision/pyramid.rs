@@ -22,6 +22,7 @@
 //! negligible after the residual filter (below 1e-5 of the response range).
 
 use super::filters::{column_at, correlate_into, fill_clamped, kernel_taps, Plane};
+use super::passes::{columns5, rows3};
 
 /// A plane on the positions x0..x0+w × y0..y0+h of its own level, read clamp-to-edge beyond.
 #[derive(Debug, Clone, Default)]
@@ -52,6 +53,7 @@ pub struct FilterScratch {
     up: [Vec<f32>; 5],
     out: [Vec<f32>; 5],
     xs: Vec<(usize, [f32; 4])>,
+    offs: Vec<(usize, usize)>,
 }
 
 /// The largest pyramid level: the smaller image side at that level stays at least 8 samples.
@@ -113,18 +115,17 @@ impl FilterScratch {
         let src = &self.levels[0];
         let (w, h) = (src.w, src.h);
         let r = taps[0].len() / 2;
-        for (d, plane) in self.rows.iter_mut().enumerate() {
-            plane.resize(w * h, 0.0);
-            for y in 0..h {
-                fill_clamped(&src.data[y * w..(y + 1) * w], -(r as i64), w + 2 * r, &mut self.buf);
-                correlate_into(&mut plane[y * w..(y + 1) * w], &self.buf, &taps[d], d == 1);
-            }
-        }
-        for o in self.out.iter_mut() {
-            o.resize(w, 0.0);
-        }
+        let t3 = [&taps[0][..], &taps[1], &taps[2]];
+        self.rows.iter_mut().for_each(|p| p.resize(w * h, 0.0));
         for y in 0..h {
-            columns(&self.rows, w, y as i64, &taps, &mut self.out);
+            fill_clamped(&src.data[y * w..(y + 1) * w], -(r as i64), w + 2 * r, &mut self.buf);
+            let at = y * w..(y + 1) * w;
+            rows3(&self.buf, t3, self.rows.each_mut().map(|p| &mut p[at.clone()]));
+        }
+        self.out.iter_mut().for_each(|o| o.resize(w, 0.0));
+        let planes = [&self.rows[0][..], &self.rows[1], &self.rows[2]];
+        for y in 0..h {
+            columns5(planes, w, y as i64, t3, &mut self.offs, self.out.each_mut().map(|o| &mut o[..]));
             sink.row(y, [&self.out[0], &self.out[1], &self.out[2], &self.out[3], &self.out[4]]);
         }
     }
@@ -142,21 +143,20 @@ impl FilterScratch {
         // Spline coefficients on level positions −1..=⌊(n−1)/2ᵏ⌋+2 cover every image pixel.
         let (cw, ch) = (((w - 1) >> k) + 4, ((h - 1) >> k) + 4);
         let r = taps[0].len() / 2;
-        for (d, plane) in self.rows.iter_mut().enumerate() {
-            plane.resize(lev.h * cw, 0.0);
-            for y in 0..lev.h {
-                let row = &lev.data[y * lev.w..(y + 1) * lev.w];
-                fill_clamped(row, -1 - lev.x0 - r as i64, cw + 2 * r, &mut self.buf);
-                correlate_into(&mut plane[y * cw..(y + 1) * cw], &self.buf, &taps[d], d == 1);
-            }
+        let t3 = [&taps[0][..], &taps[1], &taps[2]];
+        self.rows.iter_mut().for_each(|p| p.resize(lev.h * cw, 0.0));
+        for y in 0..lev.h {
+            let row = &lev.data[y * lev.w..(y + 1) * lev.w];
+            fill_clamped(row, -1 - lev.x0 - r as i64, cw + 2 * r, &mut self.buf);
+            let at = y * cw..(y + 1) * cw;
+            rows3(&self.buf, t3, self.rows.each_mut().map(|p| &mut p[at.clone()]));
         }
-        for c in self.coef.iter_mut() {
-            c.resize(ch * cw, 0.0);
-        }
+        self.coef.iter_mut().for_each(|c| c.resize(ch * cw, 0.0));
+        let planes = [&self.rows[0][..], &self.rows[1], &self.rows[2]];
         for j in 0..ch {
             let y = j as i64 - 1 - lev.y0;
-            let mut outs = self.coef.each_mut().map(|c| &mut c[j * cw..(j + 1) * cw]);
-            columns_into(&self.rows, cw, y, &taps, &mut outs);
+            let outs = self.coef.each_mut().map(|c| &mut c[j * cw..(j + 1) * cw]);
+            columns5(planes, cw, y, t3, &mut self.offs, outs);
         }
         self.upsample(k, cw, ch, sink);
     }
@@ -215,21 +215,6 @@ fn reduce(src: &Grid, g: &[f32], dst: &mut Grid, tmp: &mut Vec<f32>, buf: &mut V
     }
     for (j, o) in dst.data.chunks_exact_mut(dst.w).enumerate() {
         column_at(tmp, dst.w, 2 * (y0 + j as i64) - src.y0, g, false, o);
-    }
-}
-
-/// The five column passes of the separable bases from the row passes (smoothed, first and
-/// second x-derivative): I_x = (r1, g0), I_y = (r0, g1), I_xx = (r2, g0), I_xy = (r1, g1),
-/// I_yy = (r0, g2).
-fn columns(rows: &[Vec<f32>; 3], w: usize, y: i64, taps: &[Vec<f32>], out: &mut [Vec<f32>; 5]) {
-    let mut outs = out.each_mut().map(|o| &mut o[..]);
-    columns_into(rows, w, y, taps, &mut outs);
-}
-
-fn columns_into(rows: &[Vec<f32>; 3], w: usize, y: i64, taps: &[Vec<f32>], out: &mut [&mut [f32]; 5]) {
-    const PAIRS: [(usize, usize); 5] = [(1, 0), (0, 1), (2, 0), (1, 1), (0, 2)];
-    for (o, &(rx, dy)) in out.iter_mut().zip(&PAIRS) {
-        column_at(&rows[rx], w, y, &taps[dy], dy == 1, o);
     }
 }
 

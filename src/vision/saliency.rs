@@ -57,10 +57,10 @@ impl SalientScratch {
         let value = &mut self.proj.value[at.clone()];
         let level = &mut self.level[at.clone()];
         for (((v, lv), &a), &b) in value.iter_mut().zip(level.iter_mut()).zip(ix).zip(iy) {
-            let e2 = (a * a + b * b) * inv;
-            let take = e2 > *v;
-            *v = if take { e2 } else { *v };
-            *lv = if take { lf } else { *lv };
+            let (e2, old) = ((a * a + b * b) * inv, *v);
+            // Arithmetic selects (exact: small integers, and max of non-NaN values).
+            *lv += (lf - *lv) * ((e2 > old) as u32 as f32);
+            *v = e2.max(old);
         }
         let (blob, corner) = (&mut self.blob[l][at.clone()], &mut self.corner[l][at]);
         for ((b, &xx), &yy) in blob.iter_mut().zip(ixx).zip(iyy) {
