@@ -167,11 +167,15 @@ impl FilterScratch {
         let inv = 1.0 / (1u64 << k) as f32;
         self.xs.clear();
         self.xs.extend((0..w).map(|x| spline_taps(x, k, inv)));
+        // Pixels x = 2ᵏ j + p share the weights of phase p and read coefficients j..j+3.
+        let phases = &self.xs[..w.min(1 << k)];
         for (c, u) in self.coef.iter().zip(self.up.iter_mut()) {
             u.resize(ch * w, 0.0);
             for (crow, urow) in c.chunks_exact(cw).zip(u.chunks_exact_mut(w)) {
-                for (o, &(i, wt)) in urow.iter_mut().zip(&self.xs) {
-                    *o = wt[0] * crow[i] + wt[1] * crow[i + 1] + wt[2] * crow[i + 2] + wt[3] * crow[i + 3];
+                for (p, &(_, wt)) in phases.iter().enumerate() {
+                    for (o, cj) in urow[p..].iter_mut().step_by(1 << k).zip(crow.windows(4)) {
+                        *o = wt[0] * cj[0] + wt[1] * cj[1] + wt[2] * cj[2] + wt[3] * cj[3];
+                    }
                 }
             }
         }
@@ -181,9 +185,9 @@ impl FilterScratch {
         for y in 0..h {
             let (j, wt) = spline_taps(y, k, inv);
             for (u, o) in self.up.iter().zip(self.out.iter_mut()) {
-                let rows: [&[f32]; 4] = std::array::from_fn(|t| &u[(j + t) * w..(j + t + 1) * w]);
-                for (x, ov) in o.iter_mut().enumerate() {
-                    *ov = wt[0] * rows[0][x] + wt[1] * rows[1][x] + wt[2] * rows[2][x] + wt[3] * rows[3][x];
+                let [r0, r1, r2, r3]: [&[f32]; 4] = std::array::from_fn(|t| &u[(j + t) * w..(j + t + 1) * w]);
+                for ((((ov, &a), &b), &c), &d) in o.iter_mut().zip(r0).zip(r1).zip(r2).zip(r3) {
+                    *ov = wt[0] * a + wt[1] * b + wt[2] * c + wt[3] * d;
                 }
             }
             sink.row(y, [&self.out[0], &self.out[1], &self.out[2], &self.out[3], &self.out[4]]);

@@ -185,50 +185,67 @@ fn scale_space_maxima(
         return out;
     }
     let thr = (rel_threshold as f32 * vmax).max(floor as f32).max(f32::MIN_POSITIVE);
+    const CHUNK: usize = 16;
     for l in 1..n - 1 {
         for y in margin..h - margin {
-            'px: for x in margin..w - margin {
-                let i = y * w + x;
-                let v = f[l][i];
-                if v < thr {
+            let row = &f[l][y * w..(y + 1) * w];
+            for x0 in (margin..w - margin).step_by(CHUNK) {
+                // Most of a level is below the threshold: skip whole chunks (a count vectorises).
+                let end = (x0 + CHUNK).min(w - margin);
+                if row[x0..end].iter().filter(|&&v| v >= thr).count() == 0 {
                     continue;
                 }
-                // Cheap in-level rejection first; most candidates fail here.
-                let fl = &f[l];
-                if fl[i - 1] >= v || fl[i + 1] > v || fl[i - w] >= v || fl[i + w] > v {
-                    continue;
-                }
-                for dl in [0i64, -1, 1] {
-                    for dy in [-1i64, 0, 1] {
-                        for dx in [-1i64, 0, 1] {
-                            if dl == 0 && dy == 0 && dx == 0 {
-                                continue;
-                            }
-                            let j = ((y as i64 + dy) * w as i64 + x as i64 + dx) as usize;
-                            let u = f[(l as i64 + dl) as usize][j];
-                            let earlier = (dl, dy, dx) < (0, 0, 0);
-                            if u > v || (earlier && u == v) {
-                                continue 'px;
-                            }
-                        }
+                for x in x0..end {
+                    let i = y * w + x;
+                    let v = f[l][i];
+                    if v < thr || !is_maximum(f, l, i, w) {
+                        continue;
                     }
+                    let g = |k: usize, j: usize| f[k][j] as f64;
+                    let ox = parabola_offset(g(l, i - 1), v as f64, g(l, i + 1));
+                    let oy = parabola_offset(g(l, i - w), v as f64, g(l, i + w));
+                    let t = l as f64 + parabola_offset(g(l - 1, i), v as f64, g(l + 1, i));
+                    out.push(SalientPoint {
+                        kind,
+                        x: x as f64 + ox,
+                        y: y as f64 + oy,
+                        scale: sigma_at(ss, t),
+                        orientation: 0.0,
+                        strength: v as f64,
+                    });
                 }
-                let g = |k: usize, j: usize| f[k][j] as f64;
-                let ox = parabola_offset(g(l, i - 1), v as f64, g(l, i + 1));
-                let oy = parabola_offset(g(l, i - w), v as f64, g(l, i + w));
-                let t = l as f64 + parabola_offset(g(l - 1, i), v as f64, g(l + 1, i));
-                out.push(SalientPoint {
-                    kind,
-                    x: x as f64 + ox,
-                    y: y as f64 + oy,
-                    scale: sigma_at(ss, t),
-                    orientation: 0.0,
-                    strength: v as f64,
-                });
             }
         }
     }
     out
+}
+
+/// True when f[l][i] is the maximum of its 26-neighbourhood in (x, y, level): larger than
+/// every neighbour, and than those that come earlier in (level, row, column) order when
+/// equal (ties go to the first in scan order).
+fn is_maximum(f: &[Vec<f32>], l: usize, i: usize, w: usize) -> bool {
+    let v = f[l][i];
+    // Cheap in-level rejection first; most candidates fail here.
+    let fl = &f[l];
+    if fl[i - 1] >= v || fl[i + 1] > v || fl[i - w] >= v || fl[i + w] > v {
+        return false;
+    }
+    for dl in [0i64, -1, 1] {
+        for dy in [-1i64, 0, 1] {
+            for dx in [-1i64, 0, 1] {
+                if dl == 0 && dy == 0 && dx == 0 {
+                    continue;
+                }
+                let j = (i as i64 + dy * w as i64 + dx) as usize;
+                let u = f[(l as i64 + dl) as usize][j];
+                let earlier = (dl, dy, dx) < (0, 0, 0);
+                if u > v || (earlier && u == v) {
+                    return false;
+                }
+            }
+        }
+    }
+    true
 }
 
 /// Salient texels: the union of the projected scale-space maxima of s_blob and s_corner, each
