@@ -17,10 +17,10 @@ Files written (little-endian):
 
 The grid `coords` keeps the five border rows/columns on each side and every fifth one
 inside, so the border, where filtering rules differ most, is fully represented while the
-fixture stays small (about 220 KB).
+fixture stays small (about 240 KB).
 
 Usage: python3 tools/crosscheck/vision_reference.py [--out tests/fixtures/vision_scipy]
-Needs numpy and scipy (tools/crosscheck/install.sh --vision installs them); CI does not.
+Needs numpy and scipy (tools/crosscheck/install_vision.sh installs them); CI does not.
 """
 
 import argparse
@@ -32,7 +32,7 @@ try:
     import numpy as np
     from scipy import ndimage
 except ImportError:
-    print("numpy and scipy are needed: run tools/crosscheck/install.sh --vision", file=sys.stderr)
+    print("numpy and scipy are needed: run tools/crosscheck/install_vision.sh", file=sys.stderr)
     sys.exit(2)
 
 SIZE = 128
@@ -43,8 +43,7 @@ ORDERS = [((0, 1), 1), ((1, 0), 1), ((0, 2), 2), ((1, 1), 2), ((2, 0), 2)]
 
 
 def convex_inside(px, py, verts):
-    """True where (px, py) is inside the counter-clockwise or clockwise convex polygon."""
-    sign = None
+    """True where (px, py) is inside the convex polygon (either orientation)."""
     inside = np.ones(px.shape, dtype=bool)
     n = len(verts)
     area = sum(verts[i][0] * verts[(i + 1) % n][1] - verts[(i + 1) % n][0] * verts[i][1] for i in range(n))
