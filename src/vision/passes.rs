@@ -9,6 +9,34 @@
 /// Pixels accumulated together.
 const B: usize = 8;
 
+/// Defines a function twice, as written and compiled with AVX2, and calls the AVX2 build
+/// where the CPU has it (checked at run time, cached by the standard library). Only the
+/// register width changes: Rust never fuses a multiply and an add into one rounding, and
+/// these loops have no reassociable reductions, so both builds give the same bits.
+macro_rules! multiversion {
+    ($(#[$m:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$m])*
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[inline(always)]
+            fn imp($($arg: $ty),*) $(-> $ret)? $body
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                fn avx2($($arg: $ty),*) $(-> $ret)? {
+                    imp($($arg),*)
+                }
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: this CPU supports AVX2, the only feature `avx2` was compiled for.
+                    return unsafe { avx2($($arg),*) };
+                }
+            }
+            imp($($arg),*)
+        }
+    };
+}
+pub(crate) use multiversion;
+
+multiversion! {
 /// Row pass: out[k][i] = Σ_t taps[k][t] · src(i + t − r) for k = 0, 1, 2, where `src` is the
 /// clamp-extended row (length n + 2r) and taps 0 and 2 are even, taps 1 odd (one radius r).
 pub(crate) fn rows3(src: &[f32], taps: [&[f32]; 3], out: [&mut [f32]; 3]) {
@@ -26,6 +54,7 @@ pub(crate) fn rows3(src: &[f32], taps: [&[f32]; 3], out: [&mut [f32]; 3]) {
         let a = rows3_block::<1>(src, taps, x);
         (o0[x], o1[x], o2[x]) = (a[0][0], a[1][0], a[2][0]);
     }
+}
 }
 
 #[inline(always)]
@@ -51,6 +80,7 @@ fn rows3_block<const N: usize>(src: &[f32], taps: [&[f32]; 3], x: usize) -> [[f3
     a
 }
 
+multiversion! {
 /// Column pass at row position `y` of the three `w`-wide row planes (rows clamped to their
 /// height): the five basis responses of that row. `offs` is scratch.
 pub(crate) fn columns5(
@@ -82,6 +112,7 @@ pub(crate) fn columns5(
         let a = columns5_block::<1>(rows, taps, offs, x);
         put(x, &[&a[0], &a[1], &a[2], &a[3], &a[4]]);
     }
+}
 }
 
 #[inline(always)]

@@ -22,7 +22,7 @@
 //! negligible after the residual filter (below 1e-5 of the response range).
 
 use super::filters::{column_at, correlate_into, fill_clamped, kernel_taps, Plane};
-use super::passes::{columns5, rows3};
+use super::passes::{columns5, multiversion, rows3};
 
 /// A plane on the positions x0..x0+w × y0..y0+h of its own level, read clamp-to-edge beyond.
 #[derive(Debug, Clone, Default)]
@@ -171,13 +171,7 @@ impl FilterScratch {
         let phases = &self.xs[..w.min(1 << k)];
         for (c, u) in self.coef.iter().zip(self.up.iter_mut()) {
             u.resize(ch * w, 0.0);
-            for (crow, urow) in c.chunks_exact(cw).zip(u.chunks_exact_mut(w)) {
-                for (p, &(_, wt)) in phases.iter().enumerate() {
-                    for (o, cj) in urow[p..].iter_mut().step_by(1 << k).zip(crow.windows(4)) {
-                        *o = wt[0] * cj[0] + wt[1] * cj[1] + wt[2] * cj[2] + wt[3] * cj[3];
-                    }
-                }
-            }
+            spline_rows(c, cw, u, w, phases, k);
         }
         for o in self.out.iter_mut() {
             o.resize(w, 0.0);
@@ -185,14 +179,34 @@ impl FilterScratch {
         for y in 0..h {
             let (j, wt) = spline_taps(y, k, inv);
             for (u, o) in self.up.iter().zip(self.out.iter_mut()) {
-                let [r0, r1, r2, r3]: [&[f32]; 4] = std::array::from_fn(|t| &u[(j + t) * w..(j + t + 1) * w]);
-                for ((((ov, &a), &b), &c), &d) in o.iter_mut().zip(r0).zip(r1).zip(r2).zip(r3) {
-                    *ov = wt[0] * a + wt[1] * b + wt[2] * c + wt[3] * d;
-                }
+                spline_column(u, w, j, wt, o);
             }
             sink.row(y, [&self.out[0], &self.out[1], &self.out[2], &self.out[3], &self.out[4]]);
         }
     }
+}
+
+multiversion! {
+/// Evaluates the spline along x: every pixel of every coefficient row, phase by phase.
+fn spline_rows(c: &[f32], cw: usize, u: &mut [f32], w: usize, phases: &[(usize, [f32; 4])], k: usize) {
+    for (crow, urow) in c.chunks_exact(cw).zip(u.chunks_exact_mut(w)) {
+        for (p, &(_, wt)) in phases.iter().enumerate() {
+            for (o, cj) in urow[p..].iter_mut().step_by(1 << k).zip(crow.windows(4)) {
+                *o = wt[0] * cj[0] + wt[1] * cj[1] + wt[2] * cj[2] + wt[3] * cj[3];
+            }
+        }
+    }
+}
+}
+
+multiversion! {
+/// Evaluates the spline along y for one image row from the x-evaluated rows j..j+3 of `u`.
+fn spline_column(u: &[f32], w: usize, j: usize, wt: [f32; 4], o: &mut [f32]) {
+    let [r0, r1, r2, r3]: [&[f32]; 4] = std::array::from_fn(|t| &u[(j + t) * w..(j + t + 1) * w]);
+    for ((((ov, &a), &b), &c), &d) in o.iter_mut().zip(r0).zip(r1).zip(r2).zip(r3) {
+        *ov = wt[0] * a + wt[1] * b + wt[2] * c + wt[3] * d;
+    }
+}
 }
 
 /// One level down: blur `src` with `g` and keep every second sample, on the grid that reaches

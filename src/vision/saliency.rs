@@ -6,6 +6,7 @@
 //! whole scale space back afterwards; the values are the same either way.
 
 use super::params::VisionParams;
+use super::passes::multiversion;
 use super::salient::{edgels_with, texels_from, EdgeProjection, SalientPoint};
 use super::scale_space::{s_blob, s_corner, ScaleSpace};
 
@@ -51,25 +52,10 @@ impl SalientScratch {
         let at = y * self.width..(y + 1) * self.width;
         let inv = 1.0 / sigma as f32;
         let lf = l as f32;
-        let [ix, iy, ixx, ixy, iyy] = row;
-        // Squared values (s_edge² = |σ∇I|² / σ); the square roots are taken once in `finish`.
-        // Branch-free selects so that the loop vectorises; the level is kept as f32 for that.
         let value = &mut self.proj.value[at.clone()];
         let level = &mut self.level[at.clone()];
-        for (((v, lv), &a), &b) in value.iter_mut().zip(level.iter_mut()).zip(ix).zip(iy) {
-            let (e2, old) = ((a * a + b * b) * inv, *v);
-            // Arithmetic selects (exact: small integers, and max of non-NaN values).
-            *lv += (lf - *lv) * ((e2 > old) as u32 as f32);
-            *v = e2.max(old);
-        }
         let (blob, corner) = (&mut self.blob[l][at.clone()], &mut self.corner[l][at]);
-        for ((b, &xx), &yy) in blob.iter_mut().zip(ixx).zip(iyy) {
-            *b = s_blob(&[0.0, 0.0, xx, 0.0, yy]);
-        }
-        let bases = ix.iter().zip(iy).zip(ixx).zip(ixy).zip(iyy);
-        for (c, ((((&x, &y), &xx), &xy), &yy)) in corner.iter_mut().zip(bases) {
-            *c = s_corner(&[x, y, xx, xy, yy]);
-        }
+        absorb_row(value, level, blob, corner, row, inv, lf);
         self.blob_max[l] = self.blob_max[l].max(max8(blob));
         self.corner_max[l] = self.corner_max[l].max(max8(corner));
     }
@@ -118,6 +104,36 @@ impl SalientScratch {
     pub(crate) fn corner(&self) -> (&[Vec<f32>], f32) {
         (&self.corner, inner_max(&self.corner_max))
     }
+}
+
+multiversion! {
+/// The per-pixel work of [`SalientScratch::absorb`] on one row.
+fn absorb_row(
+    value: &mut [f32],
+    level: &mut [f32],
+    blob: &mut [f32],
+    corner: &mut [f32],
+    row: [&[f32]; 5],
+    inv: f32,
+    lf: f32,
+) {
+    let [ix, iy, ixx, ixy, iyy] = row;
+    // Squared values (s_edge² = |σ∇I|² / σ); the square roots are taken once in `finish`.
+    // Branch-free selects so that the loop vectorises; the level is kept as f32 for that.
+    for (((v, lv), &a), &b) in value.iter_mut().zip(level.iter_mut()).zip(ix).zip(iy) {
+        let (e2, old) = ((a * a + b * b) * inv, *v);
+        // Arithmetic selects (exact: small integers, and max of non-NaN values).
+        *lv += (lf - *lv) * ((e2 > old) as u32 as f32);
+        *v = e2.max(old);
+    }
+    for ((b, &xx), &yy) in blob.iter_mut().zip(ixx).zip(iyy) {
+        *b = s_blob(&[0.0, 0.0, xx, 0.0, yy]);
+    }
+    let bases = ix.iter().zip(iy).zip(ixx).zip(ixy).zip(iyy);
+    for (c, ((((&x, &y), &xx), &xy), &yy)) in corner.iter_mut().zip(bases) {
+        *c = s_corner(&[x, y, xx, xy, yy]);
+    }
+}
 }
 
 /// max(0, the largest value) (NaN-free input), with eight independent lanes so that it

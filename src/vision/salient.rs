@@ -10,6 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::params::VisionParams;
+use super::passes::multiversion;
 pub use super::saliency::SalientScratch;
 use super::scale_space::{s_edge, ScaleSpace};
 
@@ -188,11 +189,11 @@ fn scale_space_maxima(
     const CHUNK: usize = 16;
     for l in 1..n - 1 {
         for y in margin..h - margin {
-            let row = &f[l][y * w..(y + 1) * w];
             for x0 in (margin..w - margin).step_by(CHUNK) {
-                // Most of a level is below the threshold: skip whole chunks (a count vectorises).
+                // Most pixels are below the threshold or not a maximum of their four in-level
+                // neighbours: skip chunks without a candidate (the count vectorises).
                 let end = (x0 + CHUNK).min(w - margin);
-                if row[x0..end].iter().filter(|&&v| v >= thr).count() == 0 {
+                if candidates(&f[l], y * w + x0, y * w + end, w, thr) == 0 {
                     continue;
                 }
                 for x in x0..end {
@@ -218,6 +219,20 @@ fn scale_space_maxima(
         }
     }
     out
+}
+
+multiversion! {
+/// The number of pixels i in start..end of plane `f` (rows `w` wide, not on its first or last
+/// row or column) at or above `thr` that pass the in-level test of [`is_maximum`].
+fn candidates(f: &[f32], start: usize, end: usize, w: usize, thr: f32) -> usize {
+    let (c, l, r) = (&f[start..end], &f[start - 1..end - 1], &f[start + 1..end + 1]);
+    let (u, d) = (&f[start - w..end - w], &f[start + w..end + w]);
+    let mut n = 0u32;
+    for ((((&v, &l), &r), &u), &d) in c.iter().zip(l).zip(r).zip(u).zip(d) {
+        n += (v >= thr && v > l && v >= r && v > u && v >= d) as u32;
+    }
+    n as usize
+}
 }
 
 /// True when f[l][i] is the maximum of its 26-neighbourhood in (x, y, level): larger than

@@ -6,6 +6,7 @@
 //! feature vectors scale-invariant and interpolation between scale levels meaningful.
 
 use super::filters::{Derivatives, Plane};
+use super::passes::multiversion;
 use super::pyramid::{FilterScratch, RowSink};
 
 /// The number of half-octave scales σ_0 2^{i/2} that stay at or below `max_sigma` (at least 3,
@@ -36,11 +37,22 @@ struct Interleave<'a, F> {
 
 impl<F: FnMut(usize, usize, [&[f32]; 5])> RowSink for Interleave<'_, F> {
     fn row(&mut self, y: usize, p: [&[f32]; 5]) {
-        debug_assert_eq!(self.out.len(), y * p[0].len(), "rows arrive in order");
-        let px = p[0].iter().zip(p[1]).zip(p[2]).zip(p[3]).zip(p[4]);
-        self.out.extend(px.map(|((((&a, &b), &c), &d), &e)| [a, b, c, d, e]));
+        let start = self.out.len();
+        debug_assert_eq!(start, y * p[0].len(), "rows arrive in order");
+        self.out.resize(start + p[0].len(), [0.0; 5]);
+        interleave(&mut self.out[start..], p);
         (self.each_row)(self.level, y, p);
     }
+}
+
+multiversion! {
+/// dst[x] = [p[0][x], …, p[4][x]].
+fn interleave(dst: &mut [[f32; 5]], p: [&[f32]; 5]) {
+    let px = p[0].iter().zip(p[1]).zip(p[2]).zip(p[3]).zip(p[4]);
+    for (o, ((((&a, &b), &c), &d), &e)) in dst.iter_mut().zip(px) {
+        *o = [a, b, c, d, e];
+    }
+}
 }
 
 /// Collects the five rows of a scale into planes.
