@@ -19,14 +19,20 @@ fn measurements_cpu_time() {
     let Some(_) = cpu_ns() else { return };
     let p = VisionParams::default();
     let img = prism_image(Prism::Square, 0.3, 1.0, [0.0, 0.0], 1);
-    let mut t = Vec::new();
-    for i in 0..260 {
-        let t0 = cpu_ns().unwrap();
-        std::hint::black_box(Measurements::new(std::hint::black_box(&img), &p).unwrap());
-        if i >= 20 {
-            t.push(cpu_ns().unwrap() - t0);
-        }
+    for _ in 0..20 {
+        std::hint::black_box(Measurements::new(&img, &p).unwrap());
     }
-    t.sort_unstable();
-    println!("measurements_128x128 CPU time: median {:.3} ms over {} runs", t[t.len() / 2] as f64 * 1e-6, t.len());
+    // The kernel updates a running thread's CPU time at scheduler ticks (a few ms), so time
+    // a long batch rather than each run: five batches of 300, the median batch mean.
+    let mut means: Vec<f64> = (0..5)
+        .map(|_| {
+            let t0 = cpu_ns().unwrap();
+            for _ in 0..300 {
+                std::hint::black_box(Measurements::new(std::hint::black_box(&img), &p).unwrap());
+            }
+            (cpu_ns().unwrap() - t0) as f64 / 300.0
+        })
+        .collect();
+    means.sort_by(f64::total_cmp);
+    println!("measurements_128x128 CPU time per image: {:.3} ms (median of 5 batches of 300)", means[2] * 1e-6);
 }
