@@ -8,9 +8,9 @@
 //! so that they are exact on polynomials up to their order (the smoothing kernel sums to 1;
 //! the first-derivative kernel maps the ramp x to 1; the second-derivative kernel sums to 0
 //! and maps x²/2 to 1). Past 5σ the second-derivative kernel's tail holds about 1e-5 of its
-//! mass, so these agree with the untruncated Gaussian derivatives to about 1e-5 of the
+//! mass, so these agree with the untruncated Gaussian derivatives to within 2.1e-5 of the
 //! response range (docs/algorithms.md §6); the separable bases steer onto the sampled
-//! rotated kernels to the same precision. Salient points are kept only where their support
+//! rotated kernels to about the same precision. Salient points are kept only where their support
 //! disc (radius max(σ, `border_margin`)) lies inside the image, so the replicated border never
 //! creates salient points by itself.
 //!

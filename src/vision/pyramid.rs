@@ -17,9 +17,11 @@
 //! Upsampling is by cubic B-splines (Unser's interpolating splines): the coarse responses are
 //! prefiltered by the inverse of the B-spline's sampled kernel [1, 4, 1]/6, folded into the
 //! residual kernels, and the spline is evaluated at every original pixel with four taps per
-//! axis. For the band these responses occupy (σ ≥ 2 level pixels) its error is a few 1e-4,
-//! about eight times below that of Catmull–Rom interpolation. Aliasing at decimation is
-//! negligible after the residual filter (below 1e-5 of the response range).
+//! axis. On a sinusoid of 0.7 rad per level pixel (where second-derivative responses at 2
+//! level pixels peak) its error is 7e-4 of the amplitude, against 5.4e-3 for Catmull–Rom
+//! interpolation; aliasing at decimation is attenuated by the residual filter far below
+//! that. Against the full Gaussian derivatives the scales σ ≥ 4 are within 2.1e-3 of each
+//! response's range, borders included (docs/algorithms.md §6).
 
 use super::filters::{column_at, correlate_into, fill_clamped, kernel_taps, Plane};
 use super::passes::{columns5, multiversion, rows3};
