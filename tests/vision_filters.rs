@@ -1,5 +1,6 @@
 //! Steerable filters: steering from the separable bases equals direct convolution with the
-//! rotated kernels; the pyramid method agrees with direct convolution at large σ.
+//! rotated kernels; the pyramid method agrees with direct convolution at large σ (within 1 %
+//! of the largest response).
 mod vision_support;
 
 use preshape::vision::filters::{derivatives_direct, oriented_derivative_direct, steer1, steer2, Plane};
@@ -71,7 +72,7 @@ fn pyramid_matches_direct_convolution_at_large_scales() {
         let b = derivatives_direct(&plane, sigma);
         for k in 0..5 {
             let e = rel_err(&a.planes[k], &b.planes[k]);
-            assert!(e < 0.03, "σ={sigma} basis {k}: relative error {e:.4}");
+            assert!(e < 0.01, "σ={sigma} basis {k}: relative error {e:.4}");
         }
     }
 }
