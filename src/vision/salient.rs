@@ -10,7 +10,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::params::VisionParams;
-use super::scale_space::{s_blob, s_corner, s_edge, ScaleSpace};
+use super::passes::multiversion;
+use super::scale_space::{s_edge, ScaleSpace};
 
 /// The type of a salient point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -41,32 +42,14 @@ pub struct SalientPoint {
 }
 
 /// The scale-space projection of s_edge: per pixel the maximum over σ and its level.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct EdgeProjection {
     /// max_σ s_edge per pixel.
     pub value: Vec<f32>,
     /// The level index attaining it.
     pub level: Vec<u8>,
-}
-
-/// Projects s_edge onto the image plane (maximum over the scales, remembering the arg-max).
-pub fn project_edges(ss: &ScaleSpace) -> EdgeProjection {
-    let n = ss.width() * ss.height();
-    let mut value = vec![f32::NEG_INFINITY; n];
-    let mut level = vec![0u8; n];
-    // Compare squared values (s_edge² = |σ∇I|² / σ), one square root per pixel at the end.
-    for (l, &sigma) in ss.sigmas().iter().enumerate() {
-        let inv = 1.0 / sigma as f32;
-        for ((r, v), lv) in ss.level(l).iter().zip(value.iter_mut()).zip(level.iter_mut()) {
-            let e2 = (r[0] * r[0] + r[1] * r[1]) * inv;
-            if e2 > *v {
-                *v = e2;
-                *lv = l as u8;
-            }
-        }
-    }
-    value.iter_mut().for_each(|v| *v = v.max(0.0).sqrt());
-    EdgeProjection { value, level }
+    /// The largest value (0 when all are smaller).
+    pub max: f32,
 }
 
 /// Vertex offset of the parabola through (−1, a), (0, b), (1, c), clamped to ±½.
@@ -105,13 +88,23 @@ fn sigma_at(ss: &ScaleSpace, t: f64) -> f64 {
 /// max(edgel_threshold · max, edgel_noise_factor · median), strongest first, at most
 /// `max_edgels`.
 pub fn edgels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<SalientPoint> {
+    edgels_with(ss, proj, p, &mut Vec::new())
+}
+
+pub(crate) fn edgels_with(
+    ss: &ScaleSpace,
+    proj: &EdgeProjection,
+    p: &VisionParams,
+    sorted: &mut Vec<f32>,
+) -> Vec<SalientPoint> {
     let (w, h) = (ss.width(), ss.height());
     let margin = p.border_margin.max(1.0).ceil() as usize;
     if w <= 2 * margin || h <= 2 * margin {
         return Vec::new();
     }
-    let vmax = proj.value.iter().cloned().fold(0.0f32, f32::max) as f64;
-    let mut sorted = proj.value.clone();
+    let vmax = proj.max as f64;
+    sorted.clear();
+    sorted.extend_from_slice(&proj.value);
     let mid = sorted.len() / 2;
     let median = *sorted.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1 as f64;
     let thr = (p.edgel_threshold * vmax).max(p.edgel_noise_factor * median).max(0.4 * p.min_contrast);
@@ -166,7 +159,7 @@ fn strongest(mut pts: Vec<SalientPoint>, k: usize) -> Vec<SalientPoint> {
 /// broken by scan order), with sub-pixel and sub-level refinement.
 fn scale_space_maxima(
     ss: &ScaleSpace,
-    f: &[Vec<f32>],
+    (f, vmax): (&[Vec<f32>], f32),
     rel_threshold: f64,
     floor: f64,
     margin: usize,
@@ -177,75 +170,97 @@ fn scale_space_maxima(
     if n < 3 || w <= 2 * margin || h <= 2 * margin {
         return out;
     }
-    let vmax = f[1..n - 1].iter().flat_map(|l| l.iter()).cloned().fold(0.0f32, f32::max);
     let thr = (rel_threshold as f32 * vmax).max(floor as f32).max(f32::MIN_POSITIVE);
+    const CHUNK: usize = 16;
     for l in 1..n - 1 {
         for y in margin..h - margin {
-            'px: for x in margin..w - margin {
-                let i = y * w + x;
-                let v = f[l][i];
-                if v < thr {
+            for x0 in (margin..w - margin).step_by(CHUNK) {
+                // Most pixels are below the threshold or not a maximum of their four in-level
+                // neighbours: skip chunks without a candidate (the count vectorises).
+                let end = (x0 + CHUNK).min(w - margin);
+                if candidates(&f[l], y * w + x0, y * w + end, w, thr) == 0 {
                     continue;
                 }
-                // Cheap in-level rejection first; most candidates fail here.
-                let fl = &f[l];
-                if fl[i - 1] >= v || fl[i + 1] > v || fl[i - w] >= v || fl[i + w] > v {
-                    continue;
-                }
-                for dl in [0i64, -1, 1] {
-                    for dy in [-1i64, 0, 1] {
-                        for dx in [-1i64, 0, 1] {
-                            if dl == 0 && dy == 0 && dx == 0 {
-                                continue;
-                            }
-                            let j = ((y as i64 + dy) * w as i64 + x as i64 + dx) as usize;
-                            let u = f[(l as i64 + dl) as usize][j];
-                            let earlier = (dl, dy, dx) < (0, 0, 0);
-                            if u > v || (earlier && u == v) {
-                                continue 'px;
-                            }
-                        }
+                for x in x0..end {
+                    let i = y * w + x;
+                    let v = f[l][i];
+                    if v < thr || !is_maximum(f, l, i, w) {
+                        continue;
                     }
+                    let g = |k: usize, j: usize| f[k][j] as f64;
+                    let ox = parabola_offset(g(l, i - 1), v as f64, g(l, i + 1));
+                    let oy = parabola_offset(g(l, i - w), v as f64, g(l, i + w));
+                    let t = l as f64 + parabola_offset(g(l - 1, i), v as f64, g(l + 1, i));
+                    out.push(SalientPoint {
+                        kind,
+                        x: x as f64 + ox,
+                        y: y as f64 + oy,
+                        scale: sigma_at(ss, t),
+                        orientation: 0.0,
+                        strength: v as f64,
+                    });
                 }
-                let g = |k: usize, j: usize| f[k][j] as f64;
-                let ox = parabola_offset(g(l, i - 1), v as f64, g(l, i + 1));
-                let oy = parabola_offset(g(l, i - w), v as f64, g(l, i + w));
-                let t = l as f64 + parabola_offset(g(l - 1, i), v as f64, g(l + 1, i));
-                out.push(SalientPoint {
-                    kind,
-                    x: x as f64 + ox,
-                    y: y as f64 + oy,
-                    scale: sigma_at(ss, t),
-                    orientation: 0.0,
-                    strength: v as f64,
-                });
             }
         }
     }
     out
 }
 
-/// Salient texels: the union of the projected scale-space maxima of s_blob and s_corner, each
-/// with the orientation of the gradient at the scale that maximises s_edge at its pixel
-/// (Chomat's rule). Where two maxima project onto the same pixel the larger-scale
-/// one is nudged by one pixel. Strongest first per kind, at most `max_texels` in all.
-pub fn texels(ss: &ScaleSpace, proj: &EdgeProjection, p: &VisionParams) -> Vec<SalientPoint> {
-    let margin = p.border_margin.max(1.0).ceil() as usize;
-    let n = ss.sigmas().len();
-    let (mut blob, mut corner) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    for l in 0..n {
-        let lev = ss.level(l);
-        let (mut bl, mut co) = (Vec::with_capacity(lev.len()), Vec::with_capacity(lev.len()));
-        for r in lev {
-            bl.push(s_blob(r));
-            co.push(s_corner(r));
-        }
-        blob.push(bl);
-        corner.push(co);
+multiversion! {
+/// The number of pixels i in start..end of plane `f` (rows `w` wide, not on its first or last
+/// row or column) at or above `thr` that pass the in-level test of [`is_maximum`].
+fn candidates(f: &[f32], start: usize, end: usize, w: usize, thr: f32) -> usize {
+    let (c, l, r) = (&f[start..end], &f[start - 1..end - 1], &f[start + 1..end + 1]);
+    let (u, d) = (&f[start - w..end - w], &f[start + w..end + w]);
+    let mut n = 0u32;
+    for ((((&v, &l), &r), &u), &d) in c.iter().zip(l).zip(r).zip(u).zip(d) {
+        n += (v >= thr && v > l && v >= r && v > u && v >= d) as u32;
     }
-    let mut b = scale_space_maxima(ss, &blob, p.blob_threshold, 0.5 * p.min_contrast, margin, SalientKind::Blob);
+    n as usize
+}
+}
+
+/// True when f[l][i] is the maximum of its 26-neighbourhood in (x, y, level): larger than
+/// every neighbour, and than those that come earlier in (level, row, column) order when
+/// equal (ties go to the first in scan order).
+fn is_maximum(f: &[Vec<f32>], l: usize, i: usize, w: usize) -> bool {
+    let v = f[l][i];
+    // Cheap in-level rejection first; most candidates fail here.
+    let fl = &f[l];
+    if fl[i - 1] >= v || fl[i + 1] > v || fl[i - w] >= v || fl[i + w] > v {
+        return false;
+    }
+    for dl in [0i64, -1, 1] {
+        for dy in [-1i64, 0, 1] {
+            for dx in [-1i64, 0, 1] {
+                if dl == 0 && dy == 0 && dx == 0 {
+                    continue;
+                }
+                let j = (i as i64 + dy * w as i64 + dx) as usize;
+                let u = f[(l as i64 + dl) as usize][j];
+                let earlier = (dl, dy, dx) < (0, 0, 0);
+                if u > v || (earlier && u == v) {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Texels from precomputed planes: per scale function its per-level values and the largest
+/// value over the inner levels 1..n−1.
+pub(crate) fn texels_from(
+    ss: &ScaleSpace,
+    proj: &EdgeProjection,
+    blob: (&[Vec<f32>], f32),
+    corner: (&[Vec<f32>], f32),
+    p: &VisionParams,
+) -> Vec<SalientPoint> {
+    let margin = p.border_margin.max(1.0).ceil() as usize;
+    let mut b = scale_space_maxima(ss, blob, p.blob_threshold, 0.5 * p.min_contrast, margin, SalientKind::Blob);
     let mut c =
-        scale_space_maxima(ss, &corner, p.corner_threshold, 0.03 * p.min_contrast.powi(3), margin, SalientKind::Corner);
+        scale_space_maxima(ss, corner, p.corner_threshold, 0.03 * p.min_contrast.powi(3), margin, SalientKind::Corner);
     b.retain(|q| supported(ss, q, p.border_margin));
     c.retain(|q| supported(ss, q, p.border_margin));
     // Share the budget in proportion to the counts, strongest of each kind first.
