@@ -199,10 +199,9 @@ fn probe_moves_the_contact_tangentially() {
     assert!(w.sense(0).is_some());
 }
 
-fn lift(mu: f64, grip: f64) -> preshape::world::LiftOutcome {
-    let o = square(0.05, 0.0, [0.0, 0.0]);
-    let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
-    let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
+/// Two fingers (0 and 1) on opposite faces of `o` across x, then the lift test with `grip` N.
+fn antipodal_lift(o: &ObjectSpec, p: &HandParams, grip: f64) -> preshape::world::LiftOutcome {
+    let mut w = GraspWorld::new(o, &HandModel::default_model(), p, stream(1, 0, Stage::Sensor)).unwrap();
     w.preshape(
         [0.0, 0.0],
         0.025,
@@ -213,6 +212,11 @@ fn lift(mu: f64, grip: f64) -> preshape::world::LiftOutcome {
     touch(w.approach(0).unwrap());
     touch(w.approach(1).unwrap());
     w.lift_test(grip)
+}
+
+fn lift(mu: f64, grip: f64) -> preshape::world::LiftOutcome {
+    let p = HandParams { fingertip_friction: mu, sensor_noise: false, ..HandParams::default() };
+    antipodal_lift(&square(0.05, 0.0, [0.0, 0.0]), &p, grip)
 }
 
 #[test]
@@ -284,24 +288,13 @@ fn every_sampled_object_is_touched_by_two_and_three_finger_preshapes() {
 
 /// A cube gripped by two fingers 3 mm beside its centre of mass, lifted with μ_sim = 0.8.
 fn offset_lift(patch_radius: f64) -> preshape::world::LiftOutcome {
-    let o = square(0.05, 0.0, [0.0, 0.003]);
     let p = HandParams {
         fingertip_friction: 0.8,
         sensor_noise: false,
         spin_patch_radius: patch_radius,
         ..HandParams::default()
     };
-    let mut w = GraspWorld::new(&o, &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
-    w.preshape(
-        [0.0, 0.0],
-        0.025,
-        0.05,
-        &[Placement { finger: 0, azimuth: 0.0 }, Placement { finger: 1, azimuth: std::f64::consts::PI }],
-    )
-    .unwrap();
-    touch(w.approach(0).unwrap());
-    touch(w.approach(1).unwrap());
-    w.lift_test(2.0)
+    antipodal_lift(&square(0.05, 0.0, [0.0, 0.003]), &p, 2.0)
 }
 
 #[test]

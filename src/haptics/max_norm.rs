@@ -171,10 +171,17 @@ fn minimise_max_norm(s0: &DVector<f64>, nb: &DMatrix<f64>, blocks: &[usize]) -> 
         col += size;
     }
     let a = CscMatrix::new_from_triplets(m, nvar, ri, ci, vals);
+    let cones: Vec<SupportedConeT<f64>> = blocks.iter().map(|&s| SupportedConeT::SecondOrderConeT(s + 1)).collect();
+    minimise_first(&a, &b, &cones)
+}
+
+/// Solves min x_0 s.t. A x + σ = b, σ ∈ `cones` with clarabel and returns x_1.. (the
+/// variables after the objective τ), or `None` when the solver fails or they are not finite.
+fn minimise_first(a: &CscMatrix<f64>, b: &[f64], cones: &[SupportedConeT<f64>]) -> Option<DVector<f64>> {
+    let nvar = a.n;
     let p = CscMatrix::<f64>::zeros((nvar, nvar));
     let mut q = vec![0.0; nvar];
     q[0] = 1.0;
-    let cones: Vec<SupportedConeT<f64>> = blocks.iter().map(|&s| SupportedConeT::SecondOrderConeT(s + 1)).collect();
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(100)
@@ -183,12 +190,12 @@ fn minimise_max_norm(s0: &DVector<f64>, nb: &DMatrix<f64>, blocks: &[usize]) -> 
         .tol_feas(1e-10)
         .build()
         .ok()?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
+    let mut solver = DefaultSolver::new(&p, &q, a, b, cones, settings).ok()?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            let z = DVector::from_column_slice(&solver.solution.x[1..]);
-            z.iter().all(|x| x.is_finite()).then_some(z)
+            let x = DVector::from_column_slice(&solver.solution.x[1..]);
+            x.iter().all(|v| v.is_finite()).then_some(x)
         }
         _ => None,
     }
@@ -246,28 +253,10 @@ pub(crate) fn max_norm_within(
         }
     }
     let a = CscMatrix::new_from_triplets(m, nvar, ri, ci, vals);
-    let p = CscMatrix::<f64>::zeros((nvar, nvar));
-    let mut q = vec![0.0; nvar];
-    q[0] = 1.0;
     let mut cones: Vec<SupportedConeT<f64>> = blocks.iter().map(|&s| SupportedConeT::SecondOrderConeT(s + 1)).collect();
     cones.push(SupportedConeT::SecondOrderConeT(rows + 1));
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(100)
-        .tol_gap_abs(1e-10)
-        .tol_gap_rel(1e-10)
-        .tol_feas(1e-10)
-        .build()
-        .ok()?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            let s = DVector::from_column_slice(&solver.solution.x[1..]);
-            s.iter().all(|x| x.is_finite()).then(|| (max_block_norm(&s, blocks), s))
-        }
-        _ => None,
-    }
+    let s = minimise_first(&a, &b, &cones)?;
+    Some((max_block_norm(&s, blocks), s))
 }
 
 /// ‖G s + ρ‖ at the least-squares point s = −G⁺ρ (thin SVD; singular values below

@@ -15,19 +15,12 @@
 //! 7 per probe). rapier's default multibody damping (0.1 N·m·s/rad per angular dof, which
 //! with bounded motors caps the joints at 5 rad/s) is removed; the motors damp instead.
 //! The hand's links have `gravity_scale` 0: the hand's controller compensates gravity, as
-//! the real hand's does, so a touch force of 0.2 N is not swamped by the fingers' weight.
+//! the real hand's does, so the 0.12 N touch force is not swamped by the fingers' weight.
 //!
-//! The default is 2 solver iterations (every hand and lift test passes with them; a full grasp
-//! with its lift test takes ~308 steps, ~27 ms on one core, `benches/physics.rs`).
-//!
-//! Only the fingertips touch the object: the phalanges' colliders filter out the object's
-//! collision group unless `HandParams::phalanx_object_contacts` is set (they still collide with
-//! the table). Measured on `scenes/piater2001.toml`, seed 1, with phalanx contacts on: in 79 of
-//! 220 completed grasps a phalanx touched the object (the proximal link over the top edge, the
-//! distal link along a face — an artefact of this model's small 15 mm base circle); those grasps
-//! pushed the object > 2 mm in 56 % of cases (4 % for fingertip-only grasps) and held a low-μ0
-//! grasp in 17 of 37 (80 of 83 fingertip-only). Simplification: the phalanges pass through the
-//! object instead; the controller and μ0 model fingertip contacts only.
+//! Every link collides with the object by default (`HandParams::phalanx_object_contacts`;
+//! docs/physics.md, "Whole-hand contact"): link contacts are read after every step and
+//! logged ([`GraspWorld::link_contacts`]). Each step also applies the fingertips' soft-finger
+//! spin friction (`spin_friction`), which rapier's multibody contacts lack.
 //!
 //! Friction (docs/algorithms.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table

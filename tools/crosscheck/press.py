@@ -353,7 +353,7 @@ def run_lift(scene: Scene) -> dict:
     """preshape's lift test (`GraspWorld::lift_test`) with MuJoCo's Jacobians: grip each touching
     fingertip with a constant normal force along its contact normal and a stiff tangential hold of
     its palm-frame anchor, ramped up over the squeeze time; raise the palm (mocap) by the lift
-    height with a cosine profile; hold. Rise and slip are those of the cube's material point at the
+    height with the minimum-jerk profile; hold. Rise and slip are those of the cube's material point at the
     contact centroid."""
     rep, lp = scene.report, scene.report["lift"]
     dt, d = rep["dt"], scene.data
@@ -405,7 +405,8 @@ def run_lift(scene: Scene) -> dict:
     lift_steps = max(1, steps(lp["lift_time"]))
     for k in range(1, lift_steps + 1):
         s = k / lift_steps
-        d.mocap_pos[0] = palm0 + [0.0, 0.0, lp["lift_height"] * 0.5 * (1.0 - math.cos(math.pi * s))]
+        # The minimum-jerk profile of preshape's `world::lift_profile`.
+        d.mocap_pos[0] = palm0 + [0.0, 0.0, lp["lift_height"] * s**3 * (10.0 - 15.0 * s + 6.0 * s * s)]
         grip_all(1.0)
         scene.step()
     for _ in range(steps(lp["hold_time"])):
