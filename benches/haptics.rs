@@ -5,8 +5,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use preshape::haptics::mu0::{mu0, RESIDUAL_TOL};
 use preshape::haptics::wrench::{GraspWrench, LENGTH_FLOOR};
 use preshape::haptics::{run_grasp, ControllerParams, FingerSet, GeometricHand, GeometricHandParams, GraspPlan};
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, ObjectParams, ObjectSpec};
 
 fn bench_mu0(c: &mut Criterion) {
     let a = 0.025;

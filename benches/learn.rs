@@ -18,12 +18,12 @@ use preshape::cue::VisionSpace;
 use preshape::experiment::inputs::load_scene;
 use preshape::learn::von_mises::{sample, wrap};
 use preshape::learn::{FingerClass, GraspRecord, Instance, LearnedFeature, LearnerParams, VisualLearner};
+use preshape::object::ObjectSpec;
 use preshape::render::Renderer;
 use preshape::rng::{stream, Stage};
 use preshape::scene::Scene;
 use preshape::vision::generate::sample_edgel_pair;
 use preshape::vision::{expand_feature, Feature, Measurements};
-use preshape::world::ObjectSpec;
 use rand::RngExt;
 
 /// 20 characteristic features (strong on a third of the images, consistent offset) and 180

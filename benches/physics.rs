@@ -6,8 +6,9 @@ use std::f64::consts::PI;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use preshape::hand::{Fingertips, HandModel, HandParams, Placement};
 use preshape::haptics::{run_grasp, ControllerParams, FingerSet, GraspPlan};
+use preshape::object::{Category, CrossSection, ObjectSpec};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+use preshape::world::GraspWorld;
 
 fn cube() -> ObjectSpec {
     ObjectSpec {

@@ -1,10 +1,10 @@
 //! Milliseconds per default overhead image on one core (128×128 px, 2×2 supersampling).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::render::target::TracedObject;
 use preshape::render::{RenderParams, Renderer};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, ObjectParams, ObjectSpec};
 
 fn bench_render(c: &mut Criterion) {
     let params = RenderParams::default();

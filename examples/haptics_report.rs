@@ -4,8 +4,8 @@
 //! asserted in `tests/haptics_geometric.rs`.
 
 use preshape::haptics::{run_grasp, ControllerParams, FingerSet, GeometricHand, GeometricHandParams};
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, ObjectParams, ObjectSpec};
 
 #[path = "../tests/haptics_support/mod.rs"]
 mod haptics_support;

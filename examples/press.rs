@@ -24,10 +24,11 @@ use anyhow::{bail, Context, Result};
 use clap::Parser;
 use preshape::hand::{Approach, Fingertips, HandModel, NUM_FINGERS};
 use preshape::haptics::FingerSet;
+use preshape::object::{Category, CrossSection, ObjectSpec};
 use preshape::rng::{stream, Stage};
 use preshape::scene::Scene;
 use preshape::world::table::TABLE_FRICTION;
-use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+use preshape::world::GraspWorld;
 use serde_json::{json, Value};
 
 /// Side (and height) of the cube (m).

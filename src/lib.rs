@@ -16,6 +16,7 @@ pub mod grading;
 pub mod hand;
 pub mod haptics;
 pub mod learn;
+pub mod object;
 pub mod params;
 pub mod render;
 pub mod rng;

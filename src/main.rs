@@ -68,7 +68,7 @@ enum ObjectArg {
     Cylinder,
 }
 
-impl From<ObjectArg> for preshape::world::Category {
+impl From<ObjectArg> for preshape::object::Category {
     fn from(o: ObjectArg) -> Self {
         match o {
             ObjectArg::Cube => Self::Cube,

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 /// strictly lower layers.
 const LAYERS: &[&[&str]] = &[
     &["params", "rng", "angles", "geometry", "draw"],
+    &["object"],
     &["grading", "hand", "learn", "vision"],
     &["world"],
     &["haptics", "render"],

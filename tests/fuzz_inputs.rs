@@ -11,9 +11,10 @@ use std::process::Command;
 
 use fuzz_support::{png_bytes, scene_keys, scene_text, set_values, urdf_text, Gen};
 use preshape::hand::{HandModel, HandParams};
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::rng::{stream, Stage};
 use preshape::scene::load_str;
-use preshape::world::{Category, GraspWorld, ObjectParams, ObjectSpec};
+use preshape::world::GraspWorld;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 

@@ -11,8 +11,9 @@ use std::f64::consts::PI;
 
 use preshape::hand::{Approach, Fingertips, HandModel, HandParams, Placement, SensedContact};
 use preshape::haptics::{mu0, ControllerParams, GraspWrench};
+use preshape::object::{Category, CrossSection, ObjectSpec};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+use preshape::world::GraspWorld;
 
 const MU_SIM: f64 = 0.3;
 /// μ0 ignores gravity: lifting a ~75 g cube needs an extra friction of about weight / Σ grip

@@ -2,8 +2,9 @@
 
 use preshape::hand::model::DEFAULT_URDF;
 use preshape::hand::{HandError, HandModel, HandParams};
+use preshape::object::{Category, CrossSection, ObjectSpec};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+use preshape::world::GraspWorld;
 use rapier3d::geometry::ShapeType;
 use rapier3d_urdf::urdf_rs::JointType;
 

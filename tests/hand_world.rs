@@ -1,8 +1,9 @@
 //! The grasp world: simulated poses vs FK, guarded approaches, closing, determinism, lift.
 
 use preshape::hand::{Approach, Fingertips, HandModel, HandParams, Placement, SensedContact};
+use preshape::object::{Category, CrossSection, ObjectSpec};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, CrossSection, GraspWorld, ObjectSpec};
+use preshape::world::GraspWorld;
 
 fn square(side: f64, azimuth: f64, center: [f64; 2]) -> ObjectSpec {
     let h = side / 2.0;
@@ -174,7 +175,7 @@ fn the_same_seed_gives_bit_identical_contacts_and_another_seed_differs() {
     let (c, _) = close_three(8, true);
     assert_ne!(a, c);
     // Different seeds give different objects.
-    let params = preshape::world::ObjectParams::default();
+    let params = preshape::object::ObjectParams::default();
     let o1 = ObjectSpec::sample(&params, &mut stream(1, 0, Stage::Object));
     let o2 = ObjectSpec::sample(&params, &mut stream(2, 0, Stage::Object));
     assert_ne!(o1, o2);
@@ -264,7 +265,7 @@ fn a_two_finger_triangle_grasp_needs_more_than_mu0_to_lift_and_slips_without_it(
 
 #[test]
 fn every_sampled_object_is_touched_by_two_and_three_finger_preshapes() {
-    let params = preshape::world::ObjectParams::default();
+    let params = preshape::object::ObjectParams::default();
     for seed in 0..12u64 {
         let o = ObjectSpec::sample(&params, &mut stream(seed, 0, Stage::Object));
         let th = seed as f64 * 0.7;

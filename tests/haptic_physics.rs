@@ -5,8 +5,8 @@
 use preshape::cue::{Blind, Cue};
 use preshape::experiment::episode::{Phase, Pipeline};
 use preshape::learn::FingerClass;
+use preshape::object::Category;
 use preshape::rng::Stage;
-use preshape::world::Category;
 
 fn scene() -> preshape::scene::Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/piater2001.toml");

@@ -9,8 +9,8 @@ use preshape::hand::{Approach, FingerId, Fingertips, MotionError, Placement, Sen
 use preshape::haptics::{
     run_grasp, ControllerParams, FingerSet, GeometricHand, GeometricHandParams, GraspPlan, HapticOutcome, HapticStatus,
 };
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, ObjectParams, ObjectSpec};
 use rand::RngExt;
 
 mod haptics_support;

@@ -1,9 +1,9 @@
 //! `objects.mix` sampling is exact for any finite non-negative weights, and a
 //! partial override keeps the other default weights.
 
+use preshape::object::{Category, ObjectSpec};
 use preshape::rng::{stream, Stage};
 use preshape::scene::{load_str, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
-use preshape::world::{Category, ObjectSpec};
 
 /// Category counts [cube, triangle, cylinder] of `n` objects sampled with `--set` overrides.
 fn counts(text: &str, sets: &[&str], n: u64) -> [u64; 3] {

@@ -7,8 +7,9 @@ use preshape::cue::{Blind, Cue};
 use preshape::experiment::episode::{Phase, Pipeline};
 use preshape::haptics::run_grasp;
 use preshape::learn::FingerClass;
+use preshape::object::Category;
 use preshape::rng::Stage;
-use preshape::world::{Category, GraspWorld};
+use preshape::world::GraspWorld;
 
 #[test]
 fn fingertips_barely_penetrate_and_reported_contacts_lie_on_the_surface() {

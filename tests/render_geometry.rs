@@ -1,13 +1,13 @@
 //! The tracer against closed-form geometry: silhouettes under the pinhole, shadows under
 //! the light, and agreement of the closed-form ray casts with parry's own `RayCast`.
 
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::render::projection::{
     coverage_iou, polygon_coverage, shadow_polygon, signed_distance_convex, silhouette_polygon,
 };
 use preshape::render::target::TracedObject;
 use preshape::render::{RenderParams, Renderer};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, ObjectParams, ObjectSpec};
 
 fn object(cat: Category, seed: u64) -> ObjectSpec {
     ObjectSpec::sample_category(&ObjectParams::default(), cat, &mut stream(seed, 0, Stage::Object))
@@ -192,8 +192,8 @@ fn soft_shadow_edges_from_the_area_light() {
 fn prism_residual(o: &ObjectSpec, p: [f64; 3]) -> f64 {
     let vertical = (-p[2]).max(p[2] - o.height);
     let lateral = match &o.section {
-        preshape::world::CrossSection::Circle(r) => (p[0] - o.center[0]).hypot(p[1] - o.center[1]) - r,
-        preshape::world::CrossSection::Polygon(_) => signed_distance_convex(&o.world_vertices(), [p[0], p[1]]),
+        preshape::object::CrossSection::Circle(r) => (p[0] - o.center[0]).hypot(p[1] - o.center[1]) - r,
+        preshape::object::CrossSection::Polygon(_) => signed_distance_convex(&o.world_vertices(), [p[0], p[1]]),
     };
     vertical.max(lateral)
 }

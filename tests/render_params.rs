@@ -1,8 +1,8 @@
 //! Bad render settings are rejected with the offending key and a clear message.
 
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::render::{render_object, RenderParams, Renderer};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, ObjectParams, ObjectSpec};
 
 fn rejected(p: RenderParams, key: &str, words: &str) {
     let err = p.validate().expect_err(key);

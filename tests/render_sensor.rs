@@ -1,10 +1,10 @@
 //! The sensor model and determinism: measured pixel noise, same seed → same bytes,
 //! different seed → different noise, no dependence on the thread count.
 
+use preshape::object::{Category, ObjectParams, ObjectSpec};
 use preshape::render::projection::{shadow_polygon, signed_distance_convex, silhouette_polygon};
 use preshape::render::{render_object, sensor, RenderParams, Renderer};
 use preshape::rng::{stream, Stage};
-use preshape::world::{Category, ObjectParams, ObjectSpec};
 
 fn object(cat: Category, seed: u64) -> ObjectSpec {
     ObjectSpec::sample_category(&ObjectParams::default(), cat, &mut stream(seed, 0, Stage::Object))

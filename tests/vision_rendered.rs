@@ -1,12 +1,12 @@
 //! The feature space on the ray tracer's images (not a test rasteriser): sampled
 //! features keep their value when the object turns, and their orientation follows it.
 
+use preshape::object::{Category, ObjectSpec};
 use preshape::render::Renderer;
 use preshape::rng::{stream, PreshapeRng, Stage};
 use preshape::scene::Scene;
 use preshape::vision::generate::{sample_edgel_pair, sample_texel};
 use preshape::vision::{expand_feature, Feature, Measurements};
-use preshape::world::{Category, ObjectSpec};
 use rand::SeedableRng;
 
 fn median(mut v: Vec<f64>) -> f64 {

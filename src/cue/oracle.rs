@@ -12,8 +12,8 @@ use rand::RngExt;
 use super::preshape::{Decision, GraspObservation, Preshape, View};
 use super::Cue;
 use crate::learn::FingerClass;
+use crate::object::Category;
 use crate::rng::PreshapeRng;
-use crate::world::Category;
 
 /// The ground-truth pre-shape source.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -4,7 +4,7 @@ use image::GrayImage;
 use serde::{Deserialize, Serialize};
 
 use crate::learn::FingerClass;
-use crate::world::GroundTruth;
+use crate::object::GroundTruth;
 
 /// A pre-shape: the finger class and the hand's initial azimuth.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

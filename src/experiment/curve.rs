@@ -71,7 +71,7 @@ pub fn curve_panels(curves: &[(String, Vec<CurvePoint>)], window: u32) -> Vec<(S
 mod tests {
     use super::*;
     use crate::experiment::metrics::tests::record;
-    use crate::world::Category;
+    use crate::object::Category;
 
     #[test]
     fn rolling_window_tracks_improvement() {

@@ -11,10 +11,11 @@ use crate::cue::{Decision, GraspObservation, Preshape, View};
 use crate::hand::{HandError, HandModel};
 use crate::haptics::{lift_friction, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact};
 use crate::learn::FingerClass;
+use crate::object::{GroundTruth, ObjectSpec};
 use crate::render::Renderer;
 use crate::rng::{stream, PreshapeRng, Stage};
 use crate::scene::Scene;
-use crate::world::{GraspWorld, GroundTruth, LiftOutcome, ObjectSpec};
+use crate::world::{GraspWorld, LiftOutcome};
 
 use super::record::{EpisodeRecord, StageTiming};
 
@@ -141,7 +142,7 @@ impl<'a> Pipeline<'a> {
     }
 
     /// Samples the episode's object (optionally of a fixed category) and renders it.
-    pub fn trial(&self, key: u64, category: Option<crate::world::Category>) -> Trial {
+    pub fn trial(&self, key: u64, category: Option<crate::object::Category>) -> Trial {
         let mut rng = self.rng(key, Stage::Object);
         let object = match category {
             Some(c) => ObjectSpec::sample_category(&self.scene.objects, c, &mut rng),

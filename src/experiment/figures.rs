@@ -12,9 +12,9 @@ use crate::learn::FingerClass;
 
 use crate::draw;
 use crate::hand::SensedContact;
+use crate::object::{CrossSection, ObjectSpec};
 use crate::render::Camera;
 use crate::vision::{Feature, Measurements};
-use crate::world::{CrossSection, ObjectSpec};
 
 /// Upscaling factor of the figures drawn over 128-px views.
 pub const FIGURE_SCALE: u32 = 4;

@@ -86,7 +86,7 @@ fn round6(x: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::experiment::metrics::tests::record;
-    use crate::world::Category;
+    use crate::object::Category;
 
     #[test]
     fn bins_put_extremes_in_the_overflow_bins() {

@@ -78,7 +78,7 @@ fn figures_of(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
 pub fn summarize(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
     let mut fig = figures_of(records, params);
     let mut by = BTreeMap::new();
-    for cat in crate::world::Category::ALL {
+    for cat in crate::object::Category::ALL {
         let sub: Vec<&EpisodeRecord> = records.iter().copied().filter(|r| r.object == cat).collect();
         if !sub.is_empty() {
             by.insert(cat.name().to_string(), figures_of(&sub, params));
@@ -92,7 +92,7 @@ pub fn summarize(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures 
 pub(crate) mod tests {
     use super::*;
     use crate::experiment::record::StageTiming;
-    use crate::world::Category;
+    use crate::object::Category;
 
     pub(crate) fn record(condition: &str, object: Category, mu0: Option<f64>, probes: u32) -> EpisodeRecord {
         EpisodeRecord {

@@ -138,7 +138,7 @@ pub fn learning_curve_png(panels: &[(String, Vec<Series>)]) -> Result<RgbImage, 
 mod tests {
     use super::*;
     use crate::experiment::metrics::tests::record;
-    use crate::world::Category;
+    use crate::object::Category;
 
     #[test]
     fn histogram_figure_has_a_column_per_condition_and_draws_bars() {

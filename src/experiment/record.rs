@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::world::Category;
+use crate::object::Category;
 
 /// The condition name of on-line learning episodes.
 pub const ONLINE: &str = "online";

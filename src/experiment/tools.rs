@@ -15,9 +15,9 @@ use super::output::{ensure_dir, ensure_parent, write_png_atomic, OutLock};
 use crate::angles::wrap_0_2pi;
 use crate::cue::{Decision, Preshape};
 use crate::learn::FingerClass;
+use crate::object::Category;
 use crate::rng::Stage;
 use crate::vision::{Measurements, SalientKind, VisionParams};
-use crate::world::Category;
 
 /// The most images `render --count` lays out (all are held in memory).
 pub const MAX_RENDER_COUNT: u32 = 1024;

@@ -25,9 +25,9 @@ use super::plane::{
 };
 use crate::geometry::dot2 as dot;
 use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact};
+use crate::object::{CrossSection, ObjectSpec};
 use crate::params::{check_range, ParamError};
 use crate::rng::{standard_normal, PreshapeRng};
-use crate::world::{CrossSection, ObjectSpec};
 use rand::SeedableRng;
 
 /// Number of fingers of the Stanford/JPL hand.

@@ -1,7 +1,7 @@
 //! Unit tests of `haptics::geometric_hand` (a file of their own to keep `geometric_hand.rs` short).
 
 use super::*;
-use crate::world::Category;
+use crate::object::Category;
 use std::f64::consts::PI;
 
 fn square(side: f64) -> ObjectSpec {

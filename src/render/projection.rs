@@ -11,7 +11,7 @@ use std::f64::consts::TAU;
 
 use super::camera::Camera;
 use super::tracer::FloatImage;
-use crate::world::{CrossSection, ObjectSpec};
+use crate::object::{CrossSection, ObjectSpec};
 
 /// Vertices used for a cylinder's circular outline.
 pub const CIRCLE_VERTICES: usize = 512;

@@ -9,9 +9,9 @@ use super::sensor;
 use super::target::TracedObject;
 use super::texture::TableTexture;
 use super::tracer::{FloatImage, TracedImage, Tracer};
+use crate::object::ObjectSpec;
 use crate::params::ParamError;
 use crate::rng::PreshapeRng;
-use crate::world::ObjectSpec;
 
 /// The overhead camera with its light, table and sensor (docs/algorithms.md §5).
 ///

@@ -11,7 +11,7 @@ use rapier3d::parry::query::Ray;
 use rapier3d::parry::shape::SharedShape;
 
 use super::intersect::{ray_cylinder, ray_polytope, Plane};
-use crate::world::ObjectSpec;
+use crate::object::ObjectSpec;
 
 /// How far parry casts start behind the requested origin (m).
 const PARRY_BACKOFF: f32 = 0.25;

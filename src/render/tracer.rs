@@ -18,7 +18,7 @@ use super::camera::Camera;
 use super::lighting::Lighting;
 use super::target::TracedObject;
 use super::texture::TableTexture;
-use crate::world::ObjectSpec;
+use crate::object::ObjectSpec;
 
 /// A single-channel float image (linear intensity, 1.0 = white).
 pub type FloatImage = ImageBuffer<Luma<f32>, Vec<f32>>;

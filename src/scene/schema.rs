@@ -6,10 +6,10 @@ use crate::grading::MetricsParams;
 use crate::hand::{ArmParams, HandParams};
 use crate::haptics::ControllerParams;
 use crate::learn::LearnerParams;
+use crate::object::ObjectParams;
 use crate::params::{in_section, ParamError};
 use crate::render::RenderParams;
 use crate::vision::VisionParams;
-use crate::world::ObjectParams;
 
 /// A complete, typed scene. Every section and key has a default, so a scene
 /// file states only what differs; unknown keys are rejected.

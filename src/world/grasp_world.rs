@@ -41,13 +41,13 @@ use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 
-use super::object::ObjectSpec;
 use super::spin_friction::{apply_spin_friction, spin_radius};
 use super::table::table_collider;
 use crate::hand::kinematics::FingerJoints;
 use crate::hand::model::{finger_joints, finger_links, PALM_LINK};
 use crate::hand::sensor::{add_noise, read_contact, read_link_contact};
 use crate::hand::{FingerId, HandError, HandLink, HandModel, HandParams, LinkContact, SensedContact, NUM_FINGERS};
+use crate::object::ObjectSpec;
 use crate::rng::PreshapeRng;
 
 /// Friction coefficient of the objects, above every allowed μ_sim (see the module doc).

@@ -1,8 +1,8 @@
 //! Shared by the geometric-hand tests: the blind grasp plan of one episode.
 
 use preshape::haptics::{FingerSet, GraspPlan};
+use preshape::object::ObjectSpec;
 use preshape::rng::{stream, Stage};
-use preshape::world::ObjectSpec;
 use rand::RngExt;
 
 /// Episode `ep`'s blind plan for `spec`: a uniform initial azimuth and a

@@ -103,9 +103,9 @@ impl Default for ObjectParams {
             offset_std: 0.008,
             density: 600.0,
             albedo_range: [0.55, 0.9],
-            cube: CubeParams { side_mean: 0.050, side_std: 0.003, aspect_std: 0.04, angle_std_deg: 3.0 },
-            triangle: TriangleParams { side_mean: 0.055, side_std: 0.003, min_angle_deg: 50.0, max_angle_deg: 70.0 },
-            cylinder: CylinderParams { radius_mean: 0.025, radius_std: 0.002 },
+            cube: CubeParams::default(),
+            triangle: TriangleParams::default(),
+            cylinder: CylinderParams::default(),
         }
     }
 }

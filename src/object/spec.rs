@@ -11,7 +11,7 @@ use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::parry::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
-use super::object_params::{CategoryMix, ObjectParams, TRUNCATE_SIGMAS};
+use super::params::{CategoryMix, ObjectParams, TRUNCATE_SIGMAS};
 use crate::rng::truncated_normal;
 
 /// The three object categories of the experiments.
@@ -37,11 +37,6 @@ impl Category {
             Category::Triangle => "triangle",
             Category::Cylinder => "cylinder",
         }
-    }
-
-    /// Parses a category name.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|c| c.name() == name)
     }
 }
 

@@ -1,0 +1,8 @@
+//! Procedural objects as pure data: their parameters and distributions (`params`), a sampled
+//! prism (`spec`: cross-section, pose, its parry shape for physics and ray casts) and its
+//! ground truth. Used by `world`, `render`, `haptics`, `cue` and `experiment`; no physics here.
+pub mod params;
+pub mod spec;
+
+pub use params::ObjectParams;
+pub use spec::{Category, CrossSection, GroundTruth, ObjectSpec};
