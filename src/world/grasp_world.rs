@@ -24,79 +24,24 @@
 //!
 //! Friction (docs/algorithms.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table
-//! 0.5 with `Min`, and the object [`OBJECT_FRICTION`] (higher than any allowed μ_sim) with
+//! 0.5 with `Min`, and the object `OBJECT_FRICTION` (higher than any allowed μ_sim) with
 //! the default rule, so the effective fingertip–object friction is exactly μ_sim and the
 //! table–object friction exactly 0.5. The Coulomb friction model is used (multibodies
 //! always use it).
 
-use std::path::Path;
-
-use rapier3d::dynamics::CoefficientCombineRule;
-use rapier3d::dynamics::{
-    FixedJointBuilder, FrictionModel, JointAxis, MotorModel, MultibodyJointHandle, RigidBodyBuilder, RigidBodyHandle,
-    SpringCoefficients,
-};
-use rapier3d::geometry::{ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode};
-use rapier3d::math::{Pose, Rotation, Vector};
+use rapier3d::dynamics::{JointAxis, MotorModel, MultibodyJointHandle, RigidBodyHandle};
+use rapier3d::geometry::ColliderHandle;
+use rapier3d::math::Pose;
 use rapier3d::pipeline::PhysicsWorld;
-use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 
+use super::build::{insert_arm, insert_hand, insert_table_and_object, physics_world};
+pub use super::palm_pose::{PalmPose, OBJECT_FRICTION};
 use super::spin_friction::{apply_spin_friction, spin_radius};
-use super::table::table_collider;
 use crate::hand::kinematics::FingerJoints;
-use crate::hand::model::{finger_joints, finger_links, PALM_LINK};
 use crate::hand::sensor::{add_noise, read_contact, read_link_contact};
 use crate::hand::{FingerId, HandError, HandLink, HandModel, HandParams, LinkContact, SensedContact, NUM_FINGERS};
 use crate::object::ObjectSpec;
 use crate::rng::PreshapeRng;
-
-/// Friction coefficient of the objects, above every allowed μ_sim (see the module doc).
-pub const OBJECT_FRICTION: f64 = 2.0;
-
-/// The collision group of the object (phalanges may filter it out).
-const OBJECT_GROUP: Group = Group::GROUP_2;
-
-/// Where the arm holds the palm: the palm frame's origin (world, m) and its rotation about z (rad).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PalmPose {
-    /// World x of the palm axis (m).
-    pub x: f64,
-    /// World y of the palm axis (m).
-    pub y: f64,
-    /// Height of the palm frame (the finger bases) above the table (m).
-    pub z: f64,
-    /// Rotation of the palm's +x (toward the thumb) from the world +x (rad).
-    pub azimuth: f64,
-}
-
-impl PalmPose {
-    /// A palm-frame point in world coordinates.
-    pub fn to_world(&self, p: [f64; 3]) -> [f64; 3] {
-        let (s, c) = self.azimuth.sin_cos();
-        [self.x + c * p[0] - s * p[1], self.y + s * p[0] + c * p[1], self.z + p[2]]
-    }
-
-    /// A world point in palm coordinates.
-    pub fn to_palm(&self, w: [f64; 3]) -> [f64; 3] {
-        let (s, c) = self.azimuth.sin_cos();
-        let (dx, dy) = (w[0] - self.x, w[1] - self.y);
-        [c * dx + s * dy, -s * dx + c * dy, w[2] - self.z]
-    }
-
-    /// A world direction in palm coordinates.
-    pub fn dir_to_palm(&self, v: [f64; 3]) -> [f64; 3] {
-        let (s, c) = self.azimuth.sin_cos();
-        [c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]]
-    }
-
-    /// The rapier pose.
-    pub fn pose(&self) -> Pose {
-        Pose::from_parts(
-            Vector::new(self.x as f32, self.y as f32, self.z as f32),
-            Rotation::from_rotation_z(self.azimuth as f32),
-        )
-    }
-}
 
 /// The current pre-shape: grasp centre, contact height and the fingers taking part.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -152,146 +97,31 @@ impl GraspWorld {
         if !(object.height > 0.0 && mass.is_finite() && mass > 0.0) {
             return Err(HandError::Object(format!("height {} m and mass {mass} kg must be positive", object.height)));
         }
-        let mut physics = PhysicsWorld::new();
-        physics.gravity = Vector::new(0.0, 0.0, -9.81);
-        let ip = &mut physics.integration_parameters;
-        ip.dt = params.dt as f32;
-        ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
-        ip.num_solver_iterations = params.solver_iterations;
-        ip.num_internal_pgs_iterations = params.internal_pgs_iterations;
-        ip.contact_recycling = false; // sensors read fresh manifolds every step
-                                      // Stiff contacts (see `HandParams::contact_frequency` and the module doc).
-        let zeta = params.contact_damping_ratio as f32;
-        ip.contact_softness = SpringCoefficients::new(params.contact_frequency as f32, zeta);
-        ip.static_contact_softness = SpringCoefficients::new(params.static_contact_frequency as f32, zeta);
-        ip.friction_model = FrictionModel::Coulomb;
-
-        physics.insert_collider(table_collider(), None);
-        let body = physics.insert_body(RigidBodyBuilder::dynamic().pose(object.body_pose()).can_sleep(false));
-        let (shape, local) = object.local_shape();
-        let object_collider = physics.insert_collider(
-            ColliderBuilder::new(shape)
-                .position(local)
-                .mass(mass as f32)
-                .friction(OBJECT_FRICTION as f32)
-                .collision_groups(InteractionGroups::new(OBJECT_GROUP, Group::ALL, InteractionTestMode::And)),
-            Some(body),
-        );
-
+        let mut physics = physics_world(params);
+        let (body, object_collider) = insert_table_and_object(&mut physics, object, mass);
         let object_top = object.height;
         let palm_pose =
             PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
-        let mu = params.fingertip_friction as f32;
-        let options = UrdfLoaderOptions {
-            collider_blueprint: ColliderBuilder::default()
-                .density(0.0)
-                .friction(mu)
-                .friction_combine_rule(CoefficientCombineRule::Min),
-            rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false).gravity_scale(0.0),
-            shift: palm_pose.pose(),
-            ..UrdfLoaderOptions::default()
-        };
-        // Capsules written in standard URDF reach rapier as capsules (see `HandModel::physics_robot`).
-        let urdf = UrdfRobot::from_robot(&model.physics_robot(), options, Path::new("."));
-        let link_pos = |name: &str, urdf: &UrdfRobot| -> Result<usize, HandError> {
-            let idx = model.link_index(name);
-            urdf.links.iter().position(|l| Some(l.urdf_link_index) == idx).ok_or_else(|| HandError::Model {
-                file: model.source.clone(),
-                element: format!("<link name=\"{name}\">"),
-                reason: "has no rigid body after loading".into(),
-            })
-        };
-        let palm_idx = link_pos(PALM_LINK, &urdf)?;
-        let mut finger_link_idx = [[0usize; 4]; NUM_FINGERS];
-        for (i, row) in finger_link_idx.iter_mut().enumerate() {
-            for (k, name) in finger_links(i).iter().enumerate() {
-                row[k] = link_pos(name, &urdf)?;
-            }
-        }
-        let joint_names: Vec<String> =
-            urdf.joints.iter().map(|j| model.robot.joints[j.urdf_joint_index].name.clone()).collect();
-        let handles = urdf.insert_using_multibody_joints(
-            &mut physics.bodies,
-            &mut physics.colliders,
-            &mut physics.multibody_joints,
-            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-        );
-        let missing = |what: String| HandError::Model {
-            file: model.source.clone(),
-            element: what,
-            reason: "was not created by the URDF loader".into(),
-        };
-        let mut joints = [[None; 3]; NUM_FINGERS];
-        for (i, row) in joints.iter_mut().enumerate() {
-            let names = finger_joints(i);
-            for k in 0..3 {
-                let pos = joint_names.iter().position(|n| *n == names[k]);
-                row[k] = pos.and_then(|p| handles.joints[p].joint);
-                if row[k].is_none() {
-                    return Err(missing(format!("<joint name=\"{}\">", names[k])));
-                }
-            }
-        }
-        let joints = joints.map(|row| row.map(|h| h.unwrap_or_else(|| unreachable!())));
-        let mut tips = Vec::with_capacity(NUM_FINGERS);
-        let mut link_bodies = [[handles.links[palm_idx].body; 3]; NUM_FINGERS];
-        for i in 0..NUM_FINGERS {
-            let tip = &handles.links[finger_link_idx[i][3]];
-            tips.push(
-                tip.colliders
-                    .first()
-                    .map(|c| c.handle)
-                    .ok_or_else(|| missing(format!("collider of {}", finger_links(i)[3])))?,
-            );
-            for k in 0..3 {
-                link_bodies[i][k] = handles.links[finger_link_idx[i][k + 1]].body;
-            }
-        }
-        let palm = handles.links[palm_idx].body;
-        let mut link_colliders = Vec::new();
-        let colliders_of = |b: RigidBodyHandle| physics.bodies.get(b).map_or(Vec::new(), |rb| rb.colliders().to_vec());
-        for c in colliders_of(palm) {
-            link_colliders.push((HandLink::Palm, c));
-        }
-        for (i, bodies) in link_bodies.iter().enumerate() {
-            for c in colliders_of(bodies[0]) {
-                link_colliders.push((HandLink::Proximal(i), c));
-            }
-            for c in colliders_of(bodies[1]) {
-                link_colliders.push((HandLink::Distal(i), c));
-            }
-        }
-        if !params.phalanx_object_contacts {
-            // Simplification on request: only the fingertips touch the object.
-            let phalanx = InteractionGroups::new(Group::GROUP_1, Group::ALL ^ OBJECT_GROUP, InteractionTestMode::And);
-            for &(_, c) in &link_colliders {
-                if let Some(co) = physics.colliders.get_mut(c) {
-                    co.set_collision_groups(phalanx);
-                }
-            }
-        }
-        // The arm: a kinematic body holding the (dynamic) palm through a fixed joint, so the
-        // palm's motion reaches the fingers and contacts as real velocities.
-        let arm = physics.insert_body(RigidBodyBuilder::kinematic_position_based().pose(palm_pose.pose()));
-        physics.insert_impulse_joint(arm, palm, FixedJointBuilder::new().contacts_enabled(false));
+        let hand = insert_hand(&mut physics, model, params, palm_pose)?;
+        let arm = insert_arm(&mut physics, hand.palm, palm_pose);
         let object_start = body_translation(&physics, body);
         let mut world = Self {
             physics,
             model: model.clone(),
             params: params.clone(),
             rng: sensor_rng,
-            palm,
+            palm: hand.palm,
             arm,
             object: body,
             object_collider,
-            tips: [tips[0], tips[1], tips[2]],
-            link_now: vec![None; link_colliders.len()],
-            link_event_of: vec![None; link_colliders.len()],
-            link_colliders,
+            tips: hand.tips,
+            link_now: vec![None; hand.link_colliders.len()],
+            link_event_of: vec![None; hand.link_colliders.len()],
+            link_colliders: hand.link_colliders,
             link_events: Vec::new(),
             last_sensed: [None; NUM_FINGERS],
-            link_bodies,
-            joints,
+            link_bodies: hand.link_bodies,
+            joints: hand.joints,
             targets: [[0.0; 3]; NUM_FINGERS],
             palm_pose,
             object_start,

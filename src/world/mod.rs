@@ -1,7 +1,9 @@
 //! The physical world: the rapier world with the table, one object (`crate::object`) and the
 //! hand, and the simulated motions, sensing and lift test.
+mod build;
 pub mod grasp_world;
 pub mod lift_profile;
+mod palm_pose;
 pub mod physical_hand;
 pub mod sliding;
 pub mod spin_friction;
