@@ -3,6 +3,7 @@
 mod build;
 pub mod grasp_world;
 pub mod lift_profile;
+pub mod lift_test;
 mod palm_pose;
 pub mod physical_hand;
 pub mod sliding;
@@ -10,4 +11,4 @@ pub mod spin_friction;
 pub mod table;
 
 pub use grasp_world::{GraspWorld, PalmPose};
-pub use physical_hand::LiftOutcome;
+pub use lift_test::LiftOutcome;

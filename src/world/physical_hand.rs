@@ -27,9 +27,6 @@ use rapier3d::parry::query;
 use rapier3d::parry::shape::Ball;
 
 use super::grasp_world::{GraspFrame, GraspWorld, PalmPose};
-use super::lift_profile::{lift_peak_acceleration, lift_profile};
-use super::sliding::{ContactPoses, SlidingMeter};
-use super::spin_friction::spin_radius;
 use crate::hand::kinematics::{wrap_angle, FingerJoints};
 use crate::hand::sensor::{add_noise, normalize};
 use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact, NUM_FINGERS, THUMB};
@@ -38,41 +35,7 @@ use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, Sensed
 /// orient the palm for grasps without the thumb.
 const NOMINAL_AZIMUTH: [f64; NUM_FINGERS] = [0.0, 2.0 * std::f64::consts::PI / 3.0, 4.0 * std::f64::consts::PI / 3.0];
 
-/// Result of the lift test (docs/algorithms.md §4) and what predicting it needs.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LiftOutcome {
-    /// The object rose with the hand (by more than half the lift), slipped less than `max_slip`
-    /// and never slid faster than `max_sliding_speed`: held without sliding, what `mu_lift` predicts.
-    pub held: bool,
-    /// How far the object rose (m).
-    pub rise: f64,
-    /// Displacement of the object's grasped point relative to the palm during lift and hold (m).
-    pub slip: f64,
-    /// The fastest sliding at a gripping contact during the lift and hold (m/s): the tangential
-    /// speed of the object's material point relative to the fingertip's, averaged over
-    /// `sliding::SLIDING_WINDOW` steps, the largest over contacts and time.
-    pub sliding_speed: f64,
-    /// Rotation of the object relative to the hand during lift and hold (rad).
-    pub rotation: f64,
-    /// Largest fingertip penetration into the object during the hold (m).
-    pub penetration: f64,
-    /// Mean normal force (N) the gripping fingertips exerted during the hold (0 where a contact
-    /// was lost): how well the grip realised its commanded force.
-    pub grip_force_held: f64,
-    /// The gripping fingertip contacts at lift start (exact readings, re-sensed after the
-    /// squeeze), each with its commanded normal force as `force`.
-    pub grip: Vec<SensedContact>,
-    /// The object's centre of mass at lift start (world, m).
-    pub center_of_mass: [f64; 3],
-    /// The net force the grip must exert on the object at the lift's peak acceleration (N,
-    /// world): m (g + a_peak) upward, a_peak = (10/√3) h / T² of the minimum-jerk profile.
-    pub load: [f64; 3],
-    /// The fingertips' spin radius ρ (m) in this world: each resists a moment about its
-    /// normal up to μ ρ f_n (`spin_friction`; 0 for point contacts).
-    pub spin_radius: f64,
-}
-
-fn v3(p: [f64; 3]) -> Vector {
+pub(super) fn v3(p: [f64; 3]) -> Vector {
     Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)
 }
 
@@ -271,181 +234,6 @@ impl GraspWorld {
         }
     }
 
-    /// Hybrid force/position control of finger `i` for one step (the lift test's grip): joint
-    /// torques τ = Jᵀ F for the fingertip force F = f n + K_t (I − n nᵀ)(x₀ − x), i.e. a constant
-    /// force `force` along the (sensed) inward normal `n` and a stiff tangential hold of the
-    /// fingertip at its palm-frame anchor `x₀`. This is the finger behaviour μ0 assumes (equal
-    /// normal squeezes, whatever tangential force friction must supply); a joint-space spring
-    /// instead lets the normal force fall as the object gives way and finds equilibria μ0 does not
-    /// describe. τ is realised by the position motor as a target q + τ/K about the current joints
-    /// (re-set every step), so the motor's implicit stiffness K and damping stabilise the loop.
-    fn grip_step(&mut self, i: FingerId, anchor: [f64; 3], n: [f64; 3], force: f64) {
-        let (q, qd) = (self.joint_angles(i), self.joint_velocities(i));
-        let finger = self.model.fingers[i];
-        let x = finger.fk(&q);
-        let jac = finger.jacobian(&q);
-        let v = [0, 1, 2].map(|r| (0..3).map(|k| jac[r][k] * qd[k]).sum::<f64>());
-        let (kt, ct) = (self.params.grip_tangential_stiffness, self.params.grip_tangential_damping);
-        let d = [0, 1, 2].map(|k| anchor[k] - x[k]);
-        let dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
-        let vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
-        let f = [0, 1, 2].map(|k| force * n[k] + kt * (d[k] - dn * n[k]) - ct * (v[k] - vn * n[k]));
-        let mut tau = finger.torques_for_force(&q, f);
-        // Respect the motors' torque bound by scaling the whole force (keeps its direction).
-        let max = tau.iter().fold(0.0f64, |m, t| m.max(t.abs()));
-        let bound = self.params.motor_max_torque;
-        if max > bound {
-            tau = tau.map(|t| t * bound / max);
-        }
-        let (k, damping) = (self.params.grip_motor_stiffness, self.params.grip_motor_damping);
-        self.command_with_gains(i, [0, 1, 2].map(|j| q[j] + tau[j] / k), k, damping);
-    }
-
-    /// Lift test (docs/algorithms.md §4): grip each touching finger with `grip_force` along its
-    /// freshly sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by
-    /// `lift_height` with a minimum-jerk profile (`lift_profile`) and hold for `hold_time`.
-    ///
-    /// Rise and slip are those of the object's material point at the contact centroid (the
-    /// grasped point): an object swinging about the axis through two point contacts (rapier's
-    /// contacts have no torsional friction) still rose with the hand and did not slip in it.
-    pub fn lift_test(&mut self, grip_force: f64) -> LiftOutcome {
-        let p = self.params.clone();
-        let active = self.grasp.map_or([false; NUM_FINGERS], |g| g.active);
-        let palm = self.palm_pose();
-        // The contacts to squeeze, re-sensed now: anchors at the current fingertip centres.
-        let mut grip = Vec::new();
-        for i in (0..NUM_FINGERS).filter(|&i| active[i]) {
-            if let (Some(exact), Some(c)) = (self.exact_contact(i), self.sensed_contact(i)) {
-                let anchor = self.model.fingers[i].fk(&self.joint_angles(i));
-                grip.push((i, anchor, palm.dir_to_palm(normalize(c.normal)), exact.force));
-            }
-        }
-        let n = |t: f64| (t / p.dt).round() as usize;
-        let grip_all = |w: &mut Self, s: f64| {
-            for (i, anchor, normal, f0) in &grip {
-                w.grip_step(*i, *anchor, *normal, f0 + (grip_force.max(0.0) - f0) * s);
-            }
-        };
-        if !grip.is_empty() {
-            // Ramp the grip force up over the squeeze time (a step to full force would fling the object).
-            let squeeze_steps = n(p.squeeze_time).max(1);
-            for k in 1..=squeeze_steps {
-                grip_all(self, k as f64 / squeeze_steps as f64);
-                self.step();
-            }
-        }
-        // The state the prediction starts from: contacts after the squeeze, the commanded forces.
-        let contacts: Vec<SensedContact> = grip
-            .iter()
-            .filter_map(|(i, ..)| self.exact_contact(*i))
-            .map(|c| SensedContact { force: grip_force, ..c })
-            .collect();
-        let (center_of_mass, mass) = self.object_mass_properties();
-        let peak = lift_peak_acceleration(p.lift_height, p.lift_time);
-        let load = [0.0, 0.0, mass * (GRAVITY + peak)];
-        let mut outcome = LiftOutcome {
-            held: false,
-            rise: 0.0,
-            slip: 0.0,
-            sliding_speed: 0.0,
-            rotation: 0.0,
-            penetration: 0.0,
-            grip_force_held: 0.0,
-            grip: contacts,
-            center_of_mass,
-            load,
-            spin_radius: spin_radius(p.spin_patch_radius),
-        };
-        if outcome.grip.is_empty() {
-            return outcome;
-        }
-        let (pose0, palm0) = (self.object_pose(), self.palm_pose());
-        // The object's material points under the fingertips: how far each ends up from its
-        // fingertip's contact is the slip of that contact in the grip.
-        let material: Vec<(FingerId, Vector)> = grip
-            .iter()
-            .zip(&outcome.grip)
-            .map(|((i, ..), c)| (*i, pose0.inverse_transform_point(v3(c.position))))
-            .collect();
-        let fingers: Vec<FingerId> = grip.iter().map(|g| g.0).collect();
-        let mut sliding = SlidingMeter::default();
-        sliding.record(&self.contact_poses(&fingers), p.dt);
-        let lift_steps = n(p.lift_time).max(1);
-        for k in 1..=lift_steps {
-            // A minimum-jerk profile: a sudden start would demand an inertial force far above
-            // what friction can give and shear the object out of the grip.
-            let z = palm0.z + p.lift_height * lift_profile(k as f64 / lift_steps as f64);
-            self.move_palm(PalmPose { z, ..palm0 });
-            grip_all(self, 1.0);
-            self.step();
-            sliding.record(&self.contact_poses(&fingers), p.dt);
-        }
-        let (mut held_force, mut held_samples) = (0.0, 0usize);
-        for _ in 0..n(p.hold_time) {
-            self.move_palm(PalmPose { z: palm0.z + p.lift_height, ..palm0 });
-            grip_all(self, 1.0);
-            self.step();
-            sliding.record(&self.contact_poses(&fingers), p.dt);
-            for (i, ..) in &grip {
-                outcome.penetration = outcome.penetration.max(self.tip_penetration(self.tip_position(*i)));
-                held_force += self.exact_contact(*i).map_or(0.0, |c| c.force);
-                held_samples += 1;
-            }
-        }
-        outcome.grip_force_held = held_force / held_samples.max(1) as f64;
-        let pose1 = self.object_pose();
-        let centre = pose1 * pose0.inverse_transform_point(v3(outcome.center_of_mass));
-        outcome.rise = centre.z as f64 - outcome.center_of_mass[2];
-        outcome.slip = self.grip_slip(&material, &pose1);
-        outcome.sliding_speed = sliding.fastest();
-        // The palm only translates, so the object's own rotation is its rotation in the hand.
-        outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
-        outcome.held = outcome.rise > 0.5 * p.lift_height
-            && outcome.slip < p.max_slip
-            && outcome.sliding_speed < p.max_sliding_speed;
-        outcome
-    }
-
-    /// The largest slip in the grip at the object pose `pose`: the distance between each
-    /// contact's material point (object frame, `material`) and that fingertip's contact now.
-    /// Turning about the contacts (a two-finger grasp swings about their axis) is not slip;
-    /// without a reading, the material point's distance from the fingertip sphere is.
-    fn grip_slip(&self, material: &[(FingerId, Vector)], pose: &Pose) -> f64 {
-        let r = self.model.tip_radius;
-        material
-            .iter()
-            .map(|(i, local)| {
-                let m = *pose * *local;
-                let m = [m.x as f64, m.y as f64, m.z as f64];
-                match self.exact_contact(*i) {
-                    Some(c) => dist(m, c.position),
-                    None => (dist(m, self.tip_position(*i)) - r).abs(),
-                }
-            })
-            .fold(0.0, f64::max)
-    }
-
-    /// The gripping contacts of `fingers` with the poses the sliding meter needs.
-    fn contact_poses(&self, fingers: &[FingerId]) -> Vec<ContactPoses> {
-        let object = self.object_pose();
-        fingers
-            .iter()
-            .filter_map(|&i| {
-                let c = self.exact_contact(i)?;
-                let tip = *self.physics.bodies.get(self.tip_body(i))?.position();
-                Some(ContactPoses { finger: i, point: v3(c.position), normal: v3(normalize(c.normal)), object, tip })
-            })
-            .collect()
-    }
-
-    /// The object's centre of mass (world, m) and mass (kg).
-    fn object_mass_properties(&self) -> ([f64; 3], f64) {
-        self.physics.bodies.get(self.object_body()).map_or(([f64::NAN; 3], f64::NAN), |b| {
-            let c = b.center_of_mass();
-            ([c.x as f64, c.y as f64, c.z as f64], b.mass() as f64)
-        })
-    }
-
     /// Distance (m) from the world point `p` to the object's surface (inside or out).
     pub fn surface_distance(&self, p: [f64; 3]) -> f64 {
         let Some(co) = self.physics.colliders.get(self.object_collider) else { return f64::INFINITY };
@@ -475,7 +263,7 @@ fn smooth_steps(time: f64, dt: f64) -> impl Iterator<Item = f64> {
 }
 
 /// Euclidean distance.
-fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+pub(super) fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
@@ -486,7 +274,7 @@ const MAX_JOINT_JUMP: f64 = 0.35;
 const PATH_RESOLUTION: f64 = 5e-4;
 
 /// Gravitational acceleration of the world (m/s²).
-const GRAVITY: f64 = 9.81;
+pub(super) const GRAVITY: f64 = 9.81;
 
 /// How a simulated fingertip motion ended.
 enum Moved {
