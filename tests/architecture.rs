@@ -26,7 +26,7 @@ const MAX_FN_LINES: usize = 80;
 /// Files over the limits that belong to work in progress elsewhere (`world/`, `vision/`),
 /// listed so that they are known; the test fails when one of them is back within the limits
 /// (remove it here) and for any other file.
-const KNOWN_LONG_FILES: &[&str] = &["world/grasp_world.rs", "world/physical_hand.rs"];
+const KNOWN_LONG_FILES: &[&str] = &[];
 const KNOWN_LONG_FNS: &[&str] = &["vision/compound.rs: best_bounded"];
 
 fn src() -> PathBuf {

@@ -36,9 +36,7 @@ use rapier3d::pipeline::PhysicsWorld;
 
 use super::build::{insert_arm, insert_hand, insert_table_and_object, physics_world};
 pub use super::palm_pose::{PalmPose, OBJECT_FRICTION};
-use super::spin_friction::{apply_spin_friction, spin_radius};
 use crate::hand::kinematics::FingerJoints;
-use crate::hand::sensor::{add_noise, read_contact, read_link_contact};
 use crate::hand::{FingerId, HandError, HandLink, HandModel, HandParams, LinkContact, SensedContact, NUM_FINGERS};
 use crate::object::ObjectSpec;
 use crate::rng::PreshapeRng;
@@ -59,17 +57,17 @@ pub struct GraspWorld {
     pub(crate) rng: PreshapeRng,
     palm: RigidBodyHandle,
     arm: RigidBodyHandle,
-    object: RigidBodyHandle,
+    pub(super) object: RigidBodyHandle,
     pub(crate) object_collider: ColliderHandle,
-    tips: [ColliderHandle; NUM_FINGERS],
+    pub(super) tips: [ColliderHandle; NUM_FINGERS],
     /// Every other hand collider (palm, phalanges) with the link it belongs to.
-    link_colliders: Vec<(HandLink, ColliderHandle)>,
+    pub(super) link_colliders: Vec<(HandLink, ColliderHandle)>,
     /// The force (N) each of `link_colliders` exerts on the object after the last step, if touching.
-    link_now: Vec<Option<f64>>,
+    pub(super) link_now: Vec<Option<f64>>,
     /// Every non-fingertip contact with the object so far, one per onset (largest force seen).
-    link_events: Vec<LinkContact>,
+    pub(super) link_events: Vec<LinkContact>,
     /// Index into `link_events` of the contact each link collider is in now.
-    link_event_of: Vec<Option<usize>>,
+    pub(super) link_event_of: Vec<Option<usize>>,
     /// The last reading each fingertip sensor reported (with its noise), for the controller's motions.
     pub(crate) last_sensed: [Option<SensedContact>; NUM_FINGERS],
     link_bodies: [[RigidBodyHandle; 3]; NUM_FINGERS],
@@ -214,61 +212,6 @@ impl GraspWorld {
         self.sense_links();
     }
 
-    /// Soft-finger spin friction at every touching fingertip for the coming step
-    /// (`spin_friction`); returns which fingertips got a reaction torque.
-    fn apply_spin_friction(&mut self) -> [bool; NUM_FINGERS] {
-        let mut spun = [false; NUM_FINGERS];
-        let rho = spin_radius(self.params.spin_patch_radius);
-        if rho <= 0.0 {
-            return spun;
-        }
-        let (mu, dt) = (self.params.fingertip_friction, self.params.dt);
-        for (i, s) in spun.iter_mut().enumerate() {
-            if let Some(c) = self.exact_contact(i) {
-                let tip = self.tip_body(i);
-                *s = apply_spin_friction(&mut self.physics.bodies, self.object, tip, &c, mu, rho, dt);
-            }
-        }
-        spun
-    }
-
-    /// Reads every non-fingertip hand collider against the object: a contact that starts is
-    /// logged as a new [`LinkContact`], one that lasts keeps its largest force.
-    fn sense_links(&mut self) {
-        let dt = self.params.dt;
-        for (k, &(link, c)) in self.link_colliders.iter().enumerate() {
-            let reading =
-                read_link_contact(&self.physics.narrow_phase, &self.physics.colliders, c, self.object_collider, dt);
-            self.link_now[k] = reading.map(|r| r.2);
-            let Some((position, normal, force)) = reading else {
-                self.link_event_of[k] = None;
-                continue;
-            };
-            let now = LinkContact { link, position, normal, force };
-            match self.link_event_of[k] {
-                Some(e) if self.link_events[e].force >= force => {}
-                Some(e) => self.link_events[e] = now,
-                None => {
-                    self.link_event_of[k] = Some(self.link_events.len());
-                    self.link_events.push(now);
-                }
-            }
-        }
-    }
-
-    /// Every contact of a non-fingertip link with the object since the world was built, one
-    /// per onset, with the largest force it reached.
-    pub fn link_contacts(&self) -> &[LinkContact] {
-        &self.link_events
-    }
-
-    /// The largest normal force (N) a non-fingertip link of finger `i` (or the palm, `None`)
-    /// exerts on the object after the last step; 0 when none touches.
-    pub fn link_force(&self, i: Option<FingerId>) -> f64 {
-        let now = self.link_colliders.iter().zip(&self.link_now);
-        now.filter(|((link, _), _)| link.finger() == i).filter_map(|(_, f)| *f).fold(0.0, f64::max)
-    }
-
     /// Commands joint position targets for finger `i` (the motors drive it there, bounded).
     pub fn command(&mut self, i: FingerId, q: FingerJoints) {
         self.command_with_stiffness(i, q, self.params.motor_stiffness);
@@ -355,24 +298,6 @@ impl GraspWorld {
     pub fn object_shift(&self) -> f64 {
         let p = self.object_position();
         (p[0] - self.object_start[0]).hypot(p[1] - self.object_start[1])
-    }
-
-    /// The exact fingertip reading of finger `i` (no noise), or `None` when not touching.
-    pub fn exact_contact(&self, i: FingerId) -> Option<SensedContact> {
-        read_contact(
-            &self.physics.narrow_phase,
-            &self.physics.colliders,
-            i,
-            self.tips[i],
-            self.object_collider,
-            self.params.dt,
-        )
-    }
-
-    /// The fingertip reading of finger `i` with sensor noise (when enabled), drawn from the sensor stream.
-    pub fn sensed_contact(&mut self, i: FingerId) -> Option<SensedContact> {
-        let c = self.exact_contact(i)?;
-        Some(add_noise(c, &self.params, &mut self.rng))
     }
 
     /// Places the palm and sets every finger's joints at once (zero velocities), with the

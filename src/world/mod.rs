@@ -6,6 +6,8 @@ pub mod lift_profile;
 pub mod lift_test;
 mod palm_pose;
 pub mod physical_hand;
+mod queries;
+mod sensing;
 pub mod sliding;
 pub mod spin_friction;
 pub mod table;

@@ -22,9 +22,7 @@
 //! fingertip contacts at lift start, the commanded grip forces, the load of gravity plus the
 //! lift's peak acceleration); the prediction itself (`mu_lift`) is computed in the experiment.
 
-use rapier3d::math::{Pose, Vector};
-use rapier3d::parry::query;
-use rapier3d::parry::shape::Ball;
+use rapier3d::math::Vector;
 
 use super::grasp_world::{GraspFrame, GraspWorld, PalmPose};
 use crate::hand::kinematics::{wrap_angle, FingerJoints};
@@ -39,40 +37,11 @@ pub(super) fn v3(p: [f64; 3]) -> Vector {
     Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)
 }
 
-fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
+pub(super) fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
     [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
 }
 
 impl GraspWorld {
-    /// Distance (m) a fingertip sphere at `from` can travel along the unit `dir` before it
-    /// touches the object, if it touches within `max` (0 when already touching).
-    ///
-    /// Conservative advancement with exact parry distances (each step moves by the current
-    /// clearance, which can never overshoot the surface); converged within 1 µm.
-    pub fn tip_time_of_impact(&self, from: [f64; 3], dir: [f64; 3], max: f64) -> Option<f64> {
-        let mut s = 0.0;
-        for _ in 0..200 {
-            let d = self.tip_clearance(add(from, dir, s));
-            if d < 1e-6 {
-                return Some(s);
-            }
-            s += d;
-            if s > max {
-                return None;
-            }
-        }
-        None
-    }
-
-    /// Distance (m) from a fingertip sphere centred at `p` to the object (0 when touching or
-    /// penetrating; [`Self::tip_penetration`] measures the depth).
-    pub fn tip_clearance(&self, p: [f64; 3]) -> f64 {
-        let Some(co) = self.physics.colliders.get(self.object_collider) else { return f64::INFINITY };
-        let ball = Ball::new(self.model.tip_radius as f32);
-        query::distance(&Pose::from_translation(v3(p)), &ball, co.position(), co.shape())
-            .map_or(f64::INFINITY, |d| d.distance as f64)
-    }
-
     /// The commanded fingertip centre of finger `i` (world).
     fn commanded_tip(&self, i: FingerId) -> [f64; 3] {
         self.palm_pose().to_world(self.model.fingers[i].fk(&self.target(i)))
@@ -232,23 +201,6 @@ impl GraspWorld {
         for _ in 0..(self.params.settle_time / self.params.dt).round() as usize {
             self.step();
         }
-    }
-
-    /// Distance (m) from the world point `p` to the object's surface (inside or out).
-    pub fn surface_distance(&self, p: [f64; 3]) -> f64 {
-        let Some(co) = self.physics.colliders.get(self.object_collider) else { return f64::INFINITY };
-        let proj = co.shape().project_point(co.position(), v3(p), false);
-        (proj.point - v3(p)).length() as f64
-    }
-
-    /// How deep (m) a fingertip sphere centred at `p` sinks into the object (0 when apart).
-    pub fn tip_penetration(&self, p: [f64; 3]) -> f64 {
-        let Some(co) = self.physics.colliders.get(self.object_collider) else { return 0.0 };
-        let ball = Ball::new(self.model.tip_radius as f32);
-        query::contact(&Pose::from_translation(v3(p)), &ball, co.position(), co.shape(), 0.0)
-            .ok()
-            .flatten()
-            .map_or(0.0, |c| (-c.dist as f64).max(0.0))
     }
 }
 
