@@ -27,7 +27,7 @@ const MAX_FN_LINES: usize = 80;
 /// listed so that they are known; the test fails when one of them is back within the limits
 /// (remove it here) and for any other file.
 const KNOWN_LONG_FILES: &[&str] = &[];
-const KNOWN_LONG_FNS: &[&str] = &["vision/compound.rs: best_bounded"];
+const KNOWN_LONG_FNS: &[&str] = &[];
 
 fn src() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")

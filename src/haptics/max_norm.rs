@@ -149,28 +149,24 @@ fn minimise_max_norm(s0: &DVector<f64>, nb: &DMatrix<f64>, blocks: &[usize]) -> 
     let d = nb.ncols();
     let nvar = 1 + d;
     let m = blocks.iter().map(|b| b + 1).sum();
-    let (mut ri, mut ci, mut vals) = (Vec::new(), Vec::new(), Vec::new());
+    let mut t = Triplets::default();
     let mut b = vec![0.0; m];
     let (mut row, mut col) = (0, 0);
     for &size in blocks {
-        ri.push(row);
-        ci.push(0);
-        vals.push(-1.0);
+        t.push(row, 0, -1.0);
         for a in 0..size {
             b[row + 1 + a] = s0[col + a];
             for j in 0..d {
                 let v = nb[(col + a, j)];
                 if v != 0.0 {
-                    ri.push(row + 1 + a);
-                    ci.push(1 + j);
-                    vals.push(-v);
+                    t.push(row + 1 + a, 1 + j, -v);
                 }
             }
         }
         row += size + 1;
         col += size;
     }
-    let a = CscMatrix::new_from_triplets(m, nvar, ri, ci, vals);
+    let a = CscMatrix::new_from_triplets(m, nvar, t.rows, t.cols, t.vals);
     let cones: Vec<SupportedConeT<f64>> = blocks.iter().map(|&s| SupportedConeT::SecondOrderConeT(s + 1)).collect();
     minimise_first(&a, &b, &cones)
 }
@@ -224,18 +220,14 @@ pub(crate) fn max_norm_within(
     }
     let nvar = 1 + n;
     let m = blocks.iter().map(|b| b + 1).sum::<usize>() + 1 + rows;
-    let (mut ri, mut ci, mut vals) = (Vec::new(), Vec::new(), Vec::new());
+    let mut t = Triplets::default();
     let mut b = vec![0.0; m];
     let (mut row, mut col) = (0, 0);
     for &size in blocks {
         // σ = [τ ; s_b] ∈ SOC(size + 1).
-        ri.push(row);
-        ci.push(0);
-        vals.push(-1.0);
+        t.push(row, 0, -1.0);
         for a in 0..size {
-            ri.push(row + 1 + a);
-            ci.push(1 + col + a);
-            vals.push(-1.0);
+            t.push(row + 1 + a, 1 + col + a, -1.0);
         }
         row += size + 1;
         col += size;
@@ -246,13 +238,11 @@ pub(crate) fn max_norm_within(
         b[row + 1 + r] = rho[r];
         for j in 0..n {
             if g[(r, j)] != 0.0 {
-                ri.push(row + 1 + r);
-                ci.push(1 + j);
-                vals.push(-g[(r, j)]);
+                t.push(row + 1 + r, 1 + j, -g[(r, j)]);
             }
         }
     }
-    let a = CscMatrix::new_from_triplets(m, nvar, ri, ci, vals);
+    let a = CscMatrix::new_from_triplets(m, nvar, t.rows, t.cols, t.vals);
     let mut cones: Vec<SupportedConeT<f64>> = blocks.iter().map(|&s| SupportedConeT::SecondOrderConeT(s + 1)).collect();
     cones.push(SupportedConeT::SecondOrderConeT(rows + 1));
     let s = minimise_first(&a, &b, &cones)?;
@@ -277,5 +267,22 @@ pub(crate) fn least_squares_residual(g: &DMatrix<f64>, rho: &DVector<f64>) -> f6
             }
         }
         Err(_) => f64::INFINITY,
+    }
+}
+
+/// The entries (row, column, value) of clarabel's sparse constraint matrix, in insertion order.
+#[derive(Default)]
+struct Triplets {
+    rows: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<f64>,
+}
+
+impl Triplets {
+    /// Appends the entry A[r, c] = v.
+    fn push(&mut self, r: usize, c: usize, v: f64) {
+        self.rows.push(r);
+        self.cols.push(c);
+        self.vals.push(v);
     }
 }

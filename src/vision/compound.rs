@@ -236,12 +236,7 @@ impl Feature {
         let mut states: Vec<Partial> = Vec::with_capacity(m.indices_of(self.reference.kind).len());
         let mut heap = std::collections::BinaryHeap::with_capacity(states.capacity());
         for (order, &i) in m.indices_of(self.reference.kind).iter().enumerate() {
-            let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
-            for (x, y) in self.reference.response.iter().zip(m.own_vector(i)) {
-                ab += x * y;
-                aa += x * x;
-                bb += y * y;
-            }
+            let (ab, aa, bb) = accumulate((0.0, 0.0, 0.0), &self.reference.response, m.own_vector(i));
             let p = &m.salient_points()[i];
             let cur = Placement { position: [p.x, p.y], orientation: p.orientation, scale: p.scale };
             // Bounds are ≥ 0, so their bits order them; among equal bounds the first point first.
@@ -260,12 +255,7 @@ impl Feature {
             st.cur = l.apply(&st.cur);
             buf.clear();
             push_vector(ss, prim.kind, st.cur.position[0], st.cur.position[1], st.cur.scale, st.cur.orientation, buf);
-            let (mut ab, mut aa, mut bb) = st.sums;
-            for (x, y) in prim.response.iter().zip(buf.iter()) {
-                ab += x * y;
-                aa += x * x;
-                bb += y * y;
-            }
+            let (ab, aa, bb) = accumulate(st.sums, &prim.response, buf);
             st.sums = (ab, aa, bb);
             st.depth += 1;
             if st.depth == self.chain.len() {
@@ -282,4 +272,15 @@ impl Feature {
         }
         best.map(|b| (b.0, b.2))
     }
+}
+
+/// Adds a's and b's products, element by element in order, to the sums (a·b, a·a, b·b).
+fn accumulate(sums: (f64, f64, f64), a: &[f64], b: &[f64]) -> (f64, f64, f64) {
+    let (mut ab, mut aa, mut bb) = sums;
+    for (x, y) in a.iter().zip(b) {
+        ab += x * y;
+        aa += x * x;
+        bb += y * y;
+    }
+    (ab, aa, bb)
 }
