@@ -121,7 +121,7 @@ fn ms_since(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-/// `mu_lift` of a lift test: [`lift_friction`] of its grip contacts (commanded normal forces)
+/// `mu_lift` of a lift test: [`lift_friction()`] of its grip contacts (commanded normal forces)
 /// about the object's centre of mass, against its load; `None` when no friction suffices.
 pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
     let contacts: Vec<LiftContact> =

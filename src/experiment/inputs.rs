@@ -89,7 +89,7 @@ pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<ValidScen
 }
 
 /// Reads, validates and checks the URDF at `path` (at most
-/// [`MAX_URDF_BYTES`](crate::hand::urdf_check::MAX_URDF_BYTES)); visual mesh
+/// [`crate::hand::urdf_check::MAX_URDF_BYTES`]); visual mesh
 /// files must exist (relative paths are taken from the URDF's folder).
 pub fn load_hand(path: &Path) -> Result<HandModel, HandError> {
     let file = path.display().to_string();

@@ -10,7 +10,7 @@ use crate::params::{check_int_range, check_range, ParamError};
 pub struct ControllerParams {
     /// Converged when ε = ρᵀρ falls below this (dimensionless, unit squeezes).
     /// Default 0.03: just above the noise floor of ε for a perfect grasp under
-    /// the default sensor noise (1 mm, 3°: E[ε] ≈ 0.02), so that the physical
+    /// the default sensor noise (1 mm, 3°: E\[ε\] ≈ 0.02), so that the physical
     /// hand can converge on first contact; on the exact hand it corresponds to
     /// an antipodal offset of ≈ 4 mm on a 50 mm cube (μ0 ≈ 0.03–0.08).
     pub epsilon_tol: f64,

@@ -2,7 +2,7 @@
 //! predicted decrease of ε (docs/algorithms.md §3, "π_m ◁ π_f").
 //!
 //! Gradients of ε = ρ_fᵀρ_f + ρ_mᵀρ_m with respect to contact i's position:
-//! - moment (flat face, ∂ρ_m/∂p_i = −[n_i]×/L): g_m = 2 (n_i × ρ_m) / L;
+//! - moment (flat face, ∂ρ_m/∂p_i = −\[n_i\]×/L): g_m = 2 (n_i × ρ_m) / L;
 //! - force (assumed sphere of radius R, ∂n_i/∂p_i = −(I − n_i n_iᵀ)/R):
 //!   g_f = −2 (I − n_i n_iᵀ) ρ_f / R.
 //!

@@ -101,7 +101,7 @@ pub struct LearnedFeature<F> {
     /// Ê(μ0(f)) (Eq. 6.8).
     pub expected_mu0: Option<f64>,
     /// The quality threshold: α and KSD from the labels "μ0 < `mu0_good`" over every
-    /// occurrence (angle ignored), for the class choice (see [`LearnerParams::class_choice`]).
+    /// occurrence (angle ignored), for the class choice (see [`LearnerParams::class_choice`](crate::learn::LearnerParams::class_choice)).
     pub quality: Threshold,
     /// Mean μ0 over occurrences above the quality threshold, while its KSD lower bound is
     /// positive (the feature then says "this class does well here").
@@ -218,7 +218,7 @@ impl<F> LearnedFeature<F> {
 
     /// Drops, oldest first, every occurrence older than instance `oldest_seq` (the instance
     /// list's cap) and then as many more as exceed `cap` (the occurrence cap,
-    /// [`LearnerParams::occurrence_cap`]): the record becomes the feature's latest `cap`
+    /// [`LearnerParams::occurrence_cap`](crate::learn::LearnerParams::occurrence_cap)): the record becomes the feature's latest `cap`
     /// occurrences of listed instances. Returns how many were dropped.
     pub fn expire(&mut self, oldest_seq: u64, cap: usize) -> usize {
         self.order.sync(&self.occurrences);

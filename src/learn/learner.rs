@@ -117,14 +117,14 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// Algorithm 6.2 steps 1–4: measure F_2 and F_3, take f*_c = argmax KSD among present
     /// features (it gives θ_h = θ_f* + μ_k*/n), and choose the class c with the lowest score.
     ///
-    /// Class scores follow `class_choice` ([`class_choice::rule_score`]): by default a class
+    /// Class scores follow `class_choice` (`class_choice::rule_score`): by default a class
     /// scores the lowest local poor-rate estimate among its features whose *quality* threshold
     /// the image passes, ties going to the more characteristic feature; the dissertation's
     /// Ê(μ0(f*_c)) is `expected_mu0_of_best`. A class with nothing to read is scored by its
     /// listed grasps on which none of its features was present either
     /// ([`VisualLearner::absent_score`], 0 before any grasp), so an untried class is tried
     /// blind and a class is judged on the images its features do not recognise. Exact ties are
-    /// broken by a coin from `rng` ([`class_choice::choose`]). In addition, while learning is
+    /// broken by a coin from `rng` (`class_choice::choose`). In addition, while learning is
     /// not frozen, the other class is taken with the decaying probability ε (`explore_*`), so a
     /// class that looks worse keeps a trickle of grasps that can prove it wrong. Two uniforms
     /// are always drawn, so the stream stays aligned.

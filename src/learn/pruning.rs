@@ -25,7 +25,7 @@ fn weakness_order<F>(a: &LearnedFeature<F>, b: &LearnedFeature<F>, p: &LearnerPa
 /// Removes features until at most `feature_cap` remain (the feature cap's replacement rule).
 /// A feature created in this episode is never removed. A quarter of the cap is kept for trial
 /// features — younger than `prune_min_age`, still building a record: while more of them exist,
-/// the weakest ([`weakness_order`]) young feature goes, otherwise the weakest established one
+/// the weakest (`weakness_order`) young feature goes, otherwise the weakest established one
 /// (the weakest young one when there is none). So the set keeps taking in new features at the
 /// cap: each gets `prune_min_age` episodes to build a record, then competes by worth.
 pub fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, episode: u64) -> usize {

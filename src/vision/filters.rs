@@ -74,7 +74,7 @@ fn clamp_sigma(sigma: f64) -> f64 {
 }
 
 /// Taps of the correlation kernel equal to convolution with the 1-D Gaussian derivative of
-/// `order` (0, 1, 2) at scale `sigma`: c[t] = g⁽ᵈ⁾(r − t), t = 0..=2r, r = ⌈5σ⌉, renormalised
+/// `order` (0, 1, 2) at scale `sigma`: c\[t\] = g⁽ᵈ⁾(r − t), t = 0..=2r, r = ⌈5σ⌉, renormalised
 /// to be exact on polynomials up to degree `order` (see the module comment). Scales below
 /// 0.25 px (or non-finite) are raised to 0.25 px.
 pub fn kernel_taps(sigma: f64, order: usize) -> Vec<f32> {

@@ -82,7 +82,7 @@ impl GraspWorld {
     }
 
     /// Lift test (docs/algorithms.md §4): grip each touching finger with `grip_force` along its
-    /// freshly sensed normal (hybrid control, [`Self::grip_step`]), raise the palm by
+    /// freshly sensed normal (hybrid control, `grip_step`), raise the palm by
     /// `lift_height` with a minimum-jerk profile (`lift_profile`) and hold for `hold_time`.
     ///
     /// Rise and slip are those of the object's material point at the contact centroid (the
