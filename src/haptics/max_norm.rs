@@ -146,17 +146,26 @@ pub(crate) fn max_block_norm(s: &DVector<f64>, blocks: &[usize]) -> f64 {
 /// Variables x = [τ, z]; clarabel's form is A x + σ = b, σ ∈ K with one
 /// SOC(size + 1) per block: σ = [τ ; s0_b + N_b z] = b − A x.
 fn minimise_max_norm(s0: &DVector<f64>, nb: &DMatrix<f64>, blocks: &[usize]) -> Option<DVector<f64>> {
-    let d = nb.ncols();
-    let nvar = 1 + d;
+    let nvar = 1 + nb.ncols();
     let m = blocks.iter().map(|b| b + 1).sum();
     let mut t = Triplets::default();
     let mut b = vec![0.0; m];
+    push_block_cones(&mut t, &mut b, s0, nb, blocks);
+    let a = CscMatrix::new_from_triplets(m, nvar, t.rows, t.cols, t.vals);
+    let cones: Vec<SupportedConeT<f64>> = blocks.iter().map(|&s| SupportedConeT::SecondOrderConeT(s + 1)).collect();
+    minimise_first(&a, &b, &cones)
+}
+
+/// Appends one SOC(size + 1) per block of the affine map s0 + N z, σ = [τ ; s0_b + N_b z] =
+/// b − A x with x = [τ, z], to the entries `t` and right-hand side `b` from row 0 (the zero
+/// entries of N are left out); returns the next free row.
+fn push_block_cones(t: &mut Triplets, b: &mut [f64], s0: &DVector<f64>, nb: &DMatrix<f64>, blocks: &[usize]) -> usize {
     let (mut row, mut col) = (0, 0);
     for &size in blocks {
         t.push(row, 0, -1.0);
         for a in 0..size {
             b[row + 1 + a] = s0[col + a];
-            for j in 0..d {
+            for j in 0..nb.ncols() {
                 let v = nb[(col + a, j)];
                 if v != 0.0 {
                     t.push(row + 1 + a, 1 + j, -v);
@@ -166,9 +175,7 @@ fn minimise_max_norm(s0: &DVector<f64>, nb: &DMatrix<f64>, blocks: &[usize]) -> 
         row += size + 1;
         col += size;
     }
-    let a = CscMatrix::new_from_triplets(m, nvar, t.rows, t.cols, t.vals);
-    let cones: Vec<SupportedConeT<f64>> = blocks.iter().map(|&s| SupportedConeT::SecondOrderConeT(s + 1)).collect();
-    minimise_first(&a, &b, &cones)
+    row
 }
 
 /// Solves min x_0 s.t. A x + σ = b, σ ∈ `cones` with clarabel and returns x_1.. (the
@@ -222,16 +229,8 @@ pub(crate) fn max_norm_within(
     let m = blocks.iter().map(|b| b + 1).sum::<usize>() + 1 + rows;
     let mut t = Triplets::default();
     let mut b = vec![0.0; m];
-    let (mut row, mut col) = (0, 0);
-    for &size in blocks {
-        // σ = [τ ; s_b] ∈ SOC(size + 1).
-        t.push(row, 0, -1.0);
-        for a in 0..size {
-            t.push(row + 1 + a, 1 + col + a, -1.0);
-        }
-        row += size + 1;
-        col += size;
-    }
+    // σ = [τ ; s_b] ∈ SOC(size + 1): the blocks of s itself (offset 0, identity map).
+    let row = push_block_cones(&mut t, &mut b, &DVector::zeros(n), &DMatrix::identity(n, n), blocks);
     // σ = [tolerance ; G s + ρ] ∈ SOC(rows + 1).
     b[row] = tolerance;
     for r in 0..rows {
