@@ -96,6 +96,11 @@ pub struct HandParams {
     pub lift_time: f64,
     /// Lift test: how long the raised grasp is held (s).
     pub hold_time: f64,
+    /// Lift test: end the hold as soon as its outcome is decided (`world::lift_exit`): a slide
+    /// fails it at once, a whole window at rest in the grip holds it. Off runs every lift for
+    /// the full `hold_time`; `held` is the same either way (checked), the lift's other
+    /// measurements then cover the lift up to its end.
+    pub lift_early_exit: bool,
     /// Lift test: tangential stiffness with which a gripping fingertip holds its place (N/m);
     /// the normal force is the grip force itself (hybrid force/position control).
     pub grip_tangential_stiffness: f64,
@@ -161,6 +166,7 @@ impl Default for HandParams {
             squeeze_time: 0.04,
             lift_time: 0.15,
             hold_time: 0.3,
+            lift_early_exit: true,
             grip_tangential_stiffness: 1000.0,
             grip_tangential_damping: 4.0,
             grip_motor_stiffness: 1.0,

@@ -5,6 +5,7 @@
 use rapier3d::math::{Pose, Vector};
 
 use super::grasp_world::GraspWorld;
+use super::lift_exit::{RestDetector, REST_WINDOW};
 use super::lift_profile::{lift_peak_acceleration, lift_profile};
 use super::physical_hand::{dist, v3, GRAVITY};
 use super::sliding::{ContactPoses, SlidingMeter};
@@ -171,25 +172,33 @@ impl GraspWorld {
         let mut sliding = SlidingMeter::default();
         sliding.record(&self.contact_poses(&fingers), p.dt);
         let lift_steps = self.steps_of(p.lift_time).max(1);
-        for k in 1..=lift_steps {
+        let steps = lift_steps + self.steps_of(p.hold_time);
+        let mut rest = RestDetector::default();
+        let (mut held_force, mut held_samples) = (0.0, 0usize);
+        for k in 1..=steps {
             // A minimum-jerk profile: a sudden start would demand an inertial force far above
             // what friction can give and shear the object out of the grip.
-            let z = palm0.z + p.lift_height * lift_profile(k as f64 / lift_steps as f64);
+            let raised = if k <= lift_steps { lift_profile(k as f64 / lift_steps as f64) } else { 1.0 };
+            let z = palm0.z + p.lift_height * raised;
             self.move_palm(PalmPose { z, ..palm0 });
-            self.grip_all(grip, grip_force, 1.0);
-            self.step();
-            sliding.record(&self.contact_poses(&fingers), p.dt);
-        }
-        let (mut held_force, mut held_samples) = (0.0, 0usize);
-        for _ in 0..self.steps_of(p.hold_time) {
-            self.move_palm(PalmPose { z: palm0.z + p.lift_height, ..palm0 });
             self.grip_all(grip, grip_force, 1.0);
             self.step();
             sliding.record(&self.contact_poses(&fingers), p.dt);
             for (i, ..) in grip {
                 outcome.penetration = outcome.penetration.max(self.tip_penetration(self.tip_position(*i)));
-                held_force += self.exact_contact(*i).map_or(0.0, |c| c.force);
-                held_samples += 1;
+                if k > lift_steps {
+                    held_force += self.exact_contact(*i).map_or(0.0, |c| c.force);
+                    held_samples += 1;
+                }
+            }
+            if !p.lift_early_exit {
+                continue;
+            }
+            rest.record(self.object_pose(), PalmPose { z, ..palm0 }.pose().translation);
+            if sliding.has_reached(p.max_sliding_speed)
+                || k > lift_steps && self.hold_is_decided(&rest, &pose0, &material, &sliding, outcome, steps - k)
+            {
+                break;
             }
         }
         outcome.grip_force_held = held_force / held_samples.max(1) as f64;
@@ -203,6 +212,27 @@ impl GraspWorld {
         outcome.held = outcome.rise > 0.5 * p.lift_height
             && outcome.slip < p.max_slip
             && outcome.sliding_speed < p.max_sliding_speed;
+    }
+
+    /// Whether a hold with `remaining` steps left is sure to end held (`lift_exit`): the object
+    /// has rested in the grip for a whole window, has risen, and its slip, with the window's
+    /// drift extrapolated to the end, stays under `max_slip`, its sliding under `max_sliding_speed`.
+    fn hold_is_decided(
+        &self,
+        rest: &RestDetector,
+        pose0: &Pose,
+        material: &[(FingerId, Vector)],
+        sliding: &SlidingMeter,
+        outcome: &LiftOutcome,
+        remaining: usize,
+    ) -> bool {
+        let Some(drift) = rest.drift_at_rest() else { return false };
+        let p = &self.params;
+        let pose = self.object_pose();
+        let centre = pose * pose0.inverse_transform_point(v3(outcome.center_of_mass));
+        let rise = centre.z as f64 - outcome.center_of_mass[2];
+        let slip = self.grip_slip(material, &pose) + drift * remaining as f64 / REST_WINDOW as f64;
+        rise > 0.5 * p.lift_height && slip < p.max_slip && sliding.fastest() < p.max_sliding_speed
     }
 
     /// The largest slip in the grip at the object pose `pose`: the distance between each

@@ -2,6 +2,7 @@
 //! hand, and the simulated motions, sensing and lift test.
 mod build;
 pub mod grasp_world;
+pub mod lift_exit;
 pub mod lift_profile;
 pub mod lift_test;
 mod palm_pose;

@@ -85,6 +85,12 @@ impl SlidingMeter {
             .collect();
     }
 
+    /// Whether the windowed sliding speed has reached `limit` (m/s): final, since the
+    /// largest windowed speed can only grow.
+    pub fn has_reached(&self, limit: f64) -> bool {
+        self.fastest >= limit
+    }
+
     /// The fastest sliding so far (m/s), averaged over [`SLIDING_WINDOW`] steps; with fewer
     /// steps, the mean over those recorded.
     pub fn fastest(&self) -> f64 {
