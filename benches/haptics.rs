@@ -63,7 +63,7 @@ fn bench_physical_grasp(c: &mut Criterion) {
     use preshape::cue::Preshape;
     use preshape::experiment::episode::{Phase, Pipeline};
     use preshape::learn::FingerClass;
-    let scene = preshape::scene::Scene::default();
+    let scene = preshape::scene::Scene::default().check().unwrap();
     let p = Pipeline::new(&scene, 1).unwrap();
     let mut g = c.benchmark_group("grasp");
     g.sample_size(20);

@@ -21,7 +21,6 @@ use preshape::learn::{FingerClass, GraspRecord, Instance, LearnedFeature, Learne
 use preshape::object::ObjectSpec;
 use preshape::render::Renderer;
 use preshape::rng::{stream, Stage};
-use preshape::scene::Scene;
 use preshape::vision::generate::sample_edgel_pair;
 use preshape::vision::{expand_feature, Feature, Measurements};
 use rand::RngExt;
@@ -61,9 +60,9 @@ struct AtCaps {
 }
 
 fn at_caps() -> AtCaps {
-    let scene: Scene = load_scene(None, &[]).unwrap().into_inner();
+    let scene = load_scene(None, &[]).unwrap();
     let renderer = Renderer::new(&scene.render).unwrap();
-    let space = VisionSpace { params: scene.vision.clone(), camera: renderer.camera().clone() };
+    let space = VisionSpace { params: scene.checked_vision().clone(), camera: renderer.camera().clone() };
     let image = |k: u64| {
         let mut rng = stream(9, k, Stage::Object);
         let object = ObjectSpec::sample(&scene.objects, &mut rng);

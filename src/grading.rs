@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_int_range, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError, Validate};
 
 /// How outcomes are classified in summaries and histograms.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -25,9 +25,9 @@ impl Default for MetricsParams {
     }
 }
 
-impl MetricsParams {
+impl Validate for MetricsParams {
     /// Checks every range; keys are relative to `metrics`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         check_range("good_mu0", self.good_mu0, 0.0, 10.0)?;
         check_int_range("long_probes", self.long_probes as u64, 1, 1000)?;
         check_range("max_object_shift", self.max_object_shift, 0.0, 0.2)?;

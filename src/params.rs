@@ -1,9 +1,13 @@
-//! Checked parameters: the error every `validate` returns, and range helpers.
+//! Checked parameters: the error every `validate` returns, range helpers, and the type that
+//! records that a check passed.
 //!
 //! Each module owns its parameter struct (`render::RenderParams`, …); the scene
-//! composes them and prefixes the section name onto the key of any error.
+//! composes them and prefixes the section name onto the key of any error. As in linfa
+//! (`ParamGuard`), a function on a hot path takes any [`Guard`]: plain parameters are checked
+//! on the call, [`Checked`] ones, made once per run from the checked scene, are not again.
 
 use std::cell::RefCell;
+use std::ops::Deref;
 
 use thiserror::Error;
 
@@ -44,6 +48,71 @@ fn note(key: &str, text: impl FnOnce() -> String) {
             ranges.push((format!("{prefix}{key}"), text()));
         }
     });
+}
+
+/// Parameters with ranges to check.
+pub trait Validate {
+    /// Checks every key; the error names the key (relative to its section) and the problem.
+    fn validate(&self) -> Result<(), ParamError>;
+}
+
+/// Parameters `T` that passed [`Validate::validate`]: only [`Checked::new`] makes one, so
+/// holding one is the proof; read-only (it dereferences to `T`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checked<T>(T);
+
+impl<T: Validate> Checked<T> {
+    /// Checks `params` once.
+    pub fn new(params: T) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self(params))
+    }
+}
+
+impl<T> Checked<T> {
+    /// The parameters, giving up the proof.
+    pub fn into_inner(self) -> T {
+        self.0
+    }
+}
+
+impl<T> Deref for Checked<T> {
+    type Target = T;
+
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}
+
+/// Parameters of type `T` as a function receives them: [`Checked`] ones pass as they are,
+/// plain ones are checked on every call.
+pub trait Guard<T> {
+    /// The parameters, checked (again, unless they already were).
+    fn checked(&self) -> Result<&T, ParamError>;
+
+    /// The parameters as they are, checked or not (for reporting what failed).
+    fn unchecked(&self) -> &T;
+}
+
+impl<T: Validate> Guard<T> for T {
+    fn checked(&self) -> Result<&T, ParamError> {
+        self.validate()?;
+        Ok(self)
+    }
+
+    fn unchecked(&self) -> &T {
+        self
+    }
+}
+
+impl<T> Guard<T> for Checked<T> {
+    fn checked(&self) -> Result<&T, ParamError> {
+        Ok(&self.0)
+    }
+
+    fn unchecked(&self) -> &T {
+        &self.0
+    }
 }
 
 /// A parameter that failed validation: the dotted key (relative to its section
@@ -121,6 +190,37 @@ pub fn check_int_range(key: &str, value: u64, lo: u64, hi: u64) -> Result<(), Pa
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::cell::Cell;
+
+    /// Parameters that count their checks.
+    #[derive(Debug)]
+    struct Counted<'a>(f64, &'a Cell<u32>);
+
+    impl Validate for Counted<'_> {
+        fn validate(&self) -> Result<(), ParamError> {
+            self.1.set(self.1.get() + 1);
+            check_positive("x", self.0)
+        }
+    }
+
+    #[test]
+    fn checked_parameters_are_checked_once_and_plain_ones_on_every_call() {
+        let calls = Cell::new(0);
+        let checked = Checked::new(Counted(1.0, &calls)).unwrap();
+        for _ in 0..3 {
+            assert_eq!(checked.checked().unwrap().0, 1.0);
+        }
+        assert_eq!(calls.get(), 1);
+        let plain = Counted(1.0, &calls);
+        for _ in 0..3 {
+            assert!(plain.checked().is_ok());
+        }
+        assert_eq!(calls.get(), 4);
+        let bad = Counted(f64::NAN, &calls);
+        assert_eq!(bad.checked().unwrap_err().key, "x");
+        assert!(Checked::new(Counted(-1.0, &calls)).is_err());
+        assert!(bad.unchecked().0.is_nan());
+    }
 
     #[test]
     fn range_helpers_reject_non_finite_and_out_of_range_values() {

@@ -8,9 +8,9 @@ use preshape::learn::FingerClass;
 use preshape::object::Category;
 use preshape::rng::Stage;
 
-fn scene() -> preshape::scene::Scene {
+fn scene() -> preshape::scene::ValidScene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/piater2001.toml");
-    preshape::experiment::inputs::load_scene(Some(&path), &[]).unwrap().into_inner()
+    preshape::experiment::inputs::load_scene(Some(&path), &[]).unwrap()
 }
 
 /// μ0 (∞ as f64::INFINITY) of blind grasps of `n` objects of `cat` with `class`.

@@ -1,6 +1,7 @@
 //! Bad render settings are rejected with the offending key and a clear message.
 
 use preshape::object::{Category, ObjectParams, ObjectSpec};
+use preshape::params::Validate;
 use preshape::render::{render_object, RenderParams, Renderer};
 use preshape::rng::{stream, Stage};
 

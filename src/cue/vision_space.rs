@@ -2,6 +2,7 @@
 //! image orientations turned into world azimuths through the camera.
 
 use crate::learn::FeatureSpace;
+use crate::params::Checked;
 use crate::render::Camera;
 use crate::rng::PreshapeRng;
 use crate::vision::{expand_feature, sample_feature, Feature, Measurements, VisionParams};
@@ -9,8 +10,8 @@ use crate::vision::{expand_feature, sample_feature, Feature, Measurements, Visio
 /// The vision feature space seen through one overhead camera.
 #[derive(Debug, Clone)]
 pub struct VisionSpace {
-    /// Feature-space parameters.
-    pub params: VisionParams,
+    /// Feature-space parameters, checked once (every image is measured with them).
+    pub params: Checked<VisionParams>,
     /// The camera the images come from (image angle → world azimuth).
     pub camera: Camera,
 }

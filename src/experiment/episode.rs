@@ -14,7 +14,7 @@ use crate::learn::FingerClass;
 use crate::object::{GroundTruth, ObjectSpec};
 use crate::render::Renderer;
 use crate::rng::{stream, PreshapeRng, Stage};
-use crate::scene::Scene;
+use crate::scene::ValidScene;
 use crate::world::{GraspWorld, LiftOutcome};
 
 use super::record::{EpisodeRecord, StageTiming};
@@ -92,7 +92,7 @@ impl GraspResult {
 /// Everything an experiment needs to run episodes of one scene and seed.
 pub struct Pipeline<'a> {
     /// The validated scene.
-    pub scene: &'a Scene,
+    pub scene: &'a ValidScene,
     /// The hand model.
     pub hand: HandModel,
     /// The overhead renderer.
@@ -131,7 +131,7 @@ pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
 
 impl<'a> Pipeline<'a> {
     /// A pipeline for `scene` (validated) and `seed`, with the embedded hand model.
-    pub fn new(scene: &'a Scene, seed: u64) -> Result<Self, HandError> {
+    pub fn new(scene: &'a ValidScene, seed: u64) -> Result<Self, HandError> {
         let renderer = Renderer::new(&scene.render).map_err(HandError::Params)?;
         Ok(Self { scene, hand: HandModel::default_model(), renderer, seed })
     }
@@ -171,8 +171,8 @@ impl<'a> Pipeline<'a> {
     pub fn grasp(&self, trial: &Trial, preshape: &Preshape) -> Result<GraspResult, HandError> {
         let t0 = Instant::now();
         let mut world =
-            GraspWorld::new(&trial.object, &self.hand, &self.scene.hand, self.rng(trial.key, Stage::Sensor))?;
-        let outcome = run_grasp(&mut world, &self.plan(trial, preshape), &self.scene.controller);
+            GraspWorld::new(&trial.object, &self.hand, self.scene.checked_hand(), self.rng(trial.key, Stage::Sensor))?;
+        let outcome = run_grasp(&mut world, &self.plan(trial, preshape), self.scene.checked_controller());
         // Measured before the lift test, which moves the object on purpose.
         let object_shift = world.object_shift();
         let lift = (self.scene.arm.lift_test && outcome.contacts.len() == outcome.fingers.count())

@@ -51,7 +51,7 @@ pub enum Checkpoints {
 /// A new visual cue for the pipeline's (checked) scene and camera.
 pub fn new_cue(p: &Pipeline<'_>) -> Result<VisualCue, ExperimentError> {
     let learner = VisualLearner::new(p.scene.learner.clone()).map_err(|e| ExperimentError::params("learner", e))?;
-    let space = VisionSpace { params: p.scene.vision.clone(), camera: p.renderer.camera().clone() };
+    let space = VisionSpace { params: p.scene.checked_vision().clone(), camera: p.renderer.camera().clone() };
     Ok(VisualCue::new(space, learner))
 }
 

@@ -17,5 +17,5 @@ pub fn pipeline<'a>(scene: &'a ValidScene, urdf: Option<&Path>, seed: u64) -> Re
         None => HandModel::default_model(),
     };
     let renderer = Renderer::new(&scene.render).map_err(|e| ExperimentError::params("render", e))?;
-    Ok(Pipeline { scene: scene.scene(), hand, renderer, seed })
+    Ok(Pipeline { scene, hand, renderer, seed })
 }

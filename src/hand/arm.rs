@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_range, ParamError};
+use crate::params::{check_range, ParamError, Validate};
 
 /// How the arm presents the hand (`[arm]` in a scene): the pre-shape circle and the lift test.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -22,9 +22,9 @@ impl Default for ArmParams {
     }
 }
 
-impl ArmParams {
+impl Validate for ArmParams {
     /// Checks every range; keys are relative to `arm`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         check_range("open_radius", self.open_radius, 0.03, 0.06)?;
         check_range("grip_force", self.grip_force, 0.0, 20.0)
     }

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_range, ParamError};
+use crate::params::{check_range, ParamError, Validate};
 
 /// Parameters of the simulated hand, its motors and its fingertip sensors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -184,9 +184,11 @@ impl HandParams {
         self.sensor_noise = false;
         self
     }
+}
 
+impl Validate for HandParams {
     /// Checks every range; keys are relative to `hand`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         check_range("fingertip_friction", self.fingertip_friction, 0.0, 2.0)?;
         check_range("noise_position", self.noise_position, 0.0, 0.01)?;
         check_range("noise_normal_deg", self.noise_normal_deg, 0.0, 30.0)?;

@@ -46,14 +46,21 @@ use super::params::ControllerParams;
 use super::step::{best_step_excluding, ForceModel};
 use super::wrench::GraspWrench;
 use crate::hand::{Approach, FingerId, Fingertips, SensedContact};
+#[cfg(doc)]
+use crate::params::Checked;
+use crate::params::Guard;
 
 /// Runs the controller π_c of `plan.fingers` on `hand` (docs/algorithms.md §3).
-pub fn run_grasp<F: Fingertips>(hand: &mut F, plan: &GraspPlan, params: &ControllerParams) -> HapticOutcome {
+/// `params` checked once per run ([`Checked`]) are not checked again here; plain ones are.
+pub fn run_grasp<F: Fingertips>(
+    hand: &mut F,
+    plan: &GraspPlan,
+    params: &impl Guard<ControllerParams>,
+) -> HapticOutcome {
     let mut run = Run::new(plan);
-    // The one check of the parameters for callers that did not build them from a checked scene.
-    let mut status = match params.validate() {
-        Ok(()) => run.execute(hand, plan, params),
-        Err(e) => HapticStatus::InvalidInput { reason: e.to_string() },
+    let (mut status, params) = match params.checked() {
+        Ok(p) => (run.execute(hand, plan, p), p),
+        Err(e) => (HapticStatus::InvalidInput { reason: e.to_string() }, params.unchecked()),
     };
     if status.completed() {
         // The configuration μ0 is computed from is read afresh after the last motion.

@@ -26,7 +26,7 @@ use super::plane::{
 use crate::geometry::dot2 as dot;
 use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact};
 use crate::object::{CrossSection, ObjectSpec};
-use crate::params::{check_range, ParamError};
+use crate::params::{check_range, Checked, ParamError, Validate};
 use crate::rng::{standard_normal, PreshapeRng};
 use rand::SeedableRng;
 
@@ -66,9 +66,9 @@ impl Default for GeometricHandParams {
     }
 }
 
-impl GeometricHandParams {
+impl Validate for GeometricHandParams {
     /// Checks every range.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         check_range("tip_radius", self.tip_radius, 0.0, 0.05)?;
         check_range("lift_off", self.lift_off, 0.0, 0.05)?;
         check_range("touch_force", self.touch_force, 0.0, 100.0)?;
@@ -112,7 +112,7 @@ pub struct GeometricHand {
 impl GeometricHand {
     /// A hand around the (static) object `spec`.
     pub fn new(spec: &ObjectSpec, params: GeometricHandParams) -> Result<Self, ParamError> {
-        params.validate()?;
+        let params = Checked::new(params)?.into_inner();
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         let ok = match &spec.section {
             CrossSection::Polygon(vs) => vs.len() >= 3 && vs.iter().all(|v| finite(v)),

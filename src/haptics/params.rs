@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_int_range, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError, Validate};
 
 /// Haptic controller settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,9 +73,9 @@ impl Default for ControllerParams {
     }
 }
 
-impl ControllerParams {
+impl Validate for ControllerParams {
     /// Checks every range; keys are relative to `controller`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         check_range("epsilon_tol", self.epsilon_tol, 0.0, 1.0)?;
         check_range("alpha", self.alpha, 1e-3, 10.0)?;
         check_range("d_min", self.d_min, 0.0, 0.01)?;

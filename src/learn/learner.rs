@@ -18,7 +18,7 @@ use super::pruning::{enforce_cap, prune};
 use super::space::{FeatureSpace, FingerClass};
 use super::state::{ClassState, GraspRecord, Instance, LearnReport, Measurement, Recommendation};
 use super::von_mises::folded_distance;
-use crate::params::ParamError;
+use crate::params::{ParamError, Validate};
 use crate::rng::PreshapeRng;
 
 /// The learner's complete state (serialises to `learner.json`).

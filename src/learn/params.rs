@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 pub use super::modes::{AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, Unrecognised};
-use crate::params::{check_int_range, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError, Validate};
 
 /// Online learner settings (docs/algorithms.md §7 defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -149,41 +149,6 @@ impl LearnerParams {
         }
     }
 
-    /// Checks every range; keys are relative to `learner`.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_range("t_delta_theta_start_deg", self.t_delta_theta_start_deg, 0.1, 180.0)?;
-        check_range("t_delta_theta_end_deg", self.t_delta_theta_end_deg, 0.1, self.t_delta_theta_start_deg)?;
-        check_range("t_delta_theta_tau", self.t_delta_theta_tau, 1e-3, 1e7)?;
-        check_int_range("k_max", self.k_max as u64, 1, 20)?;
-        check_int_range("restarts", self.restarts as u64, 1, 100)?;
-        check_range("kappa_max", self.kappa_max, 1.0, 1e5)?;
-        check_range("min_component_points", self.min_component_points, 0.0, 1e4)?;
-        check_range("ksd_confidence", self.ksd_confidence, 0.0, 10.0)?;
-        check_int_range("instance_cap", self.instance_cap as u64, 10, 1_000_000)?;
-        check_int_range("occurrence_cap", self.occurrence_cap as u64, 10, 1_000_000)?;
-        check_int_range("feature_cap", self.feature_cap as u64, 2, 100_000)?;
-        check_int_range("prune_period", self.prune_period, 1, 1_000_000_000)?;
-        check_int_range("prune_min_age", self.prune_min_age, 0, 1_000_000_000)?;
-        check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
-        // μ0 is a friction coefficient: values beyond 100 mean nothing physically.
-        check_range("mu0_poor", self.mu0_poor, 0.0, 100.0)?;
-        // A threshold above mu0_poor would call every grasp good (μ0 is capped at mu0_poor) and
-        // silently switch the quality rules off; the angle-only label is `correct_when`.
-        check_range("mu0_good", self.mu0_good, 0.0, self.mu0_poor).map_err(|e| {
-            ParamError::new(e.key, format!("{} (for labels by angle alone, set correct_when = \"angle\")", e.problem))
-        })?;
-        self.check_modes()?;
-        check_int_range("quality_neighbours", self.quality_neighbours as u64, 1, 1_000_000)?;
-        check_range("explore_start", self.explore_start, 0.0, 1.0)?;
-        check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
-        check_range("explore_tau", self.explore_tau, 1e-3, 1e7)?;
-        check_range("reselect_growth", self.reselect_growth, 1.0, 100.0)?;
-        check_range("mode_half_window_deg", self.mode_half_window_deg, 1.0, 180.0)?;
-        check_int_range("warm_iterations", self.warm_iterations as u64, 1, 10_000)?;
-        check_int_range("reselect_below", self.reselect_below as u64, 0, 1_000_000)?;
-        Ok(())
-    }
-
     /// Rejects combinations in which a rule has no effect.
     fn check_modes(&self) -> Result<(), ParamError> {
         if self.expected_mu0 == ExpectedMu0::ErrorWeighted && !self.class_choice.by_expected() {
@@ -226,6 +191,43 @@ impl LearnerParams {
     pub fn t_delta_theta(&self, episodes: u64) -> f64 {
         let (s, e) = (self.t_delta_theta_start_deg, self.t_delta_theta_end_deg);
         (e + (s - e) * (-(episodes as f64) / self.t_delta_theta_tau).exp()).to_radians()
+    }
+}
+
+impl Validate for LearnerParams {
+    /// Checks every range; keys are relative to `learner`.
+    fn validate(&self) -> Result<(), ParamError> {
+        check_range("t_delta_theta_start_deg", self.t_delta_theta_start_deg, 0.1, 180.0)?;
+        check_range("t_delta_theta_end_deg", self.t_delta_theta_end_deg, 0.1, self.t_delta_theta_start_deg)?;
+        check_range("t_delta_theta_tau", self.t_delta_theta_tau, 1e-3, 1e7)?;
+        check_int_range("k_max", self.k_max as u64, 1, 20)?;
+        check_int_range("restarts", self.restarts as u64, 1, 100)?;
+        check_range("kappa_max", self.kappa_max, 1.0, 1e5)?;
+        check_range("min_component_points", self.min_component_points, 0.0, 1e4)?;
+        check_range("ksd_confidence", self.ksd_confidence, 0.0, 10.0)?;
+        check_int_range("instance_cap", self.instance_cap as u64, 10, 1_000_000)?;
+        check_int_range("occurrence_cap", self.occurrence_cap as u64, 10, 1_000_000)?;
+        check_int_range("feature_cap", self.feature_cap as u64, 2, 100_000)?;
+        check_int_range("prune_period", self.prune_period, 1, 1_000_000_000)?;
+        check_int_range("prune_min_age", self.prune_min_age, 0, 1_000_000_000)?;
+        check_range("prune_min_ksd", self.prune_min_ksd, 0.0, 1.0)?;
+        // μ0 is a friction coefficient: values beyond 100 mean nothing physically.
+        check_range("mu0_poor", self.mu0_poor, 0.0, 100.0)?;
+        // A threshold above mu0_poor would call every grasp good (μ0 is capped at mu0_poor) and
+        // silently switch the quality rules off; the angle-only label is `correct_when`.
+        check_range("mu0_good", self.mu0_good, 0.0, self.mu0_poor).map_err(|e| {
+            ParamError::new(e.key, format!("{} (for labels by angle alone, set correct_when = \"angle\")", e.problem))
+        })?;
+        self.check_modes()?;
+        check_int_range("quality_neighbours", self.quality_neighbours as u64, 1, 1_000_000)?;
+        check_range("explore_start", self.explore_start, 0.0, 1.0)?;
+        check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
+        check_range("explore_tau", self.explore_tau, 1e-3, 1e7)?;
+        check_range("reselect_growth", self.reselect_growth, 1.0, 100.0)?;
+        check_range("mode_half_window_deg", self.mode_half_window_deg, 1.0, 180.0)?;
+        check_int_range("warm_iterations", self.warm_iterations as u64, 1, 10_000)?;
+        check_int_range("reselect_below", self.reselect_below as u64, 0, 1_000_000)?;
+        Ok(())
     }
 }
 

@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_non_negative, check_range, ParamError};
+use crate::params::{check_non_negative, check_range, ParamError, Validate};
 
 /// How many standard deviations either side of the mean a distribution keeps.
 pub const TRUNCATE_SIGMAS: f64 = 3.0;
@@ -128,9 +128,9 @@ impl Default for CylinderParams {
     }
 }
 
-impl ObjectParams {
+impl Validate for ObjectParams {
     /// Checks every range; keys are relative to `objects`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         let m = &self.mix;
         for (k, w) in [("mix.cube", m.cube), ("mix.triangle", m.triangle), ("mix.cylinder", m.cylinder)] {
             check_non_negative(k, w)?;

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_int_range, check_positive, check_range, ParamError};
+use crate::params::{check_int_range, check_positive, check_range, ParamError, Validate};
 
 /// Camera, lighting, table and sensor-model settings of the overhead renderer (docs/algorithms.md §5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -75,8 +75,22 @@ impl Default for RenderParams {
 pub const MAX_CAMERA_RAYS: u64 = 4096 * 4096;
 
 impl RenderParams {
+    /// Unit vector from the table toward the (centre of the) light, world frame.
+    pub fn light_direction(&self) -> [f64; 3] {
+        let (az, el) = (self.light_azimuth_deg.to_radians(), self.light_elevation_deg.to_radians());
+        [el.cos() * az.cos(), el.cos() * az.sin(), el.sin()]
+    }
+
+    /// Intensity difference between lit and fully shadowed table of mean albedo:
+    /// `table_albedo · light_intensity · sin(elevation)` (ambient-only vs ambient + direct).
+    pub fn table_shadow_contrast(&self) -> f64 {
+        self.table_albedo * self.light_intensity * self.light_elevation_deg.to_radians().sin()
+    }
+}
+
+impl Validate for RenderParams {
     /// Checks every range; keys are relative to `render`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         check_int_range("width", self.width as u64, 16, 4096)?;
         check_int_range("height", self.height as u64, 16, 4096)?;
         check_range("noise_sigma", self.noise_sigma, 0.0, 0.5)?;
@@ -123,18 +137,6 @@ impl RenderParams {
             ));
         }
         check_int_range("area_light_samples", self.area_light_samples as u64, 1, 64)
-    }
-
-    /// Unit vector from the table toward the (centre of the) light, world frame.
-    pub fn light_direction(&self) -> [f64; 3] {
-        let (az, el) = (self.light_azimuth_deg.to_radians(), self.light_elevation_deg.to_radians());
-        [el.cos() * az.cos(), el.cos() * az.sin(), el.sin()]
-    }
-
-    /// Intensity difference between lit and fully shadowed table of mean albedo:
-    /// `table_albedo · light_intensity · sin(elevation)` (ambient-only vs ambient + direct).
-    pub fn table_shadow_contrast(&self) -> f64 {
-        self.table_albedo * self.light_intensity * self.light_elevation_deg.to_radians().sin()
     }
 }
 

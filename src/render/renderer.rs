@@ -10,7 +10,7 @@ use super::target::TracedObject;
 use super::texture::TableTexture;
 use super::tracer::{FloatImage, TracedImage, Tracer};
 use crate::object::ObjectSpec;
-use crate::params::ParamError;
+use crate::params::{Guard, ParamError};
 use crate::rng::PreshapeRng;
 
 /// The overhead camera with its light, table and sensor (docs/algorithms.md §5).
@@ -27,8 +27,8 @@ pub struct Renderer {
 
 impl Renderer {
     /// Validates `params` and pre-computes camera, light directions and sampling pattern.
-    pub fn new(params: &RenderParams) -> Result<Self, ParamError> {
-        params.validate()?;
+    pub fn new(params: &impl Guard<RenderParams>) -> Result<Self, ParamError> {
+        let params = params.checked()?;
         let camera = Camera::from_params(params);
         let s = params.supersample;
         let lighting = Lighting::new(params, (s * s) as usize);

@@ -7,7 +7,7 @@ use crate::hand::{ArmParams, HandParams};
 use crate::haptics::ControllerParams;
 use crate::learn::LearnerParams;
 use crate::object::ObjectParams;
-use crate::params::{in_section, ParamError};
+use crate::params::{in_section, ParamError, Validate};
 use crate::render::RenderParams;
 use crate::vision::VisionParams;
 

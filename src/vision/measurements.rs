@@ -10,7 +10,7 @@ use super::pyramid::FilterScratch;
 use super::saliency::SalientScratch;
 use super::salient::{SalientKind, SalientPoint};
 use super::scale_space::{scale_count, ScaleSpace};
-use crate::params::ParamError;
+use crate::params::{Guard, ParamError};
 
 /// Why an image cannot be measured.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -53,8 +53,12 @@ impl VisionWorkspace {
     }
 
     /// Measures `image` (see [`Measurements::new`]) with this workspace's scratch memory.
-    pub fn measure(&mut self, image: &image::GrayImage, params: &VisionParams) -> Result<Measurements, VisionError> {
-        params.validate()?;
+    pub fn measure(
+        &mut self,
+        image: &image::GrayImage,
+        params: &impl Guard<VisionParams>,
+    ) -> Result<Measurements, VisionError> {
+        let params = params.checked()?;
         if image.width() < 8 || image.height() < 8 {
             return Err(VisionError::TooSmall(image.width(), image.height()));
         }
@@ -84,7 +88,7 @@ impl Measurements {
     /// Computes the scale space (σ from σ_0 up to `max_sigma_fraction` of the smaller side, at
     /// half-octave steps) and extracts the salient edgels and texels. Uses a workspace private
     /// to the calling thread ([`VisionWorkspace::measure`] with one's own is the same).
-    pub fn new(image: &image::GrayImage, params: &VisionParams) -> Result<Self, VisionError> {
+    pub fn new(image: &image::GrayImage, params: &impl Guard<VisionParams>) -> Result<Self, VisionError> {
         WORKSPACE.with(|ws| match ws.try_borrow_mut() {
             Ok(mut ws) => ws.measure(image, params),
             Err(_) => VisionWorkspace::new().measure(image, params),

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_int_range, check_range, ParamError};
+use crate::params::{check_int_range, check_range, ParamError, Validate};
 
 /// Feature-space settings (dissertation ch. 3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,9 +66,9 @@ impl Default for VisionParams {
     }
 }
 
-impl VisionParams {
+impl Validate for VisionParams {
     /// Checks every range; keys are relative to `vision`.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    fn validate(&self) -> Result<(), ParamError> {
         check_range("sigma_0", self.sigma_0, 0.5, 8.0)?;
         check_range("max_sigma_fraction", self.max_sigma_fraction, 0.01, 0.5)?;
         check_range("edgel_threshold", self.edgel_threshold, 0.0, 1.0)?;

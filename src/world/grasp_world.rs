@@ -39,6 +39,7 @@ pub use super::palm_pose::{PalmPose, OBJECT_FRICTION};
 use crate::hand::kinematics::FingerJoints;
 use crate::hand::{FingerId, HandError, HandLink, HandModel, HandParams, LinkContact, SensedContact, NUM_FINGERS};
 use crate::object::ObjectSpec;
+use crate::params::Guard;
 use crate::rng::PreshapeRng;
 
 /// The current pre-shape: grasp centre, contact height and the fingers taking part.
@@ -87,10 +88,10 @@ impl GraspWorld {
     pub fn new(
         object: &ObjectSpec,
         model: &HandModel,
-        params: &HandParams,
+        params: &impl Guard<HandParams>,
         sensor_rng: PreshapeRng,
     ) -> Result<Self, HandError> {
-        params.validate().map_err(HandError::Params)?;
+        let params = params.checked().map_err(HandError::Params)?;
         let mass = object.mass();
         if !(object.height > 0.0 && mass.is_finite() && mass > 0.0) {
             return Err(HandError::Object(format!("height {} m and mass {mass} kg must be positive", object.height)));
