@@ -9,6 +9,7 @@ use std::f64::consts::PI;
 
 use super::contact::FingerId;
 use super::fingertips::MotionError;
+use crate::angles::wrap_pm_pi;
 
 /// Joint angles of one finger: [abduction, flexion 1, flexion 2] (rad).
 pub type FingerJoints = [f64; 3];
@@ -28,18 +29,6 @@ pub struct FingerGeometry {
     pub distal: f64,
     /// Joint limits [lower, upper] of joints 1, 2, 3 (rad).
     pub limits: [[f64; 2]; 3],
-}
-
-/// Wraps an angle to (−π, π] by shifting by π first. This is not [`crate::angles::wrap_pm_pi`]:
-/// the two differ in the last bit for some angles, and the hand's kinematics and physics (via
-/// `world::physical_hand`) were tuned and recorded with this one; replacing it changes the
-/// simulated grasps in the last digits, so it is left for a change that may alter results.
-pub fn wrap_angle(a: f64) -> f64 {
-    let mut x = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if x <= -PI {
-        x += 2.0 * PI;
-    }
-    x
 }
 
 impl FingerGeometry {
@@ -95,9 +84,9 @@ impl FingerGeometry {
         if rho < 1e-9 {
             candidates.push((prefer_q1.clamp(self.limits[0][0], self.limits[0][1]), 0.0));
         } else {
-            let gamma = wrap_angle(v[1].atan2(v[0]) - self.inward);
+            let gamma = wrap_pm_pi(v[1].atan2(v[0]) - self.inward);
             candidates.push((gamma, rho));
-            candidates.push((wrap_angle(gamma - PI), -rho));
+            candidates.push((wrap_pm_pi(gamma - PI), -rho));
         }
         let (l2, l3) = (self.proximal, self.distal);
         let d2 = rho * rho + w * w;
@@ -118,7 +107,7 @@ impl FingerGeometry {
         let mut why = String::new();
         for (q1, u) in candidates {
             let q2 = u.atan2(-w) - (l3 * q3.sin()).atan2(l2 + l3 * q3.cos());
-            let q = [q1, wrap_angle(q2), q3];
+            let q = [q1, wrap_pm_pi(q2), q3];
             if self.within_limits(&q) {
                 if best.is_none_or(|b| (b[0] - prefer_q1).abs() > (q[0] - prefer_q1).abs()) {
                     best = Some(q);

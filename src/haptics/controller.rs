@@ -38,13 +38,14 @@
 //! of three-finger triangle grasps end with two contacts on one face (μ0 = ∞);
 //! with it 3 % (geometric hand, `tests/haptics_report.rs`).
 
-use super::finger_set::{wrap_angle, FingerSet};
+use super::finger_set::FingerSet;
 use super::mu0::mu0;
 use super::orientation::hand_orientation;
 use super::outcome::{GraspPlan, HapticOutcome, HapticStatus, ProbeRecord};
 use super::params::ControllerParams;
 use super::step::{best_step_excluding, ForceModel};
 use super::wrench::GraspWrench;
+use crate::angles::wrap_0_2pi;
 use crate::hand::{Approach, FingerId, Fingertips, SensedContact};
 #[cfg(doc)]
 use crate::params::Checked;
@@ -86,7 +87,7 @@ impl Run {
     fn new(plan: &GraspPlan) -> Self {
         Self {
             fingers: plan.fingers,
-            initial_azimuth: if plan.azimuth.is_finite() { wrap_angle(plan.azimuth) } else { plan.azimuth },
+            initial_azimuth: if plan.azimuth.is_finite() { wrap_0_2pi(plan.azimuth) } else { plan.azimuth },
             contacts: vec![None; plan.fingers.count()],
             probes: 0,
             trace: Vec::new(),

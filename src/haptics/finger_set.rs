@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
+use crate::angles::wrap_0_2pi;
 use crate::hand::{FingerId, Placement, THUMB};
 
 /// A finger subset c: one of the three pairs or the triple.
@@ -64,7 +65,7 @@ impl FingerSet {
         self.fingers()
             .iter()
             .zip(self.offsets())
-            .map(|(&finger, off)| Placement { finger, azimuth: wrap_angle(theta_h + off) })
+            .map(|(&finger, off)| Placement { finger, azimuth: wrap_0_2pi(theta_h + off) })
             .collect()
     }
 
@@ -84,9 +85,6 @@ impl FingerSet {
     }
 }
 
-/// Wraps an angle to [0, 2π) (the crate's one such wrap, [`crate::angles::wrap_0_2pi`]).
-pub use crate::angles::wrap_0_2pi as wrap_angle;
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,8 +100,8 @@ mod tests {
         assert!((p[1].azimuth - (th + PI)).abs() < 1e-15);
         let p = FingerSet::Triple.placements(5.0);
         assert_eq!(p.iter().map(|p| p.finger).collect::<Vec<_>>(), vec![0, 1, 2]);
-        assert!((p[1].azimuth - wrap_angle(5.0 + 2.0 * PI / 3.0)).abs() < 1e-15);
-        assert!((p[2].azimuth - wrap_angle(5.0 + 4.0 * PI / 3.0)).abs() < 1e-12);
+        assert!((p[1].azimuth - wrap_0_2pi(5.0 + 2.0 * PI / 3.0)).abs() < 1e-15);
+        assert!((p[2].azimuth - wrap_0_2pi(5.0 + 4.0 * PI / 3.0)).abs() < 1e-12);
         assert!(p.iter().all(|p| (0.0..std::f64::consts::TAU).contains(&p.azimuth)));
     }
 
@@ -119,7 +117,7 @@ mod tests {
     #[test]
     fn wrap_angle_is_in_range() {
         for a in [-7.0, -1e-18, 0.0, 3.0, std::f64::consts::TAU, 100.0] {
-            let w = wrap_angle(a);
+            let w = wrap_0_2pi(a);
             assert!((0.0..std::f64::consts::TAU).contains(&w), "{a} → {w}");
         }
     }

@@ -8,7 +8,8 @@
 
 use crate::hand::SensedContact;
 
-use super::finger_set::{wrap_angle, FingerSet};
+use super::finger_set::FingerSet;
+use crate::angles::wrap_0_2pi;
 
 /// Below this horizontal length (m) the orientation vector is undefined.
 const MIN_LENGTH: f64 = 1e-9;
@@ -30,7 +31,7 @@ pub fn orientation_of_positions(set: FingerSet, xy: &[[f64; 2]]) -> Option<f64> 
     if !(dx.is_finite() && dy.is_finite()) || dx.hypot(dy) < MIN_LENGTH {
         return None;
     }
-    Some(wrap_angle(dy.atan2(dx)))
+    Some(wrap_0_2pi(dy.atan2(dx)))
 }
 
 /// θ_H from sensed contacts (any order; matched by finger id). `None` when a
@@ -81,7 +82,7 @@ mod tests {
         // An irregular triple: the centroid is what counts.
         let cs = [contact(0, 3.0, 0.0), contact(1, 0.0, 0.0), contact(2, 0.0, 3.0)];
         let want = (0.0f64 - 1.0).atan2(3.0 - 1.0);
-        assert!((hand_orientation(FingerSet::Triple, &cs).unwrap() - wrap_angle(want)).abs() < 1e-12);
+        assert!((hand_orientation(FingerSet::Triple, &cs).unwrap() - wrap_0_2pi(want)).abs() < 1e-12);
     }
 
     #[test]

@@ -25,7 +25,8 @@
 use rapier3d::math::Vector;
 
 use super::grasp_world::{GraspFrame, GraspWorld, PalmPose};
-use crate::hand::kinematics::{wrap_angle, FingerJoints};
+use crate::angles::wrap_pm_pi;
+use crate::hand::kinematics::FingerJoints;
 use crate::hand::sensor::{add_noise, normalize};
 use crate::hand::{Approach, FingerId, Fingertips, MotionError, Placement, SensedContact, NUM_FINGERS, THUMB};
 
@@ -274,7 +275,7 @@ impl Fingertips for GraspWorld {
             PalmPose { x: center[0], y: center[1], z: self.object_top() + self.params.palm_clearance, azimuth: az };
         let mut goal = self.model.fingers.map(|f| f.parked());
         for p in placements {
-            let rel = wrap_angle(p.azimuth - az);
+            let rel = wrap_pm_pi(p.azimuth - az);
             let target = [radius * rel.cos(), radius * rel.sin(), z - palm.z];
             goal[p.finger] = self.model.fingers[p.finger].ik(target, 0.0)?;
             if self.tip_clearance(palm.to_world(target)) <= 0.0 {
@@ -291,7 +292,7 @@ impl Fingertips for GraspWorld {
         for i in (0..NUM_FINGERS).filter(|&i| active[i]) {
             swung[i][0] = goal[i][0];
         }
-        let turn = wrap_angle(az - palm0.azimuth);
+        let turn = wrap_pm_pi(az - palm0.azimuth);
         let shift = (palm.x - palm0.x).hypot(palm.y - palm0.y) + (palm.z - palm0.z).abs();
         let swing = (0..NUM_FINGERS).map(|i| (swung[i][0] - start[i][0]).abs()).fold(0.0, f64::max);
         let p = &self.params;
