@@ -175,9 +175,11 @@ fn the_simulated_phalanges_are_one_capsule_each() {
     assert_eq!(count(ShapeType::Cylinder), 0, "{kinds:?}");
     assert_eq!(count(ShapeType::Ball), 3, "{kinds:?}");
     assert_eq!(kinds.len(), 6 + 3 + 3, "{kinds:?}"); // + palm, table, object
+                                                     // Each fingertip is welded to its distal link: that body holds the distal capsule and the ball.
     for i in 0..3 {
         let tip = w.physics.bodies.get(w.tip_body(i)).unwrap();
-        assert_eq!(tip.colliders().len(), 1);
+        let shapes: Vec<_> = tip.colliders().iter().map(|&c| w.physics.colliders[c].shape().shape_type()).collect();
+        assert_eq!(shapes, vec![ShapeType::Capsule, ShapeType::Ball], "finger {i}");
     }
 }
 

@@ -1,10 +1,16 @@
 //! The grasp world: a rapier world with the table, one free object and the hand.
 //!
-//! The hand is loaded from its URDF with rapier3d-urdf as **one multibody** (reduced
-//! coordinates) whose root, the palm, is a dynamic body held by a stiff fixed joint to a
-//! position-based kinematic "arm" body, which the arm places at (x, y, z, azimuth). (A
-//! kinematic multibody root is re-posed by rapier each step without velocity, so friction
-//! would never carry a lifted object; through the joint the palm moves with real velocity.)
+//! The hand is loaded from its URDF with rapier3d-urdf as **one multibody per finger**
+//! (reduced coordinates; `build::insert_hand`). The palm is the arm's end, a position-based
+//! kinematic body the arm places at (x, y, z, azimuth); each finger's root is a dynamic mount
+//! at the palm's pose, held by a stiff fixed joint to the palm. (A kinematic multibody root is
+//! re-posed by rapier each step without velocity, so friction would never carry a lifted
+//! object; through the joint the mount moves with real velocity.) One multibody per finger
+//! rather than one for the hand, by measurement: rapier assembles a dense mass matrix per
+//! multibody and substep, and three of 9 dof (a free mount and 3 joints) cost far less than
+//! one of 15 (`haptic --scene scenes/piater2001.toml --episodes 100 --threads 1`: 94.2 ms of
+//! physics per episode with one multibody and a dynamic palm, 78.0 ms with one per finger,
+//! 74.4 ms with the palm kinematic, 65.8 ms with the tips welded to their distal links).
 //! Multibody rather than impulse joints, by measurement (one core, release, dt = 2 ms,
 //! 4 solver iterations, this world, before the defaults below): impulse joints step in ~42 µs, this multibody in
 //! ~170–180 µs, but with impulse joints the same tests fail — settled link poses 3.4 mm
@@ -34,7 +40,7 @@ use rapier3d::geometry::ColliderHandle;
 use rapier3d::math::Pose;
 use rapier3d::pipeline::PhysicsWorld;
 
-use super::build::{insert_arm, insert_hand, insert_table_and_object, physics_world};
+use super::build::{insert_hand, insert_table_and_object, mount_fingers, physics_world};
 pub use super::palm_pose::{PalmPose, OBJECT_FRICTION};
 use crate::hand::kinematics::FingerJoints;
 use crate::hand::{FingerId, HandError, HandLink, HandModel, HandParams, LinkContact, SensedContact, NUM_FINGERS};
@@ -57,7 +63,7 @@ pub struct GraspWorld {
     pub(crate) params: HandParams,
     pub(crate) rng: PreshapeRng,
     palm: RigidBodyHandle,
-    arm: RigidBodyHandle,
+    mounts: [RigidBodyHandle; NUM_FINGERS],
     pub(super) object: RigidBodyHandle,
     pub(crate) object_collider: ColliderHandle,
     pub(super) tips: [ColliderHandle; NUM_FINGERS],
@@ -71,7 +77,7 @@ pub struct GraspWorld {
     pub(super) link_event_of: Vec<Option<usize>>,
     /// The last reading each fingertip sensor reported (with its noise), for the controller's motions.
     pub(crate) last_sensed: [Option<SensedContact>; NUM_FINGERS],
-    link_bodies: [[RigidBodyHandle; 3]; NUM_FINGERS],
+    pub(super) link_bodies: [[RigidBodyHandle; 3]; NUM_FINGERS],
     joints: [[MultibodyJointHandle; 3]; NUM_FINGERS],
     targets: [FingerJoints; NUM_FINGERS],
     palm_pose: PalmPose,
@@ -102,7 +108,7 @@ impl GraspWorld {
         let palm_pose =
             PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
         let hand = insert_hand(&mut physics, model, params, palm_pose)?;
-        let arm = insert_arm(&mut physics, hand.palm, palm_pose);
+        mount_fingers(&mut physics, hand.palm, &hand.mounts);
         let object_start = body_translation(&physics, body);
         let mut world = Self {
             physics,
@@ -110,7 +116,7 @@ impl GraspWorld {
             params: params.clone(),
             rng: sensor_rng,
             palm: hand.palm,
-            arm,
+            mounts: hand.mounts,
             object: body,
             object_collider,
             tips: hand.tips,
@@ -185,7 +191,7 @@ impl GraspWorld {
         self.palm_pose
     }
 
-    /// The simulated pose of the palm body (it follows the arm through a stiff fixed joint).
+    /// The simulated pose of the palm body (the arm's kinematic end: the commanded pose once a step has run).
     pub fn palm_body_pose(&self) -> PalmPose {
         self.physics.bodies.get(self.palm).map_or(self.palm_pose, |b| {
             let p = b.position();
@@ -274,17 +280,6 @@ impl GraspWorld {
         v
     }
 
-    /// World positions of the simulated bodies of finger `i`: proximal-link origin (joints 1–2),
-    /// distal-link origin (joint 3) and fingertip centre.
-    pub fn link_origins(&self, i: FingerId) -> [[f64; 3]; 3] {
-        self.link_bodies[i].map(|h| body_translation(&self.physics, h))
-    }
-
-    /// World position of the fingertip centre of finger `i` (simulated).
-    pub fn tip_position(&self, i: FingerId) -> [f64; 3] {
-        self.link_origins(i)[2]
-    }
-
     /// The object's body-frame origin (world, m).
     pub fn object_position(&self) -> [f64; 3] {
         body_translation(&self.physics, self.object)
@@ -306,21 +301,25 @@ impl GraspWorld {
     /// (parked, above the object). Every later motion is simulated (`physical_hand`).
     fn teleport(&mut self, palm: PalmPose, q: [FingerJoints; NUM_FINGERS]) {
         self.palm_pose = palm;
-        if let Some(rb) = self.physics.bodies.get_mut(self.arm) {
+        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
             rb.set_position(palm.pose(), true);
             rb.set_next_kinematic_position(palm.pose());
         }
-        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
-            rb.set_position(palm.pose(), true);
+        for body in self.mounts {
+            if let Some(rb) = self.physics.bodies.get_mut(body) {
+                rb.set_position(palm.pose(), true);
+            }
         }
         for (i, qi) in q.iter().enumerate() {
             self.set_joints(i, *qi);
         }
         // The whole hand comes to rest at its new pose.
-        if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[0][0]) {
-            mb.generalized_velocity_mut().fill(0.0);
+        for i in 0..NUM_FINGERS {
+            if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[i][0]) {
+                mb.generalized_velocity_mut().fill(0.0);
+            }
         }
-        self.sync_multibody();
+        self.sync_multibodies();
         for (i, qi) in q.iter().enumerate() {
             self.command(i, *qi);
         }
@@ -341,18 +340,20 @@ impl GraspWorld {
         }
     }
 
-    fn sync_multibody(&mut self) {
+    fn sync_multibodies(&mut self) {
         let GraspWorld { physics, joints, .. } = self;
-        if let Some((mb, _)) = physics.multibody_joints.get_mut(joints[0][0]) {
-            mb.forward_kinematics(&physics.bodies, true);
-            mb.update_rigid_bodies(&mut physics.bodies, false);
+        for finger in joints.iter() {
+            if let Some((mb, _)) = physics.multibody_joints.get_mut(finger[0]) {
+                mb.forward_kinematics(&physics.bodies, true);
+                mb.update_rigid_bodies(&mut physics.bodies, false);
+            }
         }
     }
 
     /// Moves the palm to `palm` at the end of the next step (position-based kinematic motion).
     pub fn move_palm(&mut self, palm: PalmPose) {
         self.palm_pose = palm;
-        if let Some(rb) = self.physics.bodies.get_mut(self.arm) {
+        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
             rb.set_next_kinematic_position(palm.pose());
         }
     }
@@ -374,7 +375,7 @@ impl GraspWorld {
 }
 
 /// The world translation of a body as f64.
-fn body_translation(physics: &PhysicsWorld, h: RigidBodyHandle) -> [f64; 3] {
+pub(super) fn body_translation(physics: &PhysicsWorld, h: RigidBodyHandle) -> [f64; 3] {
     physics.bodies.get(h).map_or([f64::NAN; 3], |b| {
         let t = b.translation();
         [t.x as f64, t.y as f64, t.z as f64]

@@ -10,6 +10,9 @@ pub const OBJECT_FRICTION: f64 = 2.0;
 /// The collision group of the object (phalanges may filter it out).
 pub(super) const OBJECT_GROUP: Group = Group::GROUP_2;
 
+/// The collision group of the hand's links, which never collide with each other.
+pub(super) const HAND_GROUP: Group = Group::GROUP_3;
+
 /// Where the arm holds the palm: the palm frame's origin (world, m) and its rotation about z (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PalmPose {

@@ -1,14 +1,37 @@
-//! Geometric queries of a fingertip sphere against the object in the world: clearance,
-//! penetration, time of impact along a line, and a point's distance from the surface (parry).
+//! Geometric queries in the world: where the finger links and tips are, and of a fingertip
+//! sphere against the object: clearance, penetration, time of impact along a line, and a
+//! point's distance from the surface (parry).
 
 use rapier3d::math::Pose;
 use rapier3d::parry::query;
 use rapier3d::parry::shape::Ball;
 
-use super::grasp_world::GraspWorld;
+use super::grasp_world::{body_translation, GraspWorld};
 use super::physical_hand::{add, v3};
+use crate::hand::FingerId;
 
 impl GraspWorld {
+    /// World positions of the simulated bodies of finger `i`: proximal-link origin (joints 1–2),
+    /// distal-link origin (joint 3) and fingertip centre.
+    pub fn link_origins(&self, i: FingerId) -> [[f64; 3]; 3] {
+        let [proximal, distal, _] = self.link_bodies[i];
+        // The fingertip is welded to the distal link: its centre is its collider's place on
+        // that body (from the body's pose, which is current even before a step syncs colliders).
+        let tip = match (self.physics.bodies.get(distal), self.physics.colliders.get(self.tips[i])) {
+            (Some(b), Some(c)) => {
+                let t = (*b.position() * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY)).translation;
+                [t.x as f64, t.y as f64, t.z as f64]
+            }
+            _ => [f64::NAN; 3],
+        };
+        [body_translation(&self.physics, proximal), body_translation(&self.physics, distal), tip]
+    }
+
+    /// World position of the fingertip centre of finger `i` (simulated).
+    pub fn tip_position(&self, i: FingerId) -> [f64; 3] {
+        self.link_origins(i)[2]
+    }
+
     /// Distance (m) a fingertip sphere at `from` can travel along the unit `dir` before it
     /// touches the object, if it touches within `max` (0 when already touching).
     ///
