@@ -309,3 +309,30 @@ fn the_function_length_scan_counts_braces_not_strings() {
     let text = format!("fn long() {{\n{body}}}\nfn short() {{ let c = '{{'; }}\n");
     assert_eq!(long_functions(&text), vec![("long".to_string(), 87)]);
 }
+
+/// Every document a comment cites (a name ending in `.md`) is a file of this repository: in
+/// `docs/`, at the root, or at the path written (never outside the repository).
+#[test]
+fn cited_documents_are_in_the_repository() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["src", "tests", "benches", "examples"] {
+        rust_files(&root.join(dir), &mut files);
+    }
+    let mut missing = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        for word in text.split(|c: char| !(c.is_alphanumeric() || "_-./".contains(c))) {
+            let Some(name) = word.strip_suffix(".md").filter(|n| !n.is_empty()) else { continue };
+            let path = format!("{name}.md");
+            // A path out of the repository (`../…`) is not in it, even where it exists here.
+            let inside = !path.split('/').any(|part| part == "..");
+            let found = inside && [root.join(&path), root.join("docs").join(&path)].iter().any(|p| p.is_file());
+            if !found {
+                missing.push(format!("{}: {path}", rel(f)));
+            }
+        }
+    }
+    assert!(!files.is_empty());
+    assert!(missing.is_empty(), "cited documents not in the repository:\n{}", missing.join("\n"));
+}
