@@ -203,15 +203,25 @@ impl GraspWorld {
         }
         outcome.grip_force_held = held_force / held_samples.max(1) as f64;
         let pose1 = self.object_pose();
-        let centre = pose1 * pose0.inverse_transform_point(v3(outcome.center_of_mass));
-        outcome.rise = centre.z as f64 - outcome.center_of_mass[2];
-        outcome.slip = self.grip_slip(&material, &pose1);
+        (outcome.rise, outcome.slip) = self.rise_and_slip(&pose0, &pose1, &material, outcome.center_of_mass);
         outcome.sliding_speed = sliding.fastest();
         // The palm only translates, so the object's own rotation is its rotation in the hand.
         outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
-        outcome.held = outcome.rise > 0.5 * p.lift_height
-            && outcome.slip < p.max_slip
-            && outcome.sliding_speed < p.max_sliding_speed;
+        outcome.held = self.is_held(outcome.rise, outcome.slip, outcome.sliding_speed);
+    }
+
+    /// How far the centre of mass `com` (world, at lift start) has risen and how far the grip
+    /// has slipped, with the object at `pose` after starting at `pose0` (m).
+    fn rise_and_slip(&self, pose0: &Pose, pose: &Pose, material: &[(FingerId, Vector)], com: [f64; 3]) -> (f64, f64) {
+        let centre = *pose * pose0.inverse_transform_point(v3(com));
+        (centre.z as f64 - com[2], self.grip_slip(material, pose))
+    }
+
+    /// The lift's verdict: the object rose by more than half the lift, slipped less than
+    /// `max_slip` and never slid faster than `max_sliding_speed`.
+    fn is_held(&self, rise: f64, slip: f64, sliding_speed: f64) -> bool {
+        let p = &self.params;
+        rise > 0.5 * p.lift_height && slip < p.max_slip && sliding_speed < p.max_sliding_speed
     }
 
     /// Whether a hold with `remaining` steps left is sure to end held (`lift_exit`): the object
@@ -227,12 +237,8 @@ impl GraspWorld {
         remaining: usize,
     ) -> bool {
         let Some(drift) = rest.drift_at_rest() else { return false };
-        let p = &self.params;
-        let pose = self.object_pose();
-        let centre = pose * pose0.inverse_transform_point(v3(outcome.center_of_mass));
-        let rise = centre.z as f64 - outcome.center_of_mass[2];
-        let slip = self.grip_slip(material, &pose) + drift * remaining as f64 / REST_WINDOW as f64;
-        rise > 0.5 * p.lift_height && slip < p.max_slip && sliding.fastest() < p.max_sliding_speed
+        let (rise, slip) = self.rise_and_slip(pose0, &self.object_pose(), material, outcome.center_of_mass);
+        self.is_held(rise, slip + drift * remaining as f64 / REST_WINDOW as f64, sliding.fastest())
     }
 
     /// The largest slip in the grip at the object pose `pose`: the distance between each

@@ -15,21 +15,20 @@ impl GraspWorld {
     /// distal-link origin (joint 3) and fingertip centre.
     pub fn link_origins(&self, i: FingerId) -> [[f64; 3]; 3] {
         let [proximal, distal, _] = self.link_bodies[i];
-        // The fingertip is welded to the distal link: its centre is its collider's place on
-        // that body (from the body's pose, which is current even before a step syncs colliders).
-        let tip = match (self.physics.bodies.get(distal), self.physics.colliders.get(self.tips[i])) {
+        [body_translation(&self.physics, proximal), body_translation(&self.physics, distal), self.tip_position(i)]
+    }
+
+    /// World position of the fingertip centre of finger `i` (simulated). The fingertip is
+    /// welded to the distal link: its centre is its collider's place on that body, from the
+    /// body's pose (current even before a step has synced the colliders).
+    pub fn tip_position(&self, i: FingerId) -> [f64; 3] {
+        match (self.physics.bodies.get(self.link_bodies[i][2]), self.physics.colliders.get(self.tips[i])) {
             (Some(b), Some(c)) => {
                 let t = (*b.position() * c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY)).translation;
                 [t.x as f64, t.y as f64, t.z as f64]
             }
             _ => [f64::NAN; 3],
-        };
-        [body_translation(&self.physics, proximal), body_translation(&self.physics, distal), tip]
-    }
-
-    /// World position of the fingertip centre of finger `i` (simulated).
-    pub fn tip_position(&self, i: FingerId) -> [f64; 3] {
-        self.link_origins(i)[2]
+        }
     }
 
     /// Distance (m) a fingertip sphere at `from` can travel along the unit `dir` before it
