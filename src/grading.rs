@@ -25,6 +25,13 @@ impl Default for MetricsParams {
     }
 }
 
+impl MetricsParams {
+    /// Whether a grasp of friction need `mu0` (`None`: infinite) is good: μ0 < `good_mu0`.
+    pub fn is_good(&self, mu0: Option<f64>) -> bool {
+        mu0.is_some_and(|m| m < self.good_mu0)
+    }
+}
+
 impl Validate for MetricsParams {
     /// Checks every range; keys are relative to `metrics`.
     fn validate(&self) -> Result<(), ParamError> {

@@ -146,6 +146,12 @@ enum Command {
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
     },
+    /// Parameter studies: a grid of scene keys x seeds as a Slurm job array (plan), its tasks
+    /// (run), pooled with intervals and a paired test (merge).
+    Sweep {
+        #[command(subcommand)]
+        command: cli::sweep::SweepCommand,
+    },
     /// Print the resolved scene (defaults, --scene and --set) as a complete scene file.
     Scene,
     /// Overhead views of sampled objects.
@@ -207,6 +213,16 @@ fn run(cli: Cli) -> Result<(), CliError> {
     use preshape::experiment::output::{OutLock, RUN_FILES};
     use preshape::experiment::{compare, haptic, inputs, online, setup, tools};
     let c = cli.common;
+    if let Command::Sweep { command } = cli.command {
+        if let (Some(n), false) = (c.threads, matches!(command, cli::sweep::SweepCommand::Run { all: true, .. })) {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n as usize)
+                .build_global()
+                .map_err(|e| CliError::Threads(e.to_string()))?;
+        }
+        let globals = cli::sweep::Globals { scene: c.scene, sets: c.set, urdf: c.urdf, threads: c.threads };
+        return cli::sweep::run(command, globals);
+    }
     let scene = inputs::load_scene(c.scene.as_deref(), &c.set)?;
     if let Some(n) = c.threads {
         rayon::ThreadPoolBuilder::new()
@@ -247,6 +263,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let (w, h) = tools::render(&pipeline(seed)?, object.map(Into::into), count, &out)?;
             output::line(&format!("wrote {} ({w}x{h})", out.display()))
         }
+        Command::Sweep { .. } => unreachable!("handled above"),
         Command::Scene => output::line(&preshape::scene::describe::annotated(&scene)),
         Command::Gallery { out, seed } => {
             tools::gallery(&pipeline(seed)?, &out)?;

@@ -3,7 +3,9 @@
 //! bars. Everything the program prints goes through here.
 pub mod output;
 pub mod progress;
+pub mod sweep;
 
+use preshape::experiment::sweep::SweepError;
 use preshape::experiment::ExperimentError;
 use preshape::scene::SceneError;
 
@@ -16,6 +18,9 @@ pub enum CliError {
     /// The experiment failed (bad input or a failed run, as it says).
     #[error(transparent)]
     Experiment(#[from] ExperimentError),
+    /// A sweep command failed (bad input or a failed run, as it says).
+    #[error(transparent)]
+    Sweep(#[from] SweepError),
     /// The worker pool could not be started.
     #[error("--threads: {0}")]
     Threads(String),
@@ -37,7 +42,8 @@ impl CliError {
             Self::ClosedPipe => 0,
             Self::Scene(_) => 2,
             Self::Experiment(e) if e.is_bad_input() => 2,
-            Self::Experiment(_) | Self::Threads(_) | Self::Stdout(_) | Self::Encode(_) => 1,
+            Self::Sweep(e) if e.is_bad_input() => 2,
+            Self::Experiment(_) | Self::Sweep(_) | Self::Threads(_) | Self::Stdout(_) | Self::Encode(_) => 1,
         }
     }
 }

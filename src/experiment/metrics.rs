@@ -44,7 +44,8 @@ fn median(sorted: &[f64]) -> f64 {
     median_of_sorted(sorted).unwrap_or(f64::NAN)
 }
 
-fn figures_of(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
+/// Figures of `records` as one group, without the per-category breakdown (`by_object: None`).
+pub fn overall_figures(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
     let n = records.len();
     let nf = n.max(1) as f64;
     let mu0: Vec<f64> = records.iter().map(|r| r.mu0.unwrap_or(f64::INFINITY)).collect();
@@ -57,7 +58,7 @@ fn figures_of(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
     let med = median(&sorted_mu0);
     Figures {
         n,
-        good_rate: mu0.iter().filter(|&&m| m < params.good_mu0).count() as f64 / nf,
+        good_rate: records.iter().filter(|r| params.is_good(r.mu0)).count() as f64 / nf,
         mu0_median: (n > 0 && med.is_finite()).then_some(med),
         mu0_mean: (!finite.is_empty()).then(|| finite.iter().sum::<f64>() / finite.len() as f64),
         mu0_infinite_rate: (n - finite.len()) as f64 / nf,
@@ -76,12 +77,12 @@ fn figures_of(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
 
 /// Figures of `records`, overall and per object category.
 pub fn summarize(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
-    let mut fig = figures_of(records, params);
+    let mut fig = overall_figures(records, params);
     let mut by = BTreeMap::new();
     for cat in crate::object::Category::ALL {
         let sub: Vec<&EpisodeRecord> = records.iter().copied().filter(|r| r.object == cat).collect();
         if !sub.is_empty() {
-            by.insert(cat.name().to_string(), figures_of(&sub, params));
+            by.insert(cat.name().to_string(), overall_figures(&sub, params));
         }
     }
     fig.by_object = Some(by);

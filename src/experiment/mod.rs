@@ -19,6 +19,7 @@ pub mod progress;
 pub mod record;
 pub mod report;
 pub mod setup;
+pub mod sweep;
 pub mod tools;
 
 pub use error::ExperimentError;

@@ -13,7 +13,7 @@ use super::record::EpisodeRecord;
 
 const FONT: &[u8] = include_bytes!("fonts/DejaVuSansMono.ttf");
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The bundled font is a valid TrueType file; failure would leave plots without text only.
@@ -24,9 +24,9 @@ fn register_font() {
 /// Errors while drawing a figure (plotters' backend errors, as text).
 #[derive(Debug, thiserror::Error)]
 #[error("drawing failed: {0}")]
-pub struct PlotError(String);
+pub struct PlotError(pub(crate) String);
 
-fn plot_err<E: std::fmt::Debug>(e: E) -> PlotError {
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> PlotError {
     PlotError(format!("{e:?}"))
 }
 
