@@ -2,6 +2,7 @@
 //! prism (`spec`: cross-section, pose, its parry shape for physics and ray casts) and its
 //! ground truth. Used by `world`, `render`, `haptics`, `cue` and `experiment`; no physics here.
 pub mod params;
+pub mod polygon;
 pub mod spec;
 
 pub use params::ObjectParams;

@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{check_non_negative, check_range, ParamError, Validate};
+use crate::params::{check_int_range, check_non_negative, check_range, ParamError, Validate};
 
 /// How many standard deviations either side of the mean a distribution keeps.
 pub const TRUNCATE_SIGMAS: f64 = 3.0;
@@ -30,6 +30,63 @@ pub struct CategoryMix {
     /// Weight of cylinders.
     #[serde(default)]
     pub cylinder: f64,
+    /// Weight of rectangular prisms of a clear aspect ratio (none by default).
+    #[serde(default)]
+    pub rectangle: f64,
+    /// Weight of regular n-gon prisms, n ≥ 5 (none by default).
+    #[serde(default)]
+    pub polygon: f64,
+    /// Weight of random convex polygon prisms (none by default).
+    #[serde(default)]
+    pub irregular: f64,
+}
+
+impl CategoryMix {
+    /// The weights in the order of `Category::ALL`.
+    pub fn weights(&self) -> [f64; 6] {
+        [self.cube, self.triangle, self.cylinder, self.rectangle, self.polygon, self.irregular]
+    }
+}
+
+/// Rectangular prisms: a rectangle whose long side is the short one times an aspect ratio.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RectangleParams {
+    /// Mean of the short side (m).
+    pub short_side_mean: f64,
+    /// Std of the short side (m).
+    pub short_side_std: f64,
+    /// Aspect ratio long / short, drawn uniformly from this range.
+    pub aspect_range: [f64; 2],
+}
+
+/// Regular n-gon prisms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PolygonParams {
+    /// The number of sides n is drawn uniformly from this inclusive range.
+    pub sides_range: [u32; 2],
+    /// Mean circumradius (m).
+    pub circumradius_mean: f64,
+    /// Std of the circumradius (m).
+    pub circumradius_std: f64,
+}
+
+/// Random convex polygon prisms: vertices at sorted random angles and random radii about the
+/// centre, kept when the polygon is convex with every interior angle and edge large enough.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IrregularParams {
+    /// The number of vertices is drawn uniformly from this inclusive range.
+    pub vertices_range: [u32; 2],
+    /// Mean distance of a vertex from the centre (m).
+    pub radius_mean: f64,
+    /// Std of that distance (m).
+    pub radius_std: f64,
+    /// Smallest interior angle accepted (deg).
+    pub min_angle_deg: f64,
+    /// Shortest edge accepted (m): a fingertip must find room on every face.
+    pub min_edge: f64,
 }
 
 /// Roughly square prisms: a parallelogram cross-section.
@@ -92,12 +149,18 @@ pub struct ObjectParams {
     pub triangle: TriangleParams,
     /// Cylinders.
     pub cylinder: CylinderParams,
+    /// Rectangular prisms.
+    pub rectangle: RectangleParams,
+    /// Regular polygon prisms.
+    pub polygon: PolygonParams,
+    /// Random convex polygon prisms.
+    pub irregular: IrregularParams,
 }
 
 impl Default for ObjectParams {
     fn default() -> Self {
         Self {
-            mix: CategoryMix { cube: 1.0, triangle: 1.0, cylinder: 1.0 },
+            mix: CategoryMix { cube: 1.0, triangle: 1.0, cylinder: 1.0, rectangle: 0.0, polygon: 0.0, irregular: 0.0 },
             height_mean: 0.050,
             height_std: 0.004,
             offset_std: 0.008,
@@ -106,6 +169,9 @@ impl Default for ObjectParams {
             cube: CubeParams::default(),
             triangle: TriangleParams::default(),
             cylinder: CylinderParams::default(),
+            rectangle: RectangleParams::default(),
+            polygon: PolygonParams::default(),
+            irregular: IrregularParams::default(),
         }
     }
 }
@@ -128,14 +194,36 @@ impl Default for CylinderParams {
     }
 }
 
+impl Default for RectangleParams {
+    fn default() -> Self {
+        Self { short_side_mean: 0.036, short_side_std: 0.002, aspect_range: [1.2, 2.0] }
+    }
+}
+
+impl Default for PolygonParams {
+    fn default() -> Self {
+        Self { sides_range: [5, 8], circumradius_mean: 0.030, circumradius_std: 0.002 }
+    }
+}
+
+impl Default for IrregularParams {
+    fn default() -> Self {
+        Self { vertices_range: [4, 7], radius_mean: 0.030, radius_std: 0.004, min_angle_deg: 70.0, min_edge: 0.012 }
+    }
+}
+
+/// The largest footprint dimension the hand closes around (m): a 50 mm cube's diagonal plus
+/// its spread (robots/ URDF comments give the hand's reach as prisms of roughly 30–70 mm).
+pub const MAX_FOOTPRINT: f64 = 0.085;
+
 impl Validate for ObjectParams {
     /// Checks every range; keys are relative to `objects`.
     fn validate(&self) -> Result<(), ParamError> {
         let m = &self.mix;
-        for (k, w) in [("mix.cube", m.cube), ("mix.triangle", m.triangle), ("mix.cylinder", m.cylinder)] {
-            check_non_negative(k, w)?;
+        for (k, w) in ["cube", "triangle", "cylinder", "rectangle", "polygon", "irregular"].iter().zip(m.weights()) {
+            check_non_negative(&format!("mix.{k}"), w)?;
         }
-        if m.cube.max(m.triangle).max(m.cylinder) <= 0.0 {
+        if m.weights().into_iter().fold(0.0, f64::max) <= 0.0 {
             return Err(ParamError::new("mix", "at least one category needs a positive weight (all are 0)"));
         }
         // The hand reaches around prisms of roughly 30–70 mm (robots/ URDF comments).
@@ -156,6 +244,30 @@ impl Validate for ObjectParams {
         check_range("triangle.max_angle_deg", self.triangle.max_angle_deg, 60.0, 90.0)?;
         check_range("cylinder.radius_mean", self.cylinder.radius_mean, 0.015, 0.033)?;
         check_range("cylinder.radius_std", self.cylinder.radius_std, 0.0, 0.004)?;
+        let r = &self.rectangle;
+        check_range("rectangle.short_side_mean", r.short_side_mean, 0.02, 0.05)?;
+        check_range("rectangle.short_side_std", r.short_side_std, 0.0, 0.005)?;
+        check_range("rectangle.aspect_range[0]", r.aspect_range[0], 1.0, 3.0)?;
+        check_range("rectangle.aspect_range[1]", r.aspect_range[1], r.aspect_range[0], 3.0)?;
+        let longest = (r.short_side_mean + TRUNCATE_SIGMAS * r.short_side_std) * r.aspect_range[1];
+        if longest > MAX_FOOTPRINT {
+            return Err(ParamError::new(
+                "rectangle.aspect_range[1]",
+                format!("the long side reaches {:.0} mm, more than the hand's {:.0} mm", longest * 1e3, MAX_FOOTPRINT * 1e3),
+            ));
+        }
+        let p = &self.polygon;
+        check_int_range("polygon.sides_range[0]", p.sides_range[0] as u64, 3, 16)?;
+        check_int_range("polygon.sides_range[1]", p.sides_range[1] as u64, p.sides_range[0] as u64, 16)?;
+        check_range("polygon.circumradius_mean", p.circumradius_mean, 0.015, 0.04)?;
+        check_range("polygon.circumradius_std", p.circumradius_std, 0.0, 0.004)?;
+        let q = &self.irregular;
+        check_int_range("irregular.vertices_range[0]", q.vertices_range[0] as u64, 3, 12)?;
+        check_int_range("irregular.vertices_range[1]", q.vertices_range[1] as u64, q.vertices_range[0] as u64, 12)?;
+        check_range("irregular.radius_mean", q.radius_mean, 0.015, 0.04)?;
+        check_range("irregular.radius_std", q.radius_std, 0.0, 0.008)?;
+        check_range("irregular.min_angle_deg", q.min_angle_deg, 30.0, 120.0)?;
+        check_range("irregular.min_edge", q.min_edge, 0.0, 0.03)?;
         Ok(())
     }
 }

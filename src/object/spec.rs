@@ -24,11 +24,27 @@ pub enum Category {
     Triangle,
     /// Cylinder.
     Cylinder,
+    /// Rectangular prism of a clear aspect ratio (1.2–2 by default).
+    Rectangle,
+    /// Regular n-gon prism, n ≥ 5 by default.
+    Polygon,
+    /// Random convex polygon prism.
+    Irregular,
 }
 
 impl Category {
-    /// All categories, in a fixed order.
-    pub const ALL: [Category; 3] = [Category::Cube, Category::Triangle, Category::Cylinder];
+    /// All categories, in a fixed order (the order of `objects.mix`'s weights).
+    pub const ALL: [Category; 6] = [
+        Category::Cube,
+        Category::Triangle,
+        Category::Cylinder,
+        Category::Rectangle,
+        Category::Polygon,
+        Category::Irregular,
+    ];
+
+    /// The papers' three categories: the ones the category-rule oracle knows.
+    pub const PAPERS: [Category; 3] = [Category::Cube, Category::Triangle, Category::Cylinder];
 
     /// The lowercase name used in scene files, JSON and the CLI.
     pub fn name(self) -> &'static str {
@@ -36,6 +52,9 @@ impl Category {
             Category::Cube => "cube",
             Category::Triangle => "triangle",
             Category::Cylinder => "cylinder",
+            Category::Rectangle => "rectangle",
+            Category::Polygon => "polygon",
+            Category::Irregular => "irregular",
         }
     }
 }
@@ -43,12 +62,12 @@ impl Category {
 impl CategoryMix {
     /// The category of a uniform draw `u` ∈ [0, 1): category i with probability
     /// wᵢ / Σw. The weights are first divided by the largest one, so the sum lies
-    /// in [1, 3] whatever their magnitude (1e308 + 1e308 would overflow; a lone
+    /// in [1, 6] whatever their magnitude (1e308 + 1e308 would overflow; a lone
     /// subnormal weight would be lost against rounding), and a category of weight
     /// 0 is never chosen, not even when rounding puts `u·Σw` at the very end.
     /// Weights must be finite and non-negative with one positive (validated).
     pub fn choose(&self, u: f64) -> Category {
-        let raw = [self.cube, self.triangle, self.cylinder];
+        let raw = self.weights();
         let max = raw.iter().copied().fold(0.0, f64::max);
         if !(max > 0.0 && max.is_finite()) {
             return Category::Cube; // unreachable for a validated mix
@@ -109,7 +128,8 @@ pub struct ObjectSpec {
 pub struct GroundTruth {
     /// The object's category.
     pub category: Category,
-    /// Order of rotational symmetry about z (4 cube, 3 triangle); `None` for ∞ (cylinder).
+    /// Order of rotational symmetry about z (4 cube, 3 triangle, 2 rectangle, n regular
+    /// n-gon, 1 irregular; the nominal shape's); `None` for ∞ (cylinder).
     pub symmetry: Option<u32>,
     /// Outward unit normals of the side faces in the world x/y plane (empty for a cylinder).
     pub face_normals: Vec<[f64; 2]>,
@@ -153,6 +173,21 @@ impl ObjectSpec {
             Category::Cylinder => {
                 CrossSection::Circle(normal_within_sigmas(rng, params.cylinder.radius_mean, params.cylinder.radius_std))
             }
+            Category::Rectangle => {
+                let r = &params.rectangle;
+                let a = normal_within_sigmas(rng, r.short_side_mean, r.short_side_std);
+                let [lo, hi] = r.aspect_range;
+                let b = a * (lo + (hi - lo) * rng.random::<f64>());
+                CrossSection::Polygon(parallelogram(b, a, std::f64::consts::FRAC_PI_2))
+            }
+            Category::Polygon => {
+                let p = &params.polygon;
+                let [lo, hi] = p.sides_range;
+                let n = rng.random_range(lo..=hi.max(lo));
+                let r = normal_within_sigmas(rng, p.circumradius_mean, p.circumradius_std);
+                CrossSection::Polygon(super::polygon::regular(n as usize, r))
+            }
+            Category::Irregular => CrossSection::Polygon(super::polygon::sample_irregular(&params.irregular, rng)),
         };
         let height = normal_within_sigmas(rng, params.height_mean, params.height_std);
         let azimuth = rng.random::<f64>() * TAU;
@@ -249,19 +284,22 @@ impl ObjectSpec {
             Category::Cube => Some(4),
             Category::Triangle => Some(3),
             Category::Cylinder => None,
+            Category::Rectangle => Some(2),
+            Category::Polygon => Some(n as u32),
+            Category::Irregular => Some(1),
         };
         GroundTruth { category: self.category, symmetry, face_normals, face_midpoints, vertices }
     }
 }
 
 /// N(mean, std²) truncated to mean ± [`TRUNCATE_SIGMAS`]·std.
-fn normal_within_sigmas(rng: &mut impl RngExt, mean: f64, std: f64) -> f64 {
+pub(crate) fn normal_within_sigmas(rng: &mut impl RngExt, mean: f64, std: f64) -> f64 {
     let t = TRUNCATE_SIGMAS * std;
     truncated_normal(rng, mean, std, mean - t, mean + t)
 }
 
 /// Shoelace area of a polygon.
-fn polygon_area(vs: &[[f64; 2]]) -> f64 {
+pub(crate) fn polygon_area(vs: &[[f64; 2]]) -> f64 {
     let n = vs.len();
     (0..n).map(|i| vs[i][0] * vs[(i + 1) % n][1] - vs[(i + 1) % n][0] * vs[i][1]).sum::<f64>().abs() / 2.0
 }
@@ -340,7 +378,7 @@ mod tests {
 
     #[test]
     fn the_mix_is_exact_for_extreme_weights() {
-        let mix = |cube, triangle, cylinder| CategoryMix { cube, triangle, cylinder };
+        let mix = |cube, triangle, cylinder| CategoryMix { cube, triangle, cylinder, rectangle: 0.0, polygon: 0.0, irregular: 0.0 };
         let below_one = 1.0 - f64::EPSILON / 2.0;
         // The largest draw never lands on a category of weight 0.
         assert_eq!(mix(1.0, 1.0, 0.0).choose(below_one), Category::Triangle);

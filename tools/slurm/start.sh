@@ -11,6 +11,7 @@
 # Environment knobs:
 #   SLURM_START_TIMEOUT  seconds to wait for the node to become usable (default 60)
 #   SLURM_NODE_CPUS      CPUs to advertise for the node (default: nproc)
+#   SLURM_NODE_MEM_MB    memory to advertise, MB (default: 90 % of MemTotal)
 
 set -u -o pipefail
 
@@ -32,8 +33,8 @@ fail() {
         echo "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!"
         echo "!!! SLURM COULD NOT BE SET UP: $1"
         shift
-        for line in "$@"; do
-            echo "!!! $line"
+        for text in "$@"; do
+            [ -n "$text" ] && printf '%s\n' "$text" | sed 's/^/!!!   /'
         done
         echo "!!! Logs: $LOG_DIR/slurmctld.log, $LOG_DIR/slurmd.log,"
         echo "!!!       /var/log/munge/munged.log, $APT_LOG"
@@ -45,6 +46,9 @@ fail() {
 
 NODE="$(hostname -s 2>/dev/null || hostname)"
 CPUS="${SLURM_NODE_CPUS:-$(nproc 2>/dev/null || echo 1)}"
+# Memory to advertise (MB): 90 % of MemTotal, so that jobs asking for --mem (as the sweep
+# script does) can be placed; without RealMemory Slurm assumes 1 MB.
+MEM_MB="${SLURM_NODE_MEM_MB:-$(awk '/^MemTotal:/ { printf "%d", $2 * 0.9 / 1024 }' /proc/meminfo 2>/dev/null || echo 1024)}"
 
 # State of our node as Slurm reports it (lower-case, e.g. "idle", "down*",
 # "drained"), or empty when slurmctld does not answer.
@@ -59,6 +63,10 @@ ctld_up() {
 # True when the cluster answers and the node can take jobs.
 cluster_ready() {
     command -v sinfo >/dev/null 2>&1 || return 1
+    # slurmctld keeps reporting a node idle for a while after its slurmd died,
+    # so look at the local daemons too.
+    pgrep -x slurmd >/dev/null 2>&1 || return 1
+    munge -n 2>/dev/null | unmunge >/dev/null 2>&1 || return 1
     ctld_up || return 1
     case "$(node_state)" in
         idle | mixed | allocated | completing) return 0 ;;
@@ -90,12 +98,15 @@ if [ "$need_install" -eq 1 ]; then
     command -v apt-get >/dev/null 2>&1 || fail "apt-get not found; this script needs a Debian-based system."
     export DEBIAN_FRONTEND=noninteractive
     : >"$APT_LOG" 2>/dev/null || APT_LOG=/tmp/slurm-setup-apt.log
-    if ! apt-get -o DPkg::Lock::Timeout=300 update >>"$APT_LOG" 2>&1; then
-        fail "'apt-get update' failed." "Last lines of $APT_LOG:" "$(tail -n 15 "$APT_LOG")"
-    fi
+    # A failed update is not fatal by itself: the package lists may be recent
+    # enough for the install to work.
+    update_note=""
+    apt-get -o DPkg::Lock::Timeout=300 update >>"$APT_LOG" 2>&1 ||
+        update_note="('apt-get update' failed too.)"
     if ! apt-get -o DPkg::Lock::Timeout=300 install -y --no-install-recommends \
         slurm-wlm munge >>"$APT_LOG" 2>&1; then
-        fail "'apt-get install slurm-wlm munge' failed." "Last lines of $APT_LOG:" "$(tail -n 15 "$APT_LOG")"
+        fail "'apt-get install slurm-wlm munge' failed. $update_note" \
+            "Last lines of $APT_LOG:" "$(tail -n 12 "$APT_LOG")"
     fi
     for bin in sbatch sinfo scontrol slurmctld slurmd munged munge unmunge; do
         command -v "$bin" >/dev/null 2>&1 || fail "'$bin' still missing after installing slurm-wlm and munge."
@@ -183,13 +194,17 @@ KillWait=10
 # all array tasks from them, and a small value loses them (exit 0 reported).
 MinJobAge=300
 Waittime=0
-NodeName=$NODE CPUs=$CPUS State=UNKNOWN
+NodeName=$NODE CPUs=$CPUS RealMemory=$MEM_MB State=UNKNOWN
 PartitionName=main Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
 EOF
-    mv -f "$CONF.tmp" "$CONF"
-    chmod 0644 "$CONF"
+    if cmp -s "$CONF.tmp" "$CONF"; then
+        rm -f "$CONF.tmp"
+    else
+        mv -f "$CONF.tmp" "$CONF" && chmod 0644 "$CONF" && conf_changed=1
+    fi
 }
 
+conf_changed=0
 if [ ! -f "$CONF" ] || head -n1 "$CONF" | grep -qF "$MARKER"; then
     write_conf || fail "could not write $CONF."
 fi
@@ -208,8 +223,18 @@ if ! pid_alive "$RUN_DIR/slurmctld.pid"; then
         fail "a slurmctld is running that this script did not start (no live $RUN_DIR/slurmctld.pid)." \
             "Stop it (or run tools/slurm/stop.sh) and try again."
     fi
-    slurmctld </dev/null >/dev/null 2>&1 || fail "slurmctld failed to start." \
-        "$(tail -n 8 "$LOG_DIR/slurmctld.log" 2>/dev/null)"
+    slurmctld </dev/null >/dev/null 2>"$LOG_DIR/slurmctld.start.err" || fail "slurmctld failed to start." \
+        "$(cat "$LOG_DIR/slurmctld.start.err")" "$(tail -n 8 "$LOG_DIR/slurmctld.log" 2>/dev/null)"
+elif [ "$conf_changed" -eq 1 ]; then
+    # A slurmctld from an earlier start is still up but the configuration
+    # changed (e.g. another CPU count): restart it so it reads the new one.
+    kill -TERM "$(cat "$RUN_DIR/slurmctld.pid")" 2>/dev/null
+    for _ in $(seq 1 75); do
+        pid_alive "$RUN_DIR/slurmctld.pid" || break
+        sleep 0.2
+    done
+    slurmctld </dev/null >/dev/null 2>"$LOG_DIR/slurmctld.start.err" || fail "slurmctld failed to restart." \
+        "$(cat "$LOG_DIR/slurmctld.start.err")" "$(tail -n 8 "$LOG_DIR/slurmctld.log" 2>/dev/null)"
 fi
 for _ in $(seq 1 50); do
     ctld_up && break
@@ -222,8 +247,8 @@ if ! pid_alive "$RUN_DIR/slurmd.pid"; then
         fail "a slurmd is running that this script did not start (no live $RUN_DIR/slurmd.pid)." \
             "Stop it (or run tools/slurm/stop.sh) and try again."
     fi
-    slurmd </dev/null >/dev/null 2>&1 || fail "slurmd failed to start." \
-        "$(tail -n 8 "$LOG_DIR/slurmd.log" 2>/dev/null)"
+    slurmd </dev/null >/dev/null 2>"$LOG_DIR/slurmd.start.err" || fail "slurmd failed to start." \
+        "$(cat "$LOG_DIR/slurmd.start.err")" "$(tail -n 8 "$LOG_DIR/slurmd.log" 2>/dev/null)"
 fi
 
 # --- 5. wait for the node ---------------------------------------------------------

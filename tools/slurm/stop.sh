@@ -29,8 +29,10 @@ stop_pidfile() {
     rm -f "$file"
 }
 
-stop_pidfile slurmd "$RUN_DIR/slurmd.pid"
-stop_pidfile slurmctld "$RUN_DIR/slurmctld.pid"
+# slurmd and slurmctld take a few seconds each to shut down: do both at once.
+stop_pidfile slurmd "$RUN_DIR/slurmd.pid" &
+stop_pidfile slurmctld "$RUN_DIR/slurmctld.pid" &
+wait
 if [ "${KEEP_MUNGE:-0}" != 1 ]; then
     stop_pidfile munged "$MUNGE_PID"
 fi
