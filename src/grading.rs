@@ -17,11 +17,13 @@ pub struct MetricsParams {
     pub max_object_shift: f64,
     /// Window of the rolling means in learning curves (episodes).
     pub curve_window: u32,
+    /// Initial azimuths per finger class the exhaustive ceiling tries (`compare --ceiling`).
+    pub exhaustive_azimuths: u32,
 }
 
 impl Default for MetricsParams {
     fn default() -> Self {
-        Self { good_mu0: 0.35, long_probes: 20, max_object_shift: 0.01, curve_window: 50 }
+        Self { good_mu0: 0.35, long_probes: 20, max_object_shift: 0.01, curve_window: 50, exhaustive_azimuths: 12 }
     }
 }
 
@@ -38,6 +40,7 @@ impl Validate for MetricsParams {
         check_range("good_mu0", self.good_mu0, 0.0, 10.0)?;
         check_int_range("long_probes", self.long_probes as u64, 1, 1000)?;
         check_range("max_object_shift", self.max_object_shift, 0.0, 0.2)?;
-        check_int_range("curve_window", self.curve_window as u64, 1, 100_000)
+        check_int_range("curve_window", self.curve_window as u64, 1, 100_000)?;
+        check_int_range("exhaustive_azimuths", self.exhaustive_azimuths as u64, 1, 360)
     }
 }

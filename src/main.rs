@@ -66,6 +66,9 @@ enum ObjectArg {
     Cube,
     Triangle,
     Cylinder,
+    Rectangle,
+    Polygon,
+    Irregular,
 }
 
 impl From<ObjectArg> for preshape::object::Category {
@@ -74,6 +77,9 @@ impl From<ObjectArg> for preshape::object::Category {
             ObjectArg::Cube => Self::Cube,
             ObjectArg::Triangle => Self::Triangle,
             ObjectArg::Cylinder => Self::Cylinder,
+            ObjectArg::Rectangle => Self::Rectangle,
+            ObjectArg::Polygon => Self::Polygon,
+            ObjectArg::Irregular => Self::Irregular,
         }
     }
 }
@@ -145,6 +151,16 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
+        /// Also grasp every test object from both classes at metrics.exhaustive_azimuths
+        /// azimuths and keep the best (condition exhaustive, the reachable ceiling).
+        #[arg(long)]
+        ceiling: bool,
+        /// Train under this scene (with the --set overrides) and test under --scene.
+        #[arg(long, value_name = "FILE")]
+        train_scene: Option<PathBuf>,
+        /// Override a scene key for the test phase only (after --set; repeatable).
+        #[arg(long = "test-set", value_name = "KEY=VALUE")]
+        test_set: Vec<String>,
     },
     /// Parameter studies: a grid of scene keys x seeds as a Slurm job array (plan), its tasks
     /// (run), pooled with intervals and a paired test (merge).
@@ -254,10 +270,17 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let every = checkpoint_every.map_or(online::Checkpoints::Auto, online::Checkpoints::Every);
             output::summary(&online::run_learn(&p, &bars, episodes, &out, resume, every)?, &out)
         }
-        Command::Compare { train, test, seed, out } => {
-            let p = pipeline(seed)?;
+        Command::Compare { train, test, seed, out, ceiling, train_scene, test_set } => {
+            let train_loaded = train_scene.as_deref().map(|f| inputs::load_scene(Some(f), &c.set)).transpose()?;
+            let test_loaded = match test_set.is_empty() {
+                true => None,
+                false => Some(inputs::load_scene(c.scene.as_deref(), &[c.set.as_slice(), &test_set].concat())?),
+            };
+            let train_p = setup::pipeline(train_loaded.as_ref().unwrap_or(&scene), c.urdf.as_deref(), seed)?;
+            let test_p = setup::pipeline(test_loaded.as_ref().unwrap_or(&scene), c.urdf.as_deref(), seed)?;
             let _lock = lock(&out)?;
-            output::summary(&compare::run_compare(&p, &bars, train, test, &out)?, &out)
+            let run = compare::CompareRun { train, test, ceiling };
+            output::summary(&compare::run_compare(&train_p, &test_p, &bars, run, &out)?, &out)
         }
         Command::Render { object, seed, count, out } => {
             let (w, h) = tools::render(&pipeline(seed)?, object.map(Into::into), count, &out)?;

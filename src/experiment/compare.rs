@@ -1,10 +1,13 @@
 //! The comparison: on-line training, then every test object grasped under
-//! `haptic2`, `haptic3`, `cued` (learning frozen) and `oracle`, paired on the
-//! same objects, images and sensor noise.
+//! `haptic2`, `haptic3`, `cued` (learning frozen) and `oracle` — and with `--ceiling` the
+//! exhaustive search `exhaustive` — paired on the same objects, images and sensor noise.
+//! Training and test may use different scenes (`--train-scene`, `--test-set`): the learner
+//! trained under one is tested under the other, for studies of novel objects and shifts.
 
 use std::path::Path;
 use std::time::Instant;
 
+use super::ceiling::{best_grasp, EXHAUSTIVE};
 use super::episode::{Phase, Pipeline, Trial};
 use super::error::ExperimentError;
 use super::figures::write_features_png;
@@ -13,22 +16,36 @@ use super::online::{learner_summary, run_online, Checkpoints, OnlineRun, EXAMPLE
 use super::parallel::ordered_par_map;
 use super::progress::Progress;
 use super::record::EpisodeRecord;
-use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
+use super::report::{timing_summary, write_reports, ConditionGroup, ReportExtras, Summary};
 use crate::cue::{Blind, Cue, Oracle, VisualCue};
+use crate::object::Category;
 use crate::rng::Stage;
 
-/// The test conditions, in the order of the histogram columns.
+/// The test conditions, in the order of the histogram columns (`exhaustive` follows with
+/// `--ceiling`).
 pub const TEST_CONDITIONS: [&str; 4] = ["haptic2", "haptic3", "cued", "oracle"];
+
+/// What one comparison runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CompareRun {
+    /// On-line training episodes.
+    pub train: u64,
+    /// Test objects, each grasped under every condition.
+    pub test: u64,
+    /// Also grasp every test object exhaustively (condition `exhaustive`).
+    pub ceiling: bool,
+}
 
 /// One test object under every condition.
 fn test_records(
     p: &Pipeline<'_>,
     cue: &VisualCue,
     episode: u64,
+    ceiling: bool,
 ) -> Result<(Vec<EpisodeRecord>, Trial), ExperimentError> {
     let trial = p.trial(Phase::Test.key(episode), None);
     let view = trial.view();
-    let mut out = Vec::with_capacity(4);
+    let mut out = Vec::with_capacity(5);
     for (name, class) in BLIND {
         let d = Blind { class }.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
         let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
@@ -40,28 +57,33 @@ fn test_records(
     let d = Oracle.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
     let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
     out.push(p.record("oracle", episode, &trial, &d, &g, 0.0));
+    if ceiling {
+        let (d, g) = best_grasp(p, &trial)?;
+        out.push(p.record(EXHAUSTIVE, episode, &trial, &d, &g, 0.0));
+    }
     Ok((out, trial))
 }
 
-/// Trains on `train` on-line episodes, tests on `test` objects, writes every output file.
+/// Trains on `run.train` on-line episodes under `train_p`, tests on `run.test` objects under
+/// `test_p` (the same pipeline for a plain comparison), writes every output file.
 pub fn run_compare(
-    p: &Pipeline<'_>,
+    train_p: &Pipeline<'_>,
+    test_p: &Pipeline<'_>,
     progress: &dyn Progress,
-    train: u64,
-    test: u64,
+    run: CompareRun,
     out: &Path,
 ) -> Result<Summary, ExperimentError> {
     let t0 = Instant::now();
     let OnlineRun { mut cue, records: train_records, examples, mut log, .. } =
-        run_online(p, progress, train, out, false, Checkpoints::Auto)?;
+        run_online(train_p, progress, run.train, out, false, Checkpoints::Auto)?;
     cue.learner.set_frozen(true);
     // The on-line log already holds the training episodes; the test phase is appended to it.
-    progress.start("test", test, 0);
-    let mut test_recs: Vec<EpisodeRecord> = Vec::with_capacity(4 * test.min(1 << 16) as usize);
+    progress.start("test", run.test, 0);
+    let mut test_recs: Vec<EpisodeRecord> = Vec::with_capacity(5 * run.test.min(1 << 16) as usize);
     let mut test_images = Vec::new();
     ordered_par_map(
-        0..test,
-        |i| test_records(p, &cue, i),
+        0..run.test,
+        |i| test_records(test_p, &cue, i, run.ceiling),
         |_, (recs, trial)| {
             for r in recs {
                 log.append(&r)?;
@@ -75,17 +97,50 @@ pub fn run_compare(
         },
     )?;
     progress.finish();
-    let tests: Vec<ConditionGroup<'_>> = TEST_CONDITIONS.iter().map(|n| group(n, &test_recs)).collect();
-    let mut groups: Vec<ConditionGroup<'_>> = TEST_CONDITIONS.iter().map(|n| group(n, &test_recs)).collect();
+    let mut names: Vec<&str> = TEST_CONDITIONS.to_vec();
+    if run.ceiling {
+        names.push(EXHAUSTIVE);
+    }
+    let tests: Vec<ConditionGroup<'_>> = names.iter().map(|n| group(n, &test_recs)).collect();
+    let mut groups: Vec<ConditionGroup<'_>> = names.iter().map(|n| group(n, &test_recs)).collect();
     groups.push(group(ONLINE, &train_records));
     let curves = [group(ONLINE, &train_records)];
     let all: Vec<EpisodeRecord> = train_records.iter().chain(&test_recs).cloned().collect();
     let timing = timing_summary(&all, t0.elapsed().as_secs_f64());
-    let summary = write_reports(out, &groups, &tests, &curves, &p.scene.metrics, timing, Some(learner_summary(&cue)))?;
+    let mut notes = oracle_notes(&test_recs);
+    let as_json = |p: &Pipeline<'_>| serde_json::to_string(p.scene).unwrap_or_default();
+    if as_json(train_p) != as_json(test_p) {
+        notes.push(format!(
+            "trained under scene \"{}\", tested under scene \"{}\" with other settings (--train-scene or --test-set); \
+             learner.json and the on-line rows are the training scene's",
+            train_p.scene.name, test_p.scene.name
+        ));
+    }
+    let extras = ReportExtras { learner: Some(learner_summary(&cue)), notes };
+    let summary = write_reports(out, &groups, &tests, &curves, &test_p.scene.metrics, timing, extras)?;
     let mut shown = test_images;
     shown.extend(examples);
-    write_features_png(p, &cue, &shown, out)?;
+    write_features_png(test_p, &cue, &shown, out)?;
     Ok(summary)
+}
+
+/// The oracle's category rule covers the papers' categories only: say so when others were tested.
+fn oracle_notes(test_recs: &[EpisodeRecord]) -> Vec<String> {
+    let mut novel: Vec<&str> = test_recs
+        .iter()
+        .filter(|r| r.condition == "oracle" && !Category::PAPERS.contains(&r.object))
+        .map(|r| r.object.name())
+        .collect();
+    novel.sort_unstable();
+    novel.dedup();
+    if novel.is_empty() {
+        return Vec::new();
+    }
+    vec![format!(
+        "oracle: its category rule is defined for cube, triangle and cylinder only; on {} it grasps \
+         with two fingers at a random azimuth (compare --ceiling measures the reachable ceiling instead)",
+        novel.join(", ")
+    )]
 }
 
 fn group<'a>(name: &str, recs: &'a [EpisodeRecord]) -> ConditionGroup<'a> {

@@ -10,7 +10,7 @@ use super::output::{ensure_dir, JsonlWriter};
 use super::parallel::ordered_par_map;
 use super::progress::Progress;
 use super::record::EpisodeRecord;
-use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
+use super::report::{timing_summary, write_reports, ConditionGroup, ReportExtras, Summary};
 use crate::cue::{Blind, Cue};
 use crate::learn::FingerClass;
 use crate::rng::Stage;
@@ -64,5 +64,5 @@ pub fn run_haptic(
         })
         .collect();
     let timing = timing_summary(&records, t0.elapsed().as_secs_f64());
-    Ok(write_reports(out, &groups, &groups, &[], &p.scene.metrics, timing, None)?)
+    Ok(write_reports(out, &groups, &groups, &[], &p.scene.metrics, timing, ReportExtras::default())?)
 }

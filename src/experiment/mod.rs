@@ -1,6 +1,7 @@
 //! Experiments: the protocols (haptic, learn, compare and the single-shot tools) on a checked
 //! scene, their episodes, metrics and reports. They return data and typed errors; the binary
 //! prints, shows progress and chooses exit codes. This is the only module that touches files.
+pub mod ceiling;
 pub mod checkpoint;
 pub mod compare;
 pub mod curve;

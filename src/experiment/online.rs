@@ -15,7 +15,7 @@ use super::figures::write_features_png;
 use super::output::{ensure_dir, JsonlWriter, LogHash, LogPrefix};
 use super::progress::Progress;
 use super::record::EpisodeRecord;
-use super::report::{timing_summary, write_reports, ConditionGroup, Summary};
+use super::report::{timing_summary, write_reports, ConditionGroup, ReportExtras, Summary};
 use crate::cue::{Cue, VisionSpace, VisualCue};
 use crate::learn::VisualLearner;
 use crate::rng::Stage;
@@ -164,7 +164,15 @@ pub fn run_learn(
     };
     let timing = timing_summary(&recs[run.resumed..], t0.elapsed().as_secs_f64());
     let learner = Some(learner_summary(&run.cue));
-    let summary = write_reports(out, &[all(), first, last], &[all()], &[all()], &p.scene.metrics, timing, learner)?;
+    let summary = write_reports(
+        out,
+        &[all(), first, last],
+        &[all()],
+        &[all()],
+        &p.scene.metrics,
+        timing,
+        ReportExtras { learner, notes: Vec::new() },
+    )?;
     write_features_png(p, &run.cue, &run.examples, out)?;
     Ok(summary)
 }

@@ -43,6 +43,15 @@ pub struct Summary {
     /// The learner's size, where a learner ran.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub learner: Option<serde_json::Value>,
+    /// Each condition's good rate divided by that of `exhaustive` (`compare --ceiling`): the
+    /// fraction of the reachable ceiling it attains (`None` when there is no ceiling, or its
+    /// good rate is 0).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub good_rate_vs_exhaustive: Option<BTreeMap<String, f64>>,
+    /// What a reader must know to read the figures (e.g. conditions that do not apply to
+    /// every object category).
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub notes: Vec<String>,
 }
 
 /// The median, 0 when there is nothing.
@@ -74,7 +83,16 @@ pub struct ConditionGroup<'a> {
     pub records: Vec<&'a EpisodeRecord>,
 }
 
-/// Writes `summary.json` with the figures of `groups`, `histograms.csv` and
+/// What `summary.json` holds beside the figures and the timing.
+#[derive(Debug, Clone, Default)]
+pub struct ReportExtras {
+    /// The learner's size, where a learner ran.
+    pub learner: Option<serde_json::Value>,
+    /// Notes for the reader ([`Summary::notes`]).
+    pub notes: Vec<String>,
+}
+
+/// Writes `summary.json` with the figures of `groups` (and `extras`), `histograms.csv` and
 /// `histograms.png` for `hist_groups` (in column order), and the learning
 /// curves of `curve_groups` when non-empty.
 pub fn write_reports(
@@ -84,11 +102,17 @@ pub fn write_reports(
     curve_groups: &[ConditionGroup<'_>],
     metrics: &MetricsParams,
     timing: TimingSummary,
-    learner: Option<serde_json::Value>,
+    extras: ReportExtras,
 ) -> Result<Summary, OutputError> {
+    let ReportExtras { learner, notes } = extras;
     let conditions: BTreeMap<String, Figures> =
         groups.iter().map(|g| (g.name.clone(), summarize(&g.records, metrics))).collect();
-    let summary = Summary { conditions, timing, learner };
+    let good_rate_vs_exhaustive = conditions
+        .get(super::ceiling::EXHAUSTIVE)
+        .map(|e| e.good_rate)
+        .filter(|&g| g > 0.0)
+        .map(|ceiling| conditions.iter().map(|(n, f)| (n.clone(), f.good_rate / ceiling)).collect());
+    let summary = Summary { conditions, timing, learner, good_rate_vs_exhaustive, notes };
     write_json_atomic(&out.join("summary.json"), &summary)?;
     let hist_groups: Vec<(String, Vec<&EpisodeRecord>)> =
         hist_groups.iter().map(|g| (g.name.clone(), g.records.clone())).collect();

@@ -253,7 +253,11 @@ impl Validate for ObjectParams {
         if longest > MAX_FOOTPRINT {
             return Err(ParamError::new(
                 "rectangle.aspect_range[1]",
-                format!("the long side reaches {:.0} mm, more than the hand's {:.0} mm", longest * 1e3, MAX_FOOTPRINT * 1e3),
+                format!(
+                    "the long side reaches {:.0} mm, more than the hand's {:.0} mm",
+                    longest * 1e3,
+                    MAX_FOOTPRINT * 1e3
+                ),
             ));
         }
         let p = &self.polygon;

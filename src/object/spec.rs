@@ -368,6 +368,7 @@ mod tests {
                     }
                 }
                 Category::Cylinder => assert!(gt.face_normals.is_empty()),
+                _ => unreachable!("the default mix has the papers' categories only"),
             }
             // Normals point away from the centre.
             for (n, m) in gt.face_normals.iter().zip(&gt.face_midpoints) {
@@ -377,8 +378,41 @@ mod tests {
     }
 
     #[test]
+    fn novel_categories_have_their_shapes() {
+        let params = ObjectParams::default();
+        for seed in 0..100 {
+            let mut rng = stream(seed, 0, Stage::Object);
+            let rect = ObjectSpec::sample_category(&params, Category::Rectangle, &mut rng);
+            let CrossSection::Polygon(vs) = &rect.section else { panic!("a rectangle is a polygon") };
+            let side = |i: usize| (vs[i][0] - vs[(i + 1) % 4][0]).hypot(vs[i][1] - vs[(i + 1) % 4][1]);
+            let aspect = side(0) / side(1);
+            assert!((1.2 - 1e-9..=2.0 + 1e-9).contains(&aspect), "aspect {aspect}");
+            assert_eq!(rect.ground_truth().symmetry, Some(2));
+            let poly = ObjectSpec::sample_category(&params, Category::Polygon, &mut rng);
+            let gt = poly.ground_truth();
+            assert!((5..=8).contains(&gt.vertices.len()));
+            assert_eq!(gt.symmetry, Some(gt.vertices.len() as u32));
+            let irr = ObjectSpec::sample_category(&params, Category::Irregular, &mut rng);
+            let CrossSection::Polygon(vs) = &irr.section else { panic!("an irregular prism is a polygon") };
+            assert!(super::super::polygon::interior_angles_deg(vs).is_some(), "convex");
+            for o in [&rect, &poly, &irr] {
+                for (n, m) in o.ground_truth().face_normals.iter().zip(&o.ground_truth().face_midpoints) {
+                    assert!(n[0] * (m[0] - o.center[0]) + n[1] * (m[1] - o.center[1]) > 0.0);
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_mix_is_exact_for_extreme_weights() {
-        let mix = |cube, triangle, cylinder| CategoryMix { cube, triangle, cylinder, rectangle: 0.0, polygon: 0.0, irregular: 0.0 };
+        let mix = |cube, triangle, cylinder| CategoryMix {
+            cube,
+            triangle,
+            cylinder,
+            rectangle: 0.0,
+            polygon: 0.0,
+            irregular: 0.0,
+        };
         let below_one = 1.0 - f64::EPSILON / 2.0;
         // The largest draw never lands on a category of weight 0.
         assert_eq!(mix(1.0, 1.0, 0.0).choose(below_one), Category::Triangle);

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SweepError;
 use super::plan::{Protocol, SweepPlan, Task};
-use crate::experiment::compare::run_compare;
+use crate::experiment::compare::{run_compare, CompareRun};
 use crate::experiment::inputs::load_scene;
 use crate::experiment::online::{run_learn, Checkpoints};
 use crate::experiment::output::{fingerprint, write_atomic, write_json_atomic, OutLock, OutputError, RUN_FILES};
@@ -92,7 +92,9 @@ pub fn run_task(dir: &Path, plan: &SweepPlan, id: usize) -> Result<TaskOutcome, 
     let scene = load_scene(plan.scene.as_deref(), &task.sets)?;
     let p = setup::pipeline(&scene, plan.urdf.as_deref(), task.seed).map_err(fail)?;
     let result = match plan.protocol {
-        Protocol::Compare { train, test } => run_compare(&p, &Silent, train, test, &out),
+        Protocol::Compare { train, test } => {
+            run_compare(&p, &p, &Silent, CompareRun { train, test, ceiling: false }, &out)
+        }
         Protocol::Learn { episodes } => run_learn(&p, &Silent, episodes, &out, false, Checkpoints::Auto),
     };
     result.map_err(fail)?;
