@@ -7,9 +7,16 @@ use preshape::scene::{load_str, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
 
 /// Category counts [cube, triangle, cylinder] of `n` objects sampled with `--set` overrides.
 fn counts(text: &str, sets: &[&str], n: u64) -> [u64; 3] {
+    let all = counts6(text, sets, n);
+    assert_eq!(all[3..], [0, 0, 0], "no novel category unless asked for");
+    [all[0], all[1], all[2]]
+}
+
+/// Counts of every category, in the order of `Category::ALL`.
+fn counts6(text: &str, sets: &[&str], n: u64) -> [u64; 6] {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let scene = load_str(text, "mix.toml", &sets).unwrap();
-    let mut c = [0; 3];
+    let mut c = [0; 6];
     for i in 0..n {
         let o = ObjectSpec::sample(&scene.objects, &mut stream(7, i, Stage::Object));
         c[Category::ALL.iter().position(|k| *k == o.category).unwrap()] += 1;
@@ -54,4 +61,17 @@ fn a_partial_override_keeps_the_default_weights_of_the_others() {
     assert!((c[0] as i64 - 2000).abs() < 160, "{c:?}");
     // The default scene states all three: the same result.
     assert_eq!(counts(DEFAULT_SCENE, &["objects.mix.cube=2"], 4000), c);
+}
+
+#[test]
+fn the_novel_scene_draws_all_six_categories_equally() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/novel.toml")).unwrap();
+    let c = counts6(&text, &[], 6000);
+    // Binomial(6000, 1/6): sd 28.9, ±5 sd is ±145.
+    for (k, n) in c.iter().enumerate() {
+        assert!((*n as i64 - 1000).abs() < 145, "{:?}: {c:?}", Category::ALL[k]);
+    }
+    // A novel weight set on the default scene joins the default ones.
+    let c = counts6(DEFAULT_SCENE, &["objects.mix.polygon=1"], 4000);
+    assert!(c[3] == 0 && c[5] == 0 && (c[4] as i64 - 1000).abs() < 140, "{c:?}");
 }

@@ -205,7 +205,7 @@ fn closed_form_casts_are_exact_and_agree_with_parry_ray_casts() {
     for cat in Category::ALL {
         let o = object(cat, 21);
         let (fast, parry) = (TracedObject::new(&o), TracedObject::with_parry_casts(&o));
-        let (mut both, mut disagree, mut normal_mismatch, mut worst) = (0, 0, 0, 0.0f32);
+        let (mut both, mut disagree, mut normal_mismatch, mut worst, mut parry_off) = (0, 0, 0, 0.0f32, 0);
         let n = 4000;
         for _ in 0..n {
             // Rays from all directions of the upper hemisphere through the object's neighbourhood.
@@ -228,23 +228,53 @@ fn closed_form_casts_are_exact_and_agree_with_parry_ray_casts() {
             match (a, b) {
                 (Some(a), Some(b)) => {
                     both += 1;
-                    worst = worst.max((a.distance - b.distance).abs());
+                    let gap = (a.distance - b.distance).abs();
+                    if gap > 5e-4 && cat != Category::Cylinder {
+                        // Where the two disagree, parry's hit is the wrong one: off the prism, or
+                        // beyond the closed form's (a first hit on the surface is the entry).
+                        let q = [0, 1, 2].map(|i| origin[i] as f64 + b.distance as f64 * dir[i] as f64);
+                        parry_off += 1;
+                        assert!(
+                            prism_residual(&o, q).abs() > 2e-6 || b.distance > a.distance,
+                            "{cat}: parry hits the surface {gap} m before the closed form"
+                        );
+                    } else {
+                        worst = worst.max(gap);
+                    }
                     let cos = a.normal[0] * b.normal[0] + a.normal[1] * b.normal[1] + a.normal[2] * b.normal[2];
                     // Rays that meet an edge may report either adjacent face.
                     normal_mismatch += (cos < 0.999) as usize;
                 }
                 (None, None) => {}
+                (None, Some(b)) if cat != Category::Cylinder => {
+                    // A closed-form miss: parry's hit must lie off the prism.
+                    let q = [0, 1, 2].map(|i| origin[i] as f64 + b.distance as f64 * dir[i] as f64);
+                    let res = prism_residual(&o, q);
+                    assert!(
+                        res > 2e-6,
+                        "{cat}: parry hits the prism where the closed form misses ({res} m, parry distance {})",
+                        b.distance
+                    );
+                    disagree += 1;
+                }
                 _ => disagree += 1,
             }
         }
         assert!(both > 500, "{cat}: only {both} hits");
-        if cat != Category::Cylinder {
-            // parry's f32 GJK cast is accurate to ~0.1 mm on polytopes.
+        // parry's f32 GJK cast is accurate to ~0.1 mm on the papers' polytopes (4 and 3 sides);
+        // on prisms of 5 or more sides it lands off the surface or past the entry on 2–4 % of
+        // these rays, with oblique normals, while every closed-form hit is on it (asserted above).
+        let (polytope, few_sides) = match &o.section {
+            preshape::object::CrossSection::Polygon(v) => (true, v.len() <= 4),
+            _ => (false, false),
+        };
+        eprintln!("{cat}: {both} hits, {normal_mismatch} normals differ, {parry_off} parry hits off the prism, others within {worst} m");
+        if polytope {
             assert!(worst < 5e-4, "{cat}: distances differ by up to {worst} m");
-            assert!(disagree <= n / 100, "{cat}: {disagree} hit/miss disagreements");
         }
-        eprintln!("{cat}: {both} hits, {normal_mismatch} normals differ, distances within {worst} m");
-        if cat != Category::Cylinder {
+        if few_sides {
+            assert!(disagree <= n / 100, "{cat}: {disagree} hit/miss disagreements");
+            assert_eq!(parry_off, 0, "{cat}");
             assert!(normal_mismatch <= both / 100, "{cat}: {normal_mismatch} normals differ");
         }
     }

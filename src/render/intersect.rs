@@ -8,7 +8,9 @@
 //! lands up to millimetres off the surface near the cap rim (its silhouette
 //! IoU with the exact projection is ≈ 0.92, below the 0.97 the renderer must
 //! meet; cf. dimforge/parry#429 and PR #414 on GJK's "last chance" exit
-//! returning an unrefined time of impact). The closed forms take a few tens of ns, put every hit on the surface
+//! returning an unrefined time of impact). On prisms of five or more sides (the novel
+//! categories) its cast lands off the surface, or past the true entry, on 2–4 % of random
+//! rays, with oblique normals. The closed forms take a few tens of ns, put every hit on the surface
 //! to f32 rounding, and agree with parry on polytopes (tests/render_geometry.rs
 //! compares both on random rays and whole images). Semantics follow parry's
 //! `solid = true`: a ray starting inside the shape hits at distance 0.
