@@ -335,3 +335,42 @@ fn outcomes_serialise_to_json() {
     assert!(v["status"]["kind"].as_str().unwrap().starts_with("converged") || v["status"]["kind"] == "probe_limit");
     assert_eq!(v["trace"].as_array().unwrap().len(), o.trace.len());
 }
+
+/// One blind grasp of a sampled object of category `cat` with `set`, under `params`.
+fn grasp_category(params: &ObjectParams, cat: Category, seed: u64, ep: u64, set: FingerSet) -> HapticOutcome {
+    let spec = ObjectSpec::sample_category(params, cat, &mut stream(seed, ep, Stage::Object));
+    let plan = blind_plan(&spec, set, seed, ep);
+    let mut hand = GeometricHand::new(&spec, GeometricHandParams::default()).unwrap();
+    run_grasp(&mut hand, &plan, &ControllerParams::default())
+}
+
+/// Sorted μ0 of 120 blind grasps (∞ for none).
+fn sorted_mu0(params: &ObjectParams, cat: Category, seed: u64, set: FingerSet) -> Vec<f64> {
+    let mut mu: Vec<f64> =
+        (0..120).map(|ep| grasp_category(params, cat, seed, ep, set).mu0.unwrap_or(f64::INFINITY)).collect();
+    mu.sort_by(f64::total_cmp);
+    mu
+}
+
+#[test]
+fn novel_prisms_converge_to_their_closed_forms() {
+    let defaults = ObjectParams::default();
+    for seed in [5u64, 6] {
+        // Rectangles: two fingers find opposite parallel faces (μ0 → 0); three cannot.
+        let two = sorted_mu0(&defaults, Category::Rectangle, seed, FingerSet::Pair01);
+        let three = sorted_mu0(&defaults, Category::Rectangle, seed, FingerSet::Triple);
+        assert!(two[108] < 0.1 && three[12] > GOOD, "seed {seed}: rectangle 2f p90 {}, 3f p10 {}", two[108], three[12]);
+        // Regular pentagons: two fingers converge onto faces 0 and 2, μ0 = tan 18° (the
+        // closed form of haptics::mu0's tests), three fingers to ≥ 0.526 or worse.
+        let mut pentagon = defaults.clone();
+        pentagon.polygon.sides_range = [5, 5];
+        let two = sorted_mu0(&pentagon, Category::Polygon, seed, FingerSet::Pair01);
+        let three = sorted_mu0(&pentagon, Category::Polygon, seed, FingerSet::Triple);
+        let tan18 = 18f64.to_radians().tan();
+        assert!((two[60] - tan18).abs() < 0.02 && two[12] > tan18 - 0.05, "seed {seed}: pentagon 2f {:?}", &two[..]);
+        assert!(three[30] > 0.5, "seed {seed}: pentagon 3f quartile {}", three[30]);
+        // Random convex polygons: no closed form, but the controller still finishes well.
+        let irr = sorted_mu0(&defaults, Category::Irregular, seed, FingerSet::Pair01);
+        assert!(irr[60] < GOOD, "seed {seed}: irregular 2f median {}", irr[60]);
+    }
+}

@@ -86,6 +86,48 @@ fn three_midpoints_of_equilateral_triangle_is_zero() {
     assert!(m.value.unwrap().abs() < 1e-3, "{m:?}");
 }
 
+/// Contacts at the midpoints of faces `faces` of a regular n-gon of inradius `ri`, whose face
+/// k has its outward normal at angle 2πk/n.
+fn regular_midpoints(n: usize, ri: f64, faces: &[usize]) -> Mu0 {
+    let angles: Vec<f64> = faces.iter().map(|&k| std::f64::consts::TAU * k as f64 / n as f64).collect();
+    let ps: Vec<[f64; 2]> = angles.iter().map(|a| [ri * a.cos(), ri * a.sin()]).collect();
+    let ns: Vec<[f64; 2]> = angles.iter().map(|a| [-a.cos(), -a.sin()]).collect();
+    planar(&ps, &ns)
+}
+
+#[test]
+fn rectangle_across_either_pair_of_sides_is_zero() {
+    // A 1.8:1 rectangle: two fingers at the midpoints of the short sides (across its length)
+    // or of the long sides push along one line through the centre with opposite normals.
+    let (long, short) = (0.065, 0.036);
+    let across_short_sides = planar(&[[-long / 2.0, 0.0], [long / 2.0, 0.0]], &[[1.0, 0.0], [-1.0, 0.0]]);
+    let across_long_sides = planar(&[[0.0, -short / 2.0], [0.0, short / 2.0]], &[[0.0, 1.0], [0.0, -1.0]]);
+    for m in [across_short_sides, across_long_sides] {
+        assert!(m.value.unwrap().abs() < 1e-3, "{m:?}");
+    }
+}
+
+#[test]
+fn regular_pentagon_two_and_three_fingers() {
+    // Two fingers on faces 0 and 2 (outward normals 144° apart, the nearest to opposite a
+    // pentagon has): two forces balance only along the line joining their points, which by
+    // symmetry is perpendicular to the faces' bisector; each inward normal is 18° off that
+    // line, so μ0 = tan 18° ≈ 0.325, just good (below 0.35).
+    let ri = 0.03 * (std::f64::consts::PI / 5.0).cos();
+    let m = regular_midpoints(5, ri, &[0, 2]);
+    assert!((m.value.unwrap() - 18f64.to_radians().tan()).abs() < 1e-3, "{m:?}");
+    // Three fingers at the midpoints of faces 0, 2, 3 (the best spread: gaps of 144°, 72°,
+    // 144°). Equal squeezes leave a net force (2 cos 36° − 1) f along face 0's inward
+    // normal; friction must cancel it with no moment about the centre. With t_k the signed
+    // tangential force at face k: the moment gives Σ t_k = 0, the component along face 0's
+    // tangent t_0 − cos 36° (t_2 + t_3) = 0, hence t_0 = 0 and t_2 = −t_3, and the normal
+    // component 2 sin 36° t_2 = (2 cos 36° − 1) f. So μ0 = (2 cos 36° − 1) / (2 sin 36°)
+    // ≈ 0.526: a pentagon asks for two fingers, not three.
+    let c36 = 36f64.to_radians();
+    let m = regular_midpoints(5, ri, &[0, 2, 3]);
+    assert!((m.value.unwrap() - (2.0 * c36.cos() - 1.0) / (2.0 * c36.sin())).abs() < 1e-3, "{m:?}");
+}
+
 #[test]
 fn square_with_third_contact_between_is_half() {
     let a = 0.025;
