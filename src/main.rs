@@ -69,6 +69,7 @@ enum ObjectArg {
     Rectangle,
     Polygon,
     Irregular,
+    Mesh,
 }
 
 impl From<ObjectArg> for preshape::object::Category {
@@ -80,6 +81,7 @@ impl From<ObjectArg> for preshape::object::Category {
             ObjectArg::Rectangle => Self::Rectangle,
             ObjectArg::Polygon => Self::Polygon,
             ObjectArg::Irregular => Self::Irregular,
+            ObjectArg::Mesh => Self::Mesh,
         }
     }
 }

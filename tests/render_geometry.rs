@@ -194,6 +194,7 @@ fn prism_residual(o: &ObjectSpec, p: [f64; 3]) -> f64 {
     let lateral = match &o.section {
         preshape::object::CrossSection::Circle(r) => (p[0] - o.center[0]).hypot(p[1] - o.center[1]) - r,
         preshape::object::CrossSection::Polygon(_) => signed_distance_convex(&o.world_vertices(), [p[0], p[1]]),
+        preshape::object::CrossSection::Hull(_) => unreachable!("the procedural categories are prisms"),
     };
     vertical.max(lateral)
 }

@@ -39,7 +39,10 @@ pub fn grasp_picture(
     let z = object.height / 2.0;
     let px = |p: [f64; 3]| camera.world_to_pixel(p).map(|q| [(q[0] + 0.5) * f - 0.5, (q[1] + 0.5) * f - 0.5]);
     let outline: Vec<[f64; 3]> = match &object.section {
-        CrossSection::Polygon(_) => object.world_vertices().into_iter().map(|v| [v[0], v[1], z]).collect(),
+        // A hull is drawn by its plan-view outline at mid-height.
+        CrossSection::Polygon(_) | CrossSection::Hull(_) => {
+            object.world_vertices().into_iter().map(|v| [v[0], v[1], z]).collect()
+        }
         CrossSection::Circle(r) => (0..48)
             .map(|i| {
                 let t = std::f64::consts::TAU * i as f64 / 48.0;

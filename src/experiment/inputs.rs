@@ -8,6 +8,7 @@ use image::GrayImage;
 
 use crate::hand::urdf_check::{mesh_files, MAX_URDF_BYTES};
 use crate::hand::{HandError, HandModel};
+use crate::object::mesh::{mesh_template, parse_obj, parse_stl, MeshTemplate, UpAxis};
 use crate::scene::{SceneError, ValidScene, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
 
 /// Largest scene file read (bytes); the shipped scenes have about 1 kB.
@@ -75,17 +76,63 @@ fn read_limited(path: &Path, limit: u64) -> Result<String, std::io::Error> {
     String::from_utf8(bytes).map_err(|_| std::io::Error::other("the file is not valid UTF-8"))
 }
 
-/// Loads the scene at `path` (the embedded default when `None`) with `--set` overrides.
+/// Loads the scene at `path` (the embedded default when `None`) with `--set` overrides, and
+/// the mesh files it names (`objects.mesh`, relative to the scene file's folder; to the
+/// working directory for the embedded scene).
 pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<ValidScene, SceneError> {
-    match path {
-        None => crate::scene::load_str(DEFAULT_SCENE, DEFAULT_SCENE_NAME, overrides),
+    let scene = match path {
+        None => crate::scene::load_str(DEFAULT_SCENE, DEFAULT_SCENE_NAME, overrides)?,
         Some(p) => {
             let file = p.display().to_string();
             let text =
                 read_limited(p, MAX_SCENE_BYTES).map_err(|source| SceneError::Read { file: file.clone(), source })?;
-            crate::scene::load_str(&text, &file, overrides)
+            crate::scene::load_str(&text, &file, overrides)?
         }
+    };
+    if scene.objects.mesh.is_empty() {
+        return Ok(scene);
     }
+    let base = path.and_then(Path::parent).unwrap_or(Path::new(""));
+    let scene_file = path.map_or(DEFAULT_SCENE_NAME.to_string(), |p| p.display().to_string());
+    let mut meshes = Vec::with_capacity(scene.objects.mesh.len());
+    for name in &scene.objects.mesh {
+        let mesh_path = base.join(name);
+        let bad = |problem: String| SceneError::Mesh {
+            file: scene_file.clone(),
+            mesh: mesh_path.display().to_string(),
+            problem,
+        };
+        meshes.push(load_mesh(&mesh_path, scene.objects.mesh_up, scene.objects.mesh_size).map_err(bad)?);
+    }
+    Ok(scene.with_meshes(meshes))
+}
+
+/// The largest mesh file read (bytes).
+pub const MAX_MESH_BYTES: u64 = 64 << 20;
+
+/// Reads an OBJ or STL file (by its extension) and prepares it as an object.
+fn load_mesh(path: &Path, up: UpAxis, size: f64) -> Result<MeshTemplate, String> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let bytes = {
+        use std::io::Read;
+        let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+        let mut bytes = Vec::new();
+        file.take(MAX_MESH_BYTES + 1).read_to_end(&mut bytes).map_err(|e| format!("cannot read: {e}"))?;
+        if bytes.len() as u64 > MAX_MESH_BYTES {
+            return Err(format!("larger than {MAX_MESH_BYTES} bytes"));
+        }
+        bytes
+    };
+    let mesh = match ext.as_deref() {
+        Some("obj") => {
+            parse_obj(std::str::from_utf8(&bytes).map_err(|_| "an OBJ file must be text (UTF-8)".to_string())?)
+        }
+        Some("stl") => parse_stl(&bytes),
+        _ => return Err("unknown mesh format: the file name must end in .obj or .stl".into()),
+    }
+    .map_err(|e| e.to_string())?;
+    mesh_template(&name, &mesh, up, size).map_err(|e| e.to_string())
 }
 
 /// Reads, validates and checks the URDF at `path` (at most

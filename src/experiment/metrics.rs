@@ -79,7 +79,7 @@ pub fn overall_figures(records: &[&EpisodeRecord], params: &MetricsParams) -> Fi
 pub fn summarize(records: &[&EpisodeRecord], params: &MetricsParams) -> Figures {
     let mut fig = overall_figures(records, params);
     let mut by = BTreeMap::new();
-    for cat in crate::object::Category::ALL {
+    for cat in crate::object::Category::EVERY {
         let sub: Vec<&EpisodeRecord> = records.iter().copied().filter(|r| r.object == cat).collect();
         if !sub.is_empty() {
             by.insert(cat.name().to_string(), overall_figures(&sub, params));

@@ -43,6 +43,7 @@ pub fn grasp(
     if azimuth_deg.is_some_and(|a| !a.is_finite()) {
         return Err(ExperimentError::Argument("--azimuth must be a finite number of degrees".into()));
     }
+    check_category(p, Some(object))?;
     let trial = p.trial(Phase::Train.key(0), Some(object));
     let random_az = {
         use rand::RngExt;
@@ -103,6 +104,7 @@ pub fn render(
     if !(1..=MAX_RENDER_COUNT).contains(&count) {
         return Err(ExperimentError::Argument(format!("--count must be in [1, {MAX_RENDER_COUNT}], got {count}")));
     }
+    check_category(p, object)?;
     let images: Vec<GrayImage> = (0..count as u64).map(|i| p.trial(Phase::Train.key(i), object).image).collect();
     let img = if count == 1 {
         images.into_iter().next().expect("one image")
@@ -112,6 +114,14 @@ pub fn render(
     ensure_parent(out)?;
     write_png_atomic(out, &img)?;
     Ok((img.width(), img.height()))
+}
+
+/// `--object mesh` needs a scene that names mesh files.
+fn check_category(p: &Pipeline<'_>, object: Option<Category>) -> Result<(), ExperimentError> {
+    if object == Some(Category::Mesh) && p.scene.objects.meshes.is_empty() {
+        return Err(ExperimentError::Argument("--object mesh needs a scene with objects.mesh files".into()));
+    }
+    Ok(())
 }
 
 /// The reference pictures of `renders/` into `out`.

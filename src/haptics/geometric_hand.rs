@@ -117,13 +117,16 @@ impl GeometricHand {
         let ok = match &spec.section {
             CrossSection::Polygon(vs) => vs.len() >= 3 && vs.iter().all(|v| finite(v)),
             CrossSection::Circle(r) => r.is_finite() && *r > 0.0,
+            CrossSection::Hull(ps) => ps.len() >= 4 && ps.iter().all(|v| finite(v)),
         };
         let height_ok = spec.height.is_finite() && spec.height > 0.0;
         if !(ok && finite(&spec.center) && height_ok) {
             return Err(ParamError::new("object", "degenerate cross-section, centre or height"));
         }
         let section = match &spec.section {
-            CrossSection::Polygon(_) => Section::Polygon(spec.world_vertices()),
+            // A hull is idealised as the prism of its plan-view outline (simplification: this
+            // geometric hand knows prisms only; the physical world uses the hull itself).
+            CrossSection::Polygon(_) | CrossSection::Hull(_) => Section::Polygon(spec.world_vertices()),
             CrossSection::Circle(r) => Section::Circle(spec.center, *r),
         };
         let idle = Finger { placed: false, tip: [0.0; 3], contact: None };

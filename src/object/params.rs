@@ -6,6 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::mesh::{MeshTemplate, UpAxis};
+
 use crate::params::{check_int_range, check_non_negative, check_range, ParamError, Validate};
 
 /// How many standard deviations either side of the mean a distribution keeps.
@@ -39,12 +41,15 @@ pub struct CategoryMix {
     /// Weight of random convex polygon prisms (none by default).
     #[serde(default)]
     pub irregular: f64,
+    /// Weight of the user meshes of `objects.mesh` (none by default).
+    #[serde(default)]
+    pub mesh: f64,
 }
 
 impl CategoryMix {
-    /// The weights in the order of `Category::ALL`.
-    pub fn weights(&self) -> [f64; 6] {
-        [self.cube, self.triangle, self.cylinder, self.rectangle, self.polygon, self.irregular]
+    /// The weights in the order of `Category::EVERY`.
+    pub fn weights(&self) -> [f64; 7] {
+        [self.cube, self.triangle, self.cylinder, self.rectangle, self.polygon, self.irregular, self.mesh]
     }
 }
 
@@ -155,12 +160,31 @@ pub struct ObjectParams {
     pub polygon: PolygonParams,
     /// Random convex polygon prisms.
     pub irregular: IrregularParams,
+    /// User meshes (OBJ or STL; paths relative to the scene file's folder): drawn with weight
+    /// `mix.mesh`, one file uniformly at a time; physics and rendering use the convex hull.
+    pub mesh: Vec<String>,
+    /// The widest plan-view extent a mesh is scaled to (m).
+    pub mesh_size: f64,
+    /// Which axis of the mesh files points up.
+    pub mesh_up: UpAxis,
+    /// The meshes of `mesh`, loaded and prepared (`experiment::inputs::load_scene` fills this;
+    /// not part of the scene file).
+    #[serde(skip)]
+    pub meshes: Vec<MeshTemplate>,
 }
 
 impl Default for ObjectParams {
     fn default() -> Self {
         Self {
-            mix: CategoryMix { cube: 1.0, triangle: 1.0, cylinder: 1.0, rectangle: 0.0, polygon: 0.0, irregular: 0.0 },
+            mix: CategoryMix {
+                cube: 1.0,
+                triangle: 1.0,
+                cylinder: 1.0,
+                rectangle: 0.0,
+                polygon: 0.0,
+                irregular: 0.0,
+                mesh: 0.0,
+            },
             height_mean: 0.050,
             height_std: 0.004,
             offset_std: 0.008,
@@ -172,6 +196,10 @@ impl Default for ObjectParams {
             rectangle: RectangleParams::default(),
             polygon: PolygonParams::default(),
             irregular: IrregularParams::default(),
+            mesh: Vec::new(),
+            mesh_size: 0.055,
+            mesh_up: UpAxis::Z,
+            meshes: Vec::new(),
         }
     }
 }
@@ -220,7 +248,9 @@ impl Validate for ObjectParams {
     /// Checks every range; keys are relative to `objects`.
     fn validate(&self) -> Result<(), ParamError> {
         let m = &self.mix;
-        for (k, w) in ["cube", "triangle", "cylinder", "rectangle", "polygon", "irregular"].iter().zip(m.weights()) {
+        for (k, w) in
+            ["cube", "triangle", "cylinder", "rectangle", "polygon", "irregular", "mesh"].iter().zip(m.weights())
+        {
             check_non_negative(&format!("mix.{k}"), w)?;
         }
         if m.weights().into_iter().fold(0.0, f64::max) <= 0.0 {
@@ -272,6 +302,13 @@ impl Validate for ObjectParams {
         check_range("irregular.radius_std", q.radius_std, 0.0, 0.008)?;
         check_range("irregular.min_angle_deg", q.min_angle_deg, 30.0, 120.0)?;
         check_range("irregular.min_edge", q.min_edge, 0.0, 0.03)?;
+        check_range("mesh_size", self.mesh_size, 0.02, MAX_FOOTPRINT)?;
+        if m.mesh > 0.0 && self.mesh.is_empty() {
+            return Err(ParamError::new("mix.mesh", "a positive weight needs mesh files in objects.mesh"));
+        }
+        if self.mesh.len() > 1000 {
+            return Err(ParamError::new("mesh", "at most 1000 files"));
+        }
         Ok(())
     }
 }

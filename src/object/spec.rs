@@ -30,10 +30,12 @@ pub enum Category {
     Polygon,
     /// Random convex polygon prism.
     Irregular,
+    /// A user mesh (`objects.mesh`), as its convex hull.
+    Mesh,
 }
 
 impl Category {
-    /// All categories, in a fixed order (the order of `objects.mix`'s weights).
+    /// The procedural categories, in a fixed order (drawn from parameters alone).
     pub const ALL: [Category; 6] = [
         Category::Cube,
         Category::Triangle,
@@ -41,6 +43,17 @@ impl Category {
         Category::Rectangle,
         Category::Polygon,
         Category::Irregular,
+    ];
+
+    /// Every category, user meshes last (the order of `objects.mix`'s weights).
+    pub const EVERY: [Category; 7] = [
+        Category::Cube,
+        Category::Triangle,
+        Category::Cylinder,
+        Category::Rectangle,
+        Category::Polygon,
+        Category::Irregular,
+        Category::Mesh,
     ];
 
     /// The papers' three categories: the ones the category-rule oracle knows.
@@ -55,6 +68,7 @@ impl Category {
             Category::Rectangle => "rectangle",
             Category::Polygon => "polygon",
             Category::Irregular => "irregular",
+            Category::Mesh => "mesh",
         }
     }
 }
@@ -62,7 +76,7 @@ impl Category {
 impl CategoryMix {
     /// The category of a uniform draw `u` ∈ [0, 1): category i with probability
     /// wᵢ / Σw. The weights are first divided by the largest one, so the sum lies
-    /// in [1, 6] whatever their magnitude (1e308 + 1e308 would overflow; a lone
+    /// in [1, 7] whatever their magnitude (1e308 + 1e308 would overflow; a lone
     /// subnormal weight would be lost against rounding), and a category of weight
     /// 0 is never chosen, not even when rounding puts `u·Σw` at the very end.
     /// Weights must be finite and non-negative with one positive (validated).
@@ -76,7 +90,7 @@ impl CategoryMix {
         let x = u * w.iter().sum::<f64>();
         let mut acc = 0.0;
         let mut last = Category::Cube;
-        for (cat, wi) in Category::ALL.into_iter().zip(w) {
+        for (cat, wi) in Category::EVERY.into_iter().zip(w) {
             if wi > 0.0 {
                 acc += wi;
                 if x < acc {
@@ -102,6 +116,9 @@ pub enum CrossSection {
     Polygon(Vec<[f64; 2]>),
     /// A circle of the given radius (m).
     Circle(f64),
+    /// Not a prism: the convex hull of these vertices (m, object frame, z from −h/2 to h/2);
+    /// a user mesh.
+    Hull(Vec<[f64; 3]>),
 }
 
 /// One sampled object: category, geometry, pose on the table, appearance.
@@ -188,8 +205,20 @@ impl ObjectSpec {
                 CrossSection::Polygon(super::polygon::regular(n as usize, r))
             }
             Category::Irregular => CrossSection::Polygon(super::polygon::sample_irregular(&params.irregular, rng)),
+            Category::Mesh => match params.meshes.len() {
+                // Unreachable for a loaded scene: a positive mesh weight needs mesh files.
+                0 => return Self::sample_category(params, Category::Cube, rng),
+                n => CrossSection::Hull(params.meshes[rng.random_range(0..n)].hull.clone()),
+            },
         };
-        let height = normal_within_sigmas(rng, params.height_mean, params.height_std);
+        let height = match &section {
+            CrossSection::Hull(ps) => {
+                let (lo, hi) =
+                    ps.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p[2]), b.max(p[2])));
+                hi - lo
+            }
+            _ => normal_within_sigmas(rng, params.height_mean, params.height_std),
+        };
         let azimuth = rng.random::<f64>() * TAU;
         let o = params.offset_std;
         let center = [normal_within_sigmas(rng, 0.0, o), normal_within_sigmas(rng, 0.0, o)];
@@ -224,6 +253,11 @@ impl ObjectSpec {
                 let shape = SharedShape::convex_hull(&pts).expect("a validated prism is a non-degenerate convex hull");
                 (shape, Pose::IDENTITY)
             }
+            CrossSection::Hull(ps) => {
+                let pts: Vec<Vector> = ps.iter().map(|p| Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
+                let shape = SharedShape::convex_hull(&pts).expect("a loaded mesh's hull has volume (checked)");
+                (shape, Pose::IDENTITY)
+            }
             CrossSection::Circle(r) => (
                 SharedShape::cylinder(h / 2.0, *r as f32),
                 Pose::from_rotation(Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2)),
@@ -231,25 +265,58 @@ impl ObjectSpec {
         }
     }
 
-    /// Area of the cross-section (m²).
+    /// Area of the cross-section (m²); for a hull, of its plan-view outline.
     pub fn section_area(&self) -> f64 {
         match &self.section {
             CrossSection::Polygon(vs) => polygon_area(vs),
             CrossSection::Circle(r) => PI * r * r,
+            CrossSection::Hull(ps) => polygon_area(&plan_outline(ps)),
         }
     }
 
-    /// Mass (kg).
+    /// Mass (kg): volume × density (a hull's volume from parry's mass properties).
     pub fn mass(&self) -> f64 {
-        self.section_area() * self.height * self.density
+        match &self.section {
+            CrossSection::Hull(_) => {
+                let (shape, _) = self.local_shape();
+                shape.mass_properties(self.density as f32).mass() as f64
+            }
+            _ => self.section_area() * self.height * self.density,
+        }
     }
 
-    /// Footprint vertices in world x/y (counter-clockwise); empty for a cylinder.
+    /// Footprint vertices in world x/y (counter-clockwise); empty for a cylinder. For a hull,
+    /// its plan-view outline (the convex hull of its vertices seen from above).
     pub fn world_vertices(&self) -> Vec<[f64; 2]> {
         match &self.section {
             CrossSection::Polygon(vs) => vs.iter().map(|v| self.to_world(*v)).collect(),
             CrossSection::Circle(_) => Vec::new(),
+            CrossSection::Hull(ps) => plan_outline(ps).into_iter().map(|v| self.to_world(v)).collect(),
         }
+    }
+
+    /// The object's corners in world coordinates (z up from the table): the bottom and top
+    /// outlines of a prism (a circle as `circle_vertices` points), every vertex of a hull.
+    pub fn world_corners(&self, circle_vertices: usize) -> Vec<[f64; 3]> {
+        let outline: Vec<[f64; 2]> = match &self.section {
+            CrossSection::Hull(ps) => {
+                return ps
+                    .iter()
+                    .map(|p| {
+                        let w = self.to_world([p[0], p[1]]);
+                        [w[0], w[1], p[2] + self.height / 2.0]
+                    })
+                    .collect()
+            }
+            CrossSection::Polygon(_) => self.world_vertices(),
+            CrossSection::Circle(r) => (0..circle_vertices)
+                .map(|i| {
+                    let t = TAU * i as f64 / circle_vertices as f64;
+                    [self.center[0] + r * t.cos(), self.center[1] + r * t.sin()]
+                })
+                .collect(),
+        };
+        [0.0, self.height].iter().flat_map(|&z| outline.iter().map(move |p| [p[0], p[1], z])).collect()
     }
 
     /// Maps a point of the object frame's x/y plane to world x/y.
@@ -263,6 +330,7 @@ impl ObjectSpec {
         match &self.section {
             CrossSection::Polygon(vs) => vs.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max),
             CrossSection::Circle(r) => *r,
+            CrossSection::Hull(ps) => ps.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max),
         }
     }
 
@@ -286,7 +354,7 @@ impl ObjectSpec {
             Category::Cylinder => None,
             Category::Rectangle => Some(2),
             Category::Polygon => Some(n as u32),
-            Category::Irregular => Some(1),
+            Category::Irregular | Category::Mesh => Some(1),
         };
         GroundTruth { category: self.category, symmetry, face_normals, face_midpoints, vertices }
     }
@@ -296,6 +364,12 @@ impl ObjectSpec {
 pub(crate) fn normal_within_sigmas(rng: &mut impl RngExt, mean: f64, std: f64) -> f64 {
     let t = TRUNCATE_SIGMAS * std;
     truncated_normal(rng, mean, std, mean - t, mean + t)
+}
+
+/// The plan-view outline of hull vertices: the counter-clockwise convex hull of their x/y.
+pub fn plan_outline(points: &[[f64; 3]]) -> Vec<[f64; 2]> {
+    let xy: Vec<[f64; 2]> = points.iter().map(|p| [p[0], p[1]]).collect();
+    crate::geometry::convex_hull_2d(&xy)
 }
 
 /// Shoelace area of a polygon.
@@ -412,6 +486,7 @@ mod tests {
             rectangle: 0.0,
             polygon: 0.0,
             irregular: 0.0,
+            mesh: 0.0,
         };
         let below_one = 1.0 - f64::EPSILON / 2.0;
         // The largest draw never lands on a category of weight 0.

@@ -7,75 +7,35 @@
 //! convex hull of the projected bottom and top outlines (a circle is taken as
 //! a regular polygon of [`CIRCLE_VERTICES`] vertices; area error < 10⁻⁴).
 
-use std::f64::consts::TAU;
-
 use super::camera::Camera;
 use super::tracer::FloatImage;
-use crate::object::{CrossSection, ObjectSpec};
+use crate::object::ObjectSpec;
 
 /// Vertices used for a cylinder's circular outline.
 pub const CIRCLE_VERTICES: usize = 512;
 
-/// The outline of the object's cross-section in world x/y (counter-clockwise).
-fn outline(object: &ObjectSpec) -> Vec<[f64; 2]> {
-    match &object.section {
-        CrossSection::Polygon(vs) => vs.iter().map(|v| object.to_world(*v)).collect(),
-        CrossSection::Circle(r) => (0..CIRCLE_VERTICES)
-            .map(|i| {
-                let t = TAU * i as f64 / CIRCLE_VERTICES as f64;
-                [object.center[0] + r * t.cos(), object.center[1] + r * t.sin()]
-            })
-            .collect(),
-    }
-}
-
 /// The object's image silhouette in pixel coordinates: the convex hull of its projected
-/// bottom (z = 0) and top (z = height) outlines.
+/// corners (a prism's bottom and top outlines, a hull's vertices).
 pub fn silhouette_polygon(object: &ObjectSpec, camera: &Camera) -> Vec<[f64; 2]> {
-    let base = outline(object);
-    let pts: Vec<[f64; 2]> = [0.0, object.height]
-        .iter()
-        .flat_map(|&z| base.iter().filter_map(move |p| camera.world_to_pixel([p[0], p[1], z])))
-        .collect();
+    let pts: Vec<[f64; 2]> =
+        object.world_corners(CIRCLE_VERTICES).into_iter().filter_map(|p| camera.world_to_pixel(p)).collect();
     convex_hull(&pts)
 }
 
 /// The region of the table (world x/y) that the object keeps from the light whose unit
-/// direction (toward the light) is `light`: the hull of the footprint and of the top outline
-/// projected along −light onto z = 0. It includes the footprint itself.
+/// direction (toward the light) is `light`: the hull of its corners projected along −light
+/// onto z = 0. It includes the footprint itself.
 pub fn shadow_polygon(object: &ObjectSpec, light: [f64; 3]) -> Vec<[f64; 2]> {
-    let base = outline(object);
-    let shift = [-light[0] * object.height / light[2], -light[1] * object.height / light[2]];
-    let mut pts = base.clone();
-    pts.extend(base.iter().map(|p| [p[0] + shift[0], p[1] + shift[1]]));
+    let pts: Vec<[f64; 2]> = object
+        .world_corners(CIRCLE_VERTICES)
+        .into_iter()
+        .map(|p| [p[0] - light[0] * p[2] / light[2], p[1] - light[1] * p[2] / light[2]])
+        .collect();
     convex_hull(&pts)
 }
 
-/// Convex hull (Andrew's monotone chain), counter-clockwise in a right-handed x/y frame,
-/// without collinear points.
-pub fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
-    let mut p = points.to_vec();
-    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &[f64; 2]>> =
-            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
-        for &q in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
-                hull.pop();
-            }
-            hull.push(q);
-        }
-        hull.pop();
-    }
-    hull
-}
+/// The 2-D convex hull (counter-clockwise), as the projections compute it.
+pub use crate::geometry::convex_hull_2d as convex_hull;
 
 /// Signed distance from `p` to the boundary of the convex polygon `poly` (either winding):
 /// negative inside, positive outside (exact outside near edges, a lower bound near vertices).

@@ -41,6 +41,8 @@ const UNITS: &[(&str, &str)] = &[
     ("objects.irregular.radius_std", "m"),
     ("objects.irregular.min_angle_deg", "deg"),
     ("objects.irregular.min_edge", "m"),
+    ("objects.mix.mesh", "1 (relative weight)"),
+    ("objects.mesh_size", "m"),
     ("hand.fingertip_friction", "1"),
     ("hand.noise_position", "m"),
     ("hand.noise_normal_deg", "deg"),

@@ -29,6 +29,17 @@ pub enum SceneError {
         /// What is wrong.
         problem: String,
     },
+    /// A mesh file of `objects.mesh` cannot be read or used (not closed, not a 2-manifold,
+    /// flat, malformed).
+    #[error("{mesh}: objects.mesh: {problem} (scene {file})")]
+    Mesh {
+        /// The scene file.
+        file: String,
+        /// The mesh file.
+        mesh: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// A value is out of range, inconsistent or of the wrong shape.
     #[error("{}", invalid_message(file, key, problem, *set))]
     Invalid {

@@ -5,8 +5,9 @@
 //! elements (`albedo_range = [0.5, 0.6, 0.7]`). Both are errors here: wherever
 //! the schema (the fully defaulted scene) has a table the input must have a
 //! table, and wherever it has an array the input must have an array of the same
-//! length (the scene has no variable-length lists). Keys the schema lacks are
-//! left to the typed parse, which rejects them with line and column.
+//! length — except the lists in [`VARIABLE_LISTS`] (`objects.mesh`), whose elements
+//! the typed parse checks. Keys the schema lacks are left to the typed parse, which
+//! rejects them with line and column.
 
 use toml::Value;
 
@@ -21,6 +22,9 @@ fn kind(v: &Value) -> &'static str {
         Value::Table(_) => "a table",
     }
 }
+
+/// The scene's variable-length lists (of strings), dotted.
+pub const VARIABLE_LISTS: [&str; 1] = ["objects.mesh"];
 
 /// What replaced a key that scenes had before (`None`: never a scene key).
 pub fn replaced(key: &str) -> Option<&'static str> {
@@ -47,6 +51,12 @@ pub fn check(value: &Value, schema: &Value, key: &str) -> Result<(), (String, St
         }
         (Value::Table(_), other) => {
             Err((key.to_string(), format!("must be a table of named keys, got {}", kind(other))))
+        }
+        (Value::Array(_), Value::Array(v)) if VARIABLE_LISTS.contains(&key) => {
+            match v.iter().position(|e| !e.is_str()) {
+                Some(i) => Err((format!("{key}[{i}]"), format!("must be a string (a file path), got {}", kind(&v[i])))),
+                None => Ok(()),
+            }
         }
         (Value::Array(s), Value::Array(v)) => {
             if s.len() != v.len() {

@@ -51,6 +51,13 @@ impl ValidScene {
         self.scene
     }
 
+    /// The scene with the prepared meshes of `objects.mesh` (read by the experiment's inputs;
+    /// their geometry is checked where they are made, `object::mesh::mesh_template`).
+    pub fn with_meshes(mut self, meshes: Vec<crate::object::mesh::MeshTemplate>) -> Self {
+        self.scene.objects.meshes = meshes;
+        self
+    }
+
     /// The hand section, checked: what `GraspWorld::new` takes without checking it again.
     pub fn checked_hand(&self) -> &Checked<HandParams> {
         &self.hand
