@@ -84,130 +84,149 @@ pub struct Globals {
 pub fn run(command: SweepCommand, g: Globals) -> Result<(), CliError> {
     match command {
         SweepCommand::Plan { grid, seeds, protocol, train, test, episodes, out } => {
-            let protocol = match protocol {
-                ProtocolArg::Compare if episodes.is_some() => {
-                    return Err(arg("--episodes belongs to --protocol learn; compare takes --train and --test"))
-                }
-                ProtocolArg::Learn if train.is_some() || test.is_some() => {
-                    return Err(arg("--train and --test belong to --protocol compare; learn takes --episodes"))
-                }
-                ProtocolArg::Compare => Protocol::Compare { train: train.unwrap_or(300), test: test.unwrap_or(200) },
-                ProtocolArg::Learn => Protocol::Learn { episodes: episodes.unwrap_or(400) },
-            };
-            let grid = grid.iter().map(|s| GridKey::parse(s)).collect::<Result<Vec<_>, _>>()?;
-            let executable = std::env::current_exe().map_err(|e| arg(&format!("the preshape executable: {e}")))?;
-            let req = SweepRequest {
-                grid,
-                seeds: sweep::parse_seeds(&seeds)?,
-                protocol,
-                scene: g.scene,
-                sets: g.sets,
-                urdf: g.urdf,
-                executable,
-            };
-            let plan = sweep::make_plan(&req)?;
-            sweep::write_plan(&out, &plan)?;
-            line(&format!(
-                "planned {} tasks ({} grid points x {} seeds) in {}\n  here:  preshape sweep run {} --all --jobs 2\n  Slurm: sbatch {}\n  then:  preshape sweep merge {}",
-                plan.tasks.len(),
-                plan.points(),
-                plan.seeds.len(),
-                out.display(),
-                out.display(),
-                out.join(sweep::sbatch::SBATCH_FILE).display(),
-                out.display()
-            ))
+            let protocol = protocol_of(protocol, train, test, episodes)?;
+            plan(&grid, &seeds, protocol, &out, g)
         }
-        SweepCommand::Run { dir, task, all, jobs } => {
-            plan_only_options(&g)?;
-            let plan = SweepPlan::load(&dir)?;
-            if all {
-                let threads = g.threads.unwrap_or(1) as usize;
-                let (mut ran, mut skipped, mut busy) = (0, 0, 0);
-                let mut print_err = None;
-                let result = sweep::run_all(&dir, &plan, jobs as usize, threads, &mut |e| {
-                    let text = match e {
-                        TaskEvent::Skipped(id) => {
-                            skipped += 1;
-                            format!("task {id}: complete, skipped")
-                        }
-                        TaskEvent::Busy(id) => {
-                            busy += 1;
-                            format!("task {id}: in use by another runner, left to it")
-                        }
-                        TaskEvent::Finished { id, wall_s } => {
-                            ran += 1;
-                            format!("task {id}: done in {wall_s:.1} s ({})", describe(&plan, *id))
-                        }
-                        TaskEvent::Failed { id, error } => format!("task {id}: FAILED: {error}"),
-                    };
-                    if let Err(e) = line(&text) {
-                        print_err.get_or_insert(e);
-                    }
-                });
-                if let Some(e) = print_err {
-                    return Err(e);
-                }
-                line(&format!("{ran} ran, {skipped} already complete, {busy} left to other runners"))?;
-                result.map_err(CliError::from)
-            } else {
-                let id = match task {
-                    Some(k) => k,
-                    None => std::env::var("SLURM_ARRAY_TASK_ID")
-                        .ok()
-                        .and_then(|v| v.trim().parse().ok())
-                        .ok_or_else(|| arg("give --task K or --all (or run inside a Slurm job array)"))?,
-                };
-                match sweep::run_task(&dir, &plan, id)? {
-                    TaskOutcome::Ran { wall_s } => {
-                        line(&format!("task {id}: done in {wall_s:.1} s ({})", describe(&plan, id)))
-                    }
-                    TaskOutcome::Complete => line(&format!("task {id}: complete, skipped")),
-                }
-            }
+        SweepCommand::Run { dir, task, all, jobs } => run_tasks(&dir, task, all, jobs, &g),
+        SweepCommand::Merge { dir } => merge(&dir, &g),
+    }
+}
+
+/// The protocol of `sweep plan`'s options; options of the other protocol are refused.
+fn protocol_of(
+    protocol: ProtocolArg,
+    train: Option<u64>,
+    test: Option<u64>,
+    episodes: Option<u64>,
+) -> Result<Protocol, CliError> {
+    Ok(match protocol {
+        ProtocolArg::Compare if episodes.is_some() => {
+            return Err(arg("--episodes belongs to --protocol learn; compare takes --train and --test"))
         }
-        SweepCommand::Merge { dir } => {
-            plan_only_options(&g)?;
-            let s = sweep::merge(&dir)?;
-            let merged = s.tasks - s.missing.len() - s.failed.len();
-            line(&format!("merged {merged} of {} tasks into {} grid points", s.tasks, s.points.len()))?;
-            if !s.missing.is_empty() {
-                line(&format!("missing (not run or not finished): tasks {}", ids(&s.missing)))?;
-            }
-            if !s.failed.is_empty() {
-                line(&format!("failed (see tasks/K/failed.txt): tasks {}", ids(&s.failed)))?;
-            }
-            let keys: Vec<&str> = s.grid.iter().map(|g| g.key.as_str()).collect();
-            line(&format!(
-                "{:<28} {:<10} {:>6} {:>22}  {}",
-                keys.join(" "),
-                "condition",
-                "n",
-                "good rate [95% seeds]",
-                "paired"
-            ))?;
-            for p in &s.points {
-                for (name, c) in &p.conditions {
-                    let m = &c.metrics["good_rate"];
-                    let ci = m.seed_ci.map_or("-".into(), |c| format!("[{:.3}, {:.3}]", c[0], c[1]));
-                    let paired = match (&p.paired, name.as_str()) {
-                        (Some(t), "cued") => format!("vs {}: p = {:.3}", t.against, t.p_value),
-                        _ => String::new(),
-                    };
-                    line(&format!(
-                        "{:<28} {:<10} {:>6} {:>6} {:>15}  {}",
-                        p.values.join(" "),
-                        name,
-                        c.n,
-                        m.mean.map_or("-".into(), |v| format!("{v:.3}")),
-                        ci,
-                        paired
-                    ))?;
+        ProtocolArg::Learn if train.is_some() || test.is_some() => {
+            return Err(arg("--train and --test belong to --protocol compare; learn takes --episodes"))
+        }
+        ProtocolArg::Compare => Protocol::Compare { train: train.unwrap_or(300), test: test.unwrap_or(200) },
+        ProtocolArg::Learn => Protocol::Learn { episodes: episodes.unwrap_or(400) },
+    })
+}
+
+/// `sweep plan`.
+fn plan(grid: &[String], seeds: &str, protocol: Protocol, out: &std::path::Path, g: Globals) -> Result<(), CliError> {
+    let grid = grid.iter().map(|s| GridKey::parse(s)).collect::<Result<Vec<_>, _>>()?;
+    let executable = std::env::current_exe().map_err(|e| arg(&format!("the preshape executable: {e}")))?;
+    let req = SweepRequest {
+        grid,
+        seeds: sweep::parse_seeds(seeds)?,
+        protocol,
+        scene: g.scene,
+        sets: g.sets,
+        urdf: g.urdf,
+        executable,
+    };
+    let plan = sweep::make_plan(&req)?;
+    sweep::write_plan(out, &plan)?;
+    line(&format!(
+        "planned {} tasks ({} grid points x {} seeds) in {}\n  here:  preshape sweep run {} --all --jobs 2\n  Slurm: sbatch {}\n  then:  preshape sweep merge {}",
+        plan.tasks.len(),
+        plan.points(),
+        plan.seeds.len(),
+        out.display(),
+        out.display(),
+        out.join(sweep::sbatch::SBATCH_FILE).display(),
+        out.display()
+    ))
+}
+
+/// `sweep run`.
+fn run_tasks(dir: &std::path::Path, task: Option<usize>, all: bool, jobs: u16, g: &Globals) -> Result<(), CliError> {
+    plan_only_options(g)?;
+    let plan = SweepPlan::load(dir)?;
+    if all {
+        let threads = g.threads.unwrap_or(1) as usize;
+        let (mut ran, mut skipped, mut busy) = (0, 0, 0);
+        let mut print_err = None;
+        let result = sweep::run_all(dir, &plan, jobs as usize, threads, &mut |e| {
+            let text = match e {
+                TaskEvent::Skipped(id) => {
+                    skipped += 1;
+                    format!("task {id}: complete, skipped")
                 }
+                TaskEvent::Busy(id) => {
+                    busy += 1;
+                    format!("task {id}: in use by another runner, left to it")
+                }
+                TaskEvent::Finished { id, wall_s } => {
+                    ran += 1;
+                    format!("task {id}: done in {wall_s:.1} s ({})", describe(&plan, *id))
+                }
+                TaskEvent::Failed { id, error } => format!("task {id}: FAILED: {error}"),
+            };
+            if let Err(e) = line(&text) {
+                print_err.get_or_insert(e);
             }
-            line(&format!("wrote sweep.csv, sweep.png and summary.json in {}", dir.display()))
+        });
+        if let Some(e) = print_err {
+            return Err(e);
+        }
+        line(&format!("{ran} ran, {skipped} already complete, {busy} left to other runners"))?;
+        result.map_err(CliError::from)
+    } else {
+        let id = match task {
+            Some(k) => k,
+            None => std::env::var("SLURM_ARRAY_TASK_ID")
+                .ok()
+                .and_then(|v| v.trim().parse().ok())
+                .ok_or_else(|| arg("give --task K or --all (or run inside a Slurm job array)"))?,
+        };
+        match sweep::run_task(dir, &plan, id)? {
+            TaskOutcome::Ran { wall_s } => line(&format!("task {id}: done in {wall_s:.1} s ({})", describe(&plan, id))),
+            TaskOutcome::Complete => line(&format!("task {id}: complete, skipped")),
         }
     }
+}
+
+/// `sweep merge`.
+fn merge(dir: &std::path::Path, g: &Globals) -> Result<(), CliError> {
+    plan_only_options(g)?;
+    let s = sweep::merge(dir)?;
+    let merged = s.tasks - s.missing.len() - s.failed.len();
+    line(&format!("merged {merged} of {} tasks into {} grid points", s.tasks, s.points.len()))?;
+    if !s.missing.is_empty() {
+        line(&format!("missing (not run or not finished): tasks {}", ids(&s.missing)))?;
+    }
+    if !s.failed.is_empty() {
+        line(&format!("failed (see tasks/K/failed.txt): tasks {}", ids(&s.failed)))?;
+    }
+    let keys: Vec<&str> = s.grid.iter().map(|g| g.key.as_str()).collect();
+    line(&format!(
+        "{:<28} {:<10} {:>6} {:>22}  {}",
+        keys.join(" "),
+        "condition",
+        "n",
+        "good rate [95% seeds]",
+        "paired"
+    ))?;
+    for p in &s.points {
+        for (name, c) in &p.conditions {
+            let m = &c.metrics["good_rate"];
+            let ci = m.seed_ci.map_or("-".into(), |c| format!("[{:.3}, {:.3}]", c[0], c[1]));
+            let paired = match (&p.paired, name.as_str()) {
+                (Some(t), "cued") => format!("vs {}: p = {:.3}", t.against, t.p_value),
+                _ => String::new(),
+            };
+            line(&format!(
+                "{:<28} {:<10} {:>6} {:>6} {:>15}  {}",
+                p.values.join(" "),
+                name,
+                c.n,
+                m.mean.map_or("-".into(), |v| format!("{v:.3}")),
+                ci,
+                paired
+            ))?;
+        }
+    }
+    line(&format!("wrote sweep.csv, sweep.png and summary.json in {}", dir.display()))
 }
 
 fn arg(text: &str) -> CliError {

@@ -6,7 +6,7 @@ use std::f64::consts::{PI, TAU};
 use rand::RngExt;
 
 use super::params::IrregularParams;
-use super::spec::{normal_within_sigmas, polygon_area};
+use super::sections::{normal_within_sigmas, polygon_area};
 
 /// A regular n-gon of circumradius `r`, counter-clockwise, centred on the origin, with face 0
 /// (from vertex 0 to vertex 1) facing +x: vertex k at angle (2k − 1)π/n.
