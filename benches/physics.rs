@@ -108,5 +108,26 @@ fn bench(c: &mut Criterion) {
     eprintln!("steps per full grasp: {:.1}; held {held} of {n}", steps as f64 / n as f64);
 }
 
-criterion_group!(benches, bench);
+/// The exhaustive ceiling of `compare --ceiling` on one test object of the novel scene: 2 × 12
+/// grasps without the lift test, and the best one again with it.
+fn bench_ceiling(c: &mut Criterion) {
+    use preshape::experiment::ceiling::best_grasp;
+    use preshape::experiment::episode::{Phase, Pipeline};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/novel.toml");
+    let scene = preshape::experiment::inputs::load_scene(Some(std::path::Path::new(path)), &[]).expect("novel scene");
+    let p = Pipeline::new(&scene, 1).expect("pipeline");
+    let trials: Vec<_> = (0..6).map(|i| p.trial(Phase::Test.key(i), None)).collect();
+    let mut k = 0;
+    let mut group = c.benchmark_group("ceiling");
+    group.sample_size(10);
+    group.bench_function("exhaustive_one_object", |b| {
+        b.iter(|| {
+            k += 1;
+            best_grasp(&p, &trials[k % trials.len()]).expect("grasps")
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_ceiling);
 criterion_main!(benches);

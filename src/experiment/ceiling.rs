@@ -25,17 +25,22 @@ pub fn ceiling_preshapes(k: u32) -> Vec<Preshape> {
 }
 
 /// Grasps `trial` with every ceiling pre-shape and returns the one of least μ0 (an infinite
-/// μ0 counts as ∞; the first of equal ones) with its grasp.
+/// μ0 counts as ∞; the first of equal ones) with its grasp. The search runs without the lift
+/// test, which does not change a grasp; the chosen pre-shape is then grasped again, with it
+/// (the same world, streams and outcome), so the record is complete at a fraction of the cost.
 pub fn best_grasp(p: &Pipeline<'_>, trial: &Trial) -> Result<(Decision<()>, GraspResult), ExperimentError> {
-    let mut best: Option<(Decision<()>, GraspResult)> = None;
+    let mut best: Option<(Preshape, f64)> = None;
     for preshape in ceiling_preshapes(p.scene.metrics.exhaustive_azimuths) {
-        let g = p.grasp(trial, &preshape).map_err(ExperimentError::Grasp)?;
-        let mu = |g: &GraspResult| g.outcome.mu0.unwrap_or(f64::INFINITY);
-        if best.as_ref().is_none_or(|(_, b)| mu(&g) < mu(b)) {
-            best = Some((Decision::fixed(preshape), g));
+        let g = p.grasp_with_lift(trial, &preshape, false).map_err(ExperimentError::Grasp)?;
+        let mu = g.outcome.mu0.unwrap_or(f64::INFINITY);
+        if best.as_ref().is_none_or(|&(_, b)| mu < b) {
+            best = Some((preshape, mu));
         }
     }
-    best.ok_or_else(|| ExperimentError::Argument("metrics.exhaustive_azimuths must be at least 1".into()))
+    let (preshape, _) =
+        best.ok_or_else(|| ExperimentError::Argument("metrics.exhaustive_azimuths must be at least 1".into()))?;
+    let g = p.grasp(trial, &preshape).map_err(ExperimentError::Grasp)?;
+    Ok((Decision::fixed(preshape), g))
 }
 
 #[cfg(test)]

@@ -169,13 +169,19 @@ impl<'a> Pipeline<'a> {
 
     /// Executes `preshape` on the trial's object in a fresh physical world.
     pub fn grasp(&self, trial: &Trial, preshape: &Preshape) -> Result<GraspResult, HandError> {
+        self.grasp_with_lift(trial, preshape, self.scene.arm.lift_test)
+    }
+
+    /// [`Pipeline::grasp`], with the lift test only when `lift` (and the grasp is complete). The
+    /// grasp itself does not depend on it: the lift only follows it.
+    pub fn grasp_with_lift(&self, trial: &Trial, preshape: &Preshape, lift: bool) -> Result<GraspResult, HandError> {
         let t0 = Instant::now();
         let mut world =
             GraspWorld::new(&trial.object, &self.hand, self.scene.checked_hand(), self.rng(trial.key, Stage::Sensor))?;
         let outcome = run_grasp(&mut world, &self.plan(trial, preshape), self.scene.checked_controller());
         // Measured before the lift test, which moves the object on purpose.
         let object_shift = world.object_shift();
-        let lift = (self.scene.arm.lift_test && outcome.contacts.len() == outcome.fingers.count())
+        let lift = (lift && outcome.contacts.len() == outcome.fingers.count())
             .then(|| world.lift_test(self.scene.arm.grip_force));
         let mu_lift = lift.as_ref().and_then(predicted_lift_friction);
         let link_contacts = world.link_contacts().len();
