@@ -12,7 +12,7 @@ fn the_ceiling_is_the_best_of_every_full_grasp() {
     let p = Pipeline::new(&scene, 8).unwrap();
     for i in 0..4 {
         let trial = p.trial(Phase::Test.key(i), None);
-        let full: Vec<_> = ceiling_preshapes(3).iter().map(|ps| (ps.clone(), p.grasp(&trial, ps).unwrap())).collect();
+        let full: Vec<_> = ceiling_preshapes(3).iter().map(|ps| (*ps, p.grasp(&trial, ps).unwrap())).collect();
         let mu = |g: &preshape::experiment::episode::GraspResult| g.outcome.mu0.unwrap_or(f64::INFINITY);
         let best = full.iter().map(|(_, g)| mu(g)).fold(f64::INFINITY, f64::min);
         let (d, g) = best_grasp(&p, &trial).unwrap();
