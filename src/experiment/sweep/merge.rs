@@ -49,7 +49,7 @@ pub const METRICS: [MetricDef; 5] = [
 
 /// What the intervals are, as written into the CSV header and `summary.json`.
 pub const INTERVALS: &str = "mean: the mean over seeds of each seed's value (its task's summary.json); \
-seed_lo/seed_hi: 95 % Student-t interval of that mean over seeds; pooled: the value over all episodes of the \
+seed_lo/seed_hi: 95 % Student-t interval of that mean over seeds (rates cut to [0, 1]); pooled: the value over all episodes of the \
 grid point; boot_lo/boot_hi: 95 % percentile bootstrap interval of the pooled value, episodes resampled with \
 replacement within each seed; mcnemar_p: exact two-sided McNemar test of cued against the better blind \
 condition (by pooled good rate) over the same test objects; an empty field does not apply, inf is infinite";
@@ -218,7 +218,11 @@ fn point_stats(
         for (mi, m) in METRICS.iter().enumerate() {
             let per_seed: Vec<f64> =
                 results.iter().filter_map(|r| r.summary.conditions.get(cond)).filter_map(|f| (m.get)(f)).collect();
-            let seed = seed_interval(&per_seed);
+            let mut seed = seed_interval(&per_seed);
+            if let (Some(i), true) = (seed.as_mut(), m.name.ends_with("_rate")) {
+                // A rate lies in [0, 1]: the t interval is cut there.
+                (i.lo, i.hi) = (i.lo.max(0.0), i.hi.min(1.0));
+            }
             metrics.insert(
                 m.name.to_string(),
                 MetricStats {
