@@ -236,7 +236,8 @@ mod tests {
         let scene = Scene::default().check().unwrap();
         let ranges = ranges(&scene);
         for (key, value) in &keys {
-            if value.is_integer() || value.is_float() || value.is_array() {
+            let list_of_paths = crate::scene::shape::VARIABLE_LISTS.contains(&key.as_str());
+            if (value.is_integer() || value.is_float() || value.is_array()) && !list_of_paths {
                 assert!(UNITS.iter().any(|(k, _)| k == key), "{key} has no unit in UNITS");
                 assert!(ranges.contains_key(key), "{key} has no range checked by its validate()");
             }
