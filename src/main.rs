@@ -217,7 +217,14 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(cli) {
+    // Every command runs inside one pool of --threads workers (all cores by default), so that
+    // work a protocol overlaps (compare's test conditions beside its training) stays within it.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(cli.common.threads.map_or(0, usize::from)).build();
+    let result = match pool {
+        Ok(pool) => pool.install(|| run(cli)),
+        Err(e) => Err(CliError::Threads(e.to_string())),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::ClosedPipe) => ExitCode::SUCCESS,
         Err(e) => {
@@ -232,22 +239,10 @@ fn run(cli: Cli) -> Result<(), CliError> {
     use preshape::experiment::{compare, haptic, inputs, online, setup, tools};
     let c = cli.common;
     if let Command::Sweep { command } = cli.command {
-        if let (Some(n), false) = (c.threads, matches!(command, cli::sweep::SweepCommand::Run { all: true, .. })) {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(n as usize)
-                .build_global()
-                .map_err(|e| CliError::Threads(e.to_string()))?;
-        }
         let globals = cli::sweep::Globals { scene: c.scene, sets: c.set, urdf: c.urdf, threads: c.threads };
         return cli::sweep::run(command, globals);
     }
     let scene = inputs::load_scene(c.scene.as_deref(), &c.set)?;
-    if let Some(n) = c.threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n as usize)
-            .build_global()
-            .map_err(|e| CliError::Threads(e.to_string()))?;
-    }
     let bars = Bars::new(c.quiet);
     let pipeline = |seed| setup::pipeline(&scene, c.urdf.as_deref(), seed);
     let lock = |out: &std::path::Path| OutLock::acquire_for(out, &RUN_FILES).map_err(ExperimentError::from);

@@ -36,24 +36,17 @@ pub struct CompareRun {
     pub ceiling: bool,
 }
 
-/// One test object under every condition.
-fn test_records(
-    p: &Pipeline<'_>,
-    cue: &VisualCue,
-    episode: u64,
-    ceiling: bool,
-) -> Result<(Vec<EpisodeRecord>, Trial), ExperimentError> {
+/// The conditions that do not depend on the learner (the blind controllers, the oracle and
+/// the ceiling) for test object `episode`: computed while the learner trains.
+fn fixed_records(p: &Pipeline<'_>, episode: u64, ceiling: bool) -> Result<Vec<EpisodeRecord>, ExperimentError> {
     let trial = p.trial(Phase::Test.key(episode), None);
     let view = trial.view();
-    let mut out = Vec::with_capacity(5);
+    let mut out = Vec::with_capacity(4);
     for (name, class) in BLIND {
         let d = Blind { class }.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
         let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
         out.push(p.record(name, episode, &trial, &d, &g, 0.0));
     }
-    let d = cue.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
-    let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
-    out.push(p.record("cued", episode, &trial, &d, &g, 0.0));
     let d = Oracle.recommend(&view, &mut p.rng(trial.key, Stage::Cue));
     let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
     out.push(p.record("oracle", episode, &trial, &d, &g, 0.0));
@@ -61,7 +54,15 @@ fn test_records(
         let (d, g) = best_grasp(p, &trial)?;
         out.push(p.record(EXHAUSTIVE, episode, &trial, &d, &g, 0.0));
     }
-    Ok((out, trial))
+    Ok(out)
+}
+
+/// Test object `episode` under the trained cue, with its image.
+fn cued_record(p: &Pipeline<'_>, cue: &VisualCue, episode: u64) -> Result<(EpisodeRecord, Trial), ExperimentError> {
+    let trial = p.trial(Phase::Test.key(episode), None);
+    let d = cue.recommend(&trial.view(), &mut p.rng(trial.key, Stage::Cue));
+    let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
+    Ok((p.record("cued", episode, &trial, &d, &g, 0.0), trial))
 }
 
 /// Trains on `run.train` on-line episodes under `train_p`, tests on `run.test` objects under
@@ -74,17 +75,31 @@ pub fn run_compare(
     out: &Path,
 ) -> Result<Summary, ExperimentError> {
     let t0 = Instant::now();
-    let OnlineRun { mut cue, records: train_records, examples, mut log, .. } =
-        run_online(train_p, progress, run.train, out, false, Checkpoints::Auto)?;
+    // On-line training is serial; the test conditions that do not need the learner run beside
+    // it on the pool's other workers (the same records whatever the number of threads).
+    let mut fixed: Option<Result<Vec<Vec<EpisodeRecord>>, ExperimentError>> = None;
+    let online = rayon::in_place_scope(|s| {
+        s.spawn(|_| {
+            use rayon::prelude::*;
+            fixed = Some((0..run.test).into_par_iter().map(|i| fixed_records(test_p, i, run.ceiling)).collect());
+        });
+        run_online(train_p, progress, run.train, out, false, Checkpoints::Auto)
+    });
+    let OnlineRun { mut cue, records: train_records, examples, mut log, .. } = online?;
+    let mut fixed = fixed.unwrap_or_else(|| Ok(Vec::new()))?.into_iter();
     cue.learner.set_frozen(true);
-    // The on-line log already holds the training episodes; the test phase is appended to it.
+    // The on-line log already holds the training episodes; the test phase is appended to it,
+    // each object's conditions in the order of TEST_CONDITIONS (then `exhaustive`).
     progress.start("test", run.test, 0);
     let mut test_recs: Vec<EpisodeRecord> = Vec::with_capacity(5 * run.test.min(1 << 16) as usize);
     let mut test_images = Vec::new();
     ordered_par_map(
         0..run.test,
-        |i| test_records(test_p, &cue, i, run.ceiling),
-        |_, (recs, trial)| {
+        |i| cued_record(test_p, &cue, i),
+        |_, (cued, trial)| {
+            let mut recs = fixed.next().unwrap_or_default();
+            let at = recs.len().min(2);
+            recs.insert(at, cued);
             for r in recs {
                 log.append(&r)?;
                 test_recs.push(r);
