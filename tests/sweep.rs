@@ -150,10 +150,8 @@ fn slurm_merges_to_the_same_bytes(local: &Path) {
     }
 }
 
-#[test]
-fn an_interrupted_run_all_completes_only_the_missing_tasks() {
-    let dir = out_dir("resume");
-    let d = dir.to_str().unwrap();
+/// Two friction values × two seeds of a very small compare (4 tasks) into `dir`.
+fn plan_small(dir: &str) {
     run(&[
         "sweep",
         "plan",
@@ -166,8 +164,15 @@ fn an_interrupted_run_all_completes_only_the_missing_tasks() {
         "--test",
         "2",
         "--out",
-        d,
+        dir,
     ]);
+}
+
+#[test]
+fn an_interrupted_run_all_completes_only_the_missing_tasks() {
+    let dir = out_dir("resume");
+    let d = dir.to_str().unwrap();
+    plan_small(d);
     let mut child = bin().args(["sweep", "run", d, "--all", "--quiet"]).stdout(Stdio::null()).spawn().unwrap();
     let done0 = dir.join("tasks/0/task.json");
     let t0 = Instant::now();
@@ -188,20 +193,7 @@ fn an_interrupted_run_all_completes_only_the_missing_tasks() {
     // The interrupted plan's results equal an uninterrupted run's, task by task.
     let fresh = out_dir("resume-fresh");
     let f = fresh.to_str().unwrap();
-    run(&[
-        "sweep",
-        "plan",
-        "--grid",
-        "hand.fingertip_friction=0.4,0.6",
-        "--seeds",
-        "1..2",
-        "--train",
-        "4",
-        "--test",
-        "2",
-        "--out",
-        f,
-    ]);
+    plan_small(f);
     run(&["sweep", "run", f, "--all", "--jobs", "2"]);
     run(&["sweep", "merge", d]);
     run(&["sweep", "merge", f]);

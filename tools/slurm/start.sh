@@ -218,13 +218,17 @@ pid_alive() { # pidfile
     [ -f "$1" ] && kill -0 "$(cat "$1" 2>/dev/null)" 2>/dev/null
 }
 
+start_daemon() { # name verb: starts the daemon detached, failing loudly with its logs
+    "$1" </dev/null >/dev/null 2>"$LOG_DIR/$1.start.err" || fail "$1 failed to $2." \
+        "$(cat "$LOG_DIR/$1.start.err")" "$(tail -n 8 "$LOG_DIR/$1.log" 2>/dev/null)"
+}
+
 if ! pid_alive "$RUN_DIR/slurmctld.pid"; then
     if pgrep -x slurmctld >/dev/null 2>&1; then
         fail "a slurmctld is running that this script did not start (no live $RUN_DIR/slurmctld.pid)." \
             "Stop it (or run tools/slurm/stop.sh) and try again."
     fi
-    slurmctld </dev/null >/dev/null 2>"$LOG_DIR/slurmctld.start.err" || fail "slurmctld failed to start." \
-        "$(cat "$LOG_DIR/slurmctld.start.err")" "$(tail -n 8 "$LOG_DIR/slurmctld.log" 2>/dev/null)"
+    start_daemon slurmctld start
 elif [ "$conf_changed" -eq 1 ]; then
     # A slurmctld from an earlier start is still up but the configuration
     # changed (e.g. another CPU count): restart it so it reads the new one.
@@ -233,8 +237,7 @@ elif [ "$conf_changed" -eq 1 ]; then
         pid_alive "$RUN_DIR/slurmctld.pid" || break
         sleep 0.2
     done
-    slurmctld </dev/null >/dev/null 2>"$LOG_DIR/slurmctld.start.err" || fail "slurmctld failed to restart." \
-        "$(cat "$LOG_DIR/slurmctld.start.err")" "$(tail -n 8 "$LOG_DIR/slurmctld.log" 2>/dev/null)"
+    start_daemon slurmctld restart
 fi
 for _ in $(seq 1 50); do
     ctld_up && break
@@ -247,8 +250,7 @@ if ! pid_alive "$RUN_DIR/slurmd.pid"; then
         fail "a slurmd is running that this script did not start (no live $RUN_DIR/slurmd.pid)." \
             "Stop it (or run tools/slurm/stop.sh) and try again."
     fi
-    slurmd </dev/null >/dev/null 2>"$LOG_DIR/slurmd.start.err" || fail "slurmd failed to start." \
-        "$(cat "$LOG_DIR/slurmd.start.err")" "$(tail -n 8 "$LOG_DIR/slurmd.log" 2>/dev/null)"
+    start_daemon slurmd start
 fi
 
 # --- 5. wait for the node ---------------------------------------------------------
