@@ -190,6 +190,13 @@ fn an_interrupted_run_all_completes_only_the_missing_tasks() {
         assert!(dir.join(format!("tasks/{k}/task.json")).is_file(), "task {k} incomplete: {out}");
     }
     assert_eq!(std::fs::read(&done0).unwrap(), stamp, "a complete task is not rewritten");
+    // A log damaged after the run makes its task incomplete: it is run again.
+    let summary1 = dir.join("tasks/1/summary.json");
+    let before = json(&summary1)["conditions"].clone();
+    std::fs::write(dir.join("tasks/1/episodes.jsonl"), b"garbage\n").unwrap();
+    let again = run(&["sweep", "run", d, "--all"]);
+    assert!(again.contains("task 1: done") && again.contains("1 ran, 3 already complete"), "{again}");
+    assert_eq!(json(&summary1)["conditions"], before, "the rerun gives the same figures");
     // The interrupted plan's results equal an uninterrupted run's, task by task.
     let fresh = out_dir("resume-fresh");
     let f = fresh.to_str().unwrap();
@@ -240,6 +247,45 @@ fn bad_sweep_input_is_exit_2_naming_the_problem_and_a_locked_task_is_left_alone(
     fails_with_2(&["sweep", "plan", "--grid", "render.noise_sigma=0.2", "--seeds", "1", "--out", d], "another plan");
     fails_with_2(&["sweep", "run", d, "--task", "5"], "--task 5");
     fails_with_2(&["sweep", "run", d, "--task", "0", "--set", "render.noise_sigma=0.3"], "plan.json");
+    // A mesh file edited after planning changes the task's scene.
+    let mdir = out_dir("bad-mesh");
+    std::fs::create_dir_all(&mdir).unwrap();
+    let obj = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/objects/frustum.obj")).unwrap();
+    std::fs::write(mdir.join("m.obj"), &obj).unwrap();
+    let scene = mdir.join("m.toml");
+    std::fs::write(&scene, "name = \"m\"\n[objects]\nmix = { mesh = 1.0 }\nmesh = [\"m.obj\"]\n").unwrap();
+    let plan_dir = mdir.join("plan");
+    let pd = plan_dir.to_str().unwrap();
+    run(&[
+        "sweep",
+        "plan",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--grid",
+        "render.noise_sigma=0.1",
+        "--seeds",
+        "1",
+        "--out",
+        pd,
+    ]);
+    std::fs::write(mdir.join("m.obj"), obj.replacen("0.025000", "0.026000", 1)).unwrap();
+    fails_with_2(&["sweep", "run", pd, "--task", "0"], "changed since the plan");
+    // With the embedded scene, relative mesh paths would depend on where a task starts.
+    fails_with_2(
+        &[
+            "sweep",
+            "plan",
+            "--set",
+            "objects.mesh=[\"m.obj\"]",
+            "--grid",
+            "render.noise_sigma=0.1",
+            "--seeds",
+            "1",
+            "--out",
+            d,
+        ],
+        "absolute paths",
+    );
     let _lock = preshape::experiment::output::OutLock::acquire(&dir.join("tasks/0")).unwrap();
     fails_with_2(&["sweep", "run", d, "--task", "0"], "in use");
     let all = run(&["sweep", "run", d, "--all"]);

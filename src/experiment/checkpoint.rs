@@ -85,8 +85,14 @@ impl RunIdentity {
     pub fn of(p: &Pipeline<'_>) -> Result<Self, ExperimentError> {
         let what = "the run identity";
         let scene_values = serde_json::to_value(p.scene).map_err(|source| ExperimentError::Encode { what, source })?;
-        let scene_text =
+        let mut scene_text =
             serde_json::to_string(&scene_values).map_err(|source| ExperimentError::Encode { what, source })?;
+        if !p.scene.objects.meshes.is_empty() {
+            // The meshes' geometry is not in the scene's serialisation; an edited file must count.
+            let meshes = serde_json::to_string(&p.scene.objects.meshes)
+                .map_err(|source| ExperimentError::Encode { what, source })?;
+            scene_text.push_str(&meshes);
+        }
         let hand_text =
             serde_json::to_string(&p.hand.robot).map_err(|source| ExperimentError::Encode { what, source })?;
         Ok(Self {

@@ -123,7 +123,7 @@ pub fn run_compare(
     let all: Vec<EpisodeRecord> = train_records.iter().chain(&test_recs).cloned().collect();
     let timing = timing_summary(&all, t0.elapsed().as_secs_f64());
     let mut notes = oracle_notes(&test_recs);
-    let as_json = |p: &Pipeline<'_>| serde_json::to_string(p.scene).unwrap_or_default();
+    let as_json = |p: &Pipeline<'_>| p.scene.identity_text().unwrap_or_default();
     if as_json(train_p) != as_json(test_p) {
         notes.push(format!(
             "trained under scene \"{}\", tested under scene \"{}\" with other settings (--train-scene or --test-set); \

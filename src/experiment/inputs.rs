@@ -80,7 +80,14 @@ fn read_limited(path: &Path, limit: u64) -> Result<String, std::io::Error> {
 /// the mesh files it names (`objects.mesh`, relative to the scene file's folder; to the
 /// working directory for the embedded scene).
 pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<ValidScene, SceneError> {
-    let scene = match path {
+    let scene = load_scene_settings(path, overrides)?;
+    load_meshes(scene, path)
+}
+
+/// The scene at `path` with `--set` overrides, checked, without reading its mesh files (for
+/// what needs only its settings, e.g. the metrics a sweep merges with).
+pub fn load_scene_settings(path: Option<&Path>, overrides: &[String]) -> Result<ValidScene, SceneError> {
+    Ok(match path {
         None => crate::scene::load_str(DEFAULT_SCENE, DEFAULT_SCENE_NAME, overrides)?,
         Some(p) => {
             let file = p.display().to_string();
@@ -88,7 +95,11 @@ pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<ValidScen
                 read_limited(p, MAX_SCENE_BYTES).map_err(|source| SceneError::Read { file: file.clone(), source })?;
             crate::scene::load_str(&text, &file, overrides)?
         }
-    };
+    })
+}
+
+/// Reads and prepares the mesh files `scene` names (relative to the scene file's folder).
+fn load_meshes(scene: ValidScene, path: Option<&Path>) -> Result<ValidScene, SceneError> {
     if scene.objects.mesh.is_empty() {
         return Ok(scene);
     }

@@ -10,6 +10,10 @@ use serde::{Deserialize, Serialize};
 /// The most vertices and triangles a mesh may have (a typo or a scan cannot exhaust memory).
 pub const MAX_MESH_ELEMENTS: usize = 1_000_000;
 
+/// The largest coordinate magnitude accepted, in the file's units (a kilometre in metres, a
+/// metre in microns): beyond it the f32 geometry of the physics would lose the shape.
+pub const MAX_COORDINATE: f64 = 1e6;
+
 /// Why a mesh cannot be an object; the caller adds the file name.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeshError {
@@ -86,7 +90,11 @@ pub fn parse_obj(text: &str) -> Result<TriMesh, MeshError> {
 /// Parses STL, binary or ASCII (`solid` … `facet` … `vertex x y z` …). Vertices are merged by
 /// exact position, so shared edges can be checked.
 pub fn parse_stl(bytes: &[u8]) -> Result<TriMesh, MeshError> {
-    let ascii = bytes.starts_with(b"solid") && std::str::from_utf8(bytes).is_ok_and(|t| t.contains("facet"));
+    // The binary size rule decides first: a binary header may itself begin with "solid".
+    let binary_size = bytes.len() >= 84
+        && u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize * 50 + 84 == bytes.len();
+    let ascii =
+        !binary_size && bytes.starts_with(b"solid") && std::str::from_utf8(bytes).is_ok_and(|t| t.contains("facet"));
     let corners: Vec<[f64; 3]> =
         if ascii { stl_ascii_corners(std::str::from_utf8(bytes).unwrap_or(""))? } else { stl_binary_corners(bytes)? };
     let mut m = TriMesh::default();
@@ -94,7 +102,8 @@ pub fn parse_stl(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     for tri in corners.chunks(3) {
         let mut t = [0; 3];
         for (k, p) in tri.iter().enumerate() {
-            let key = p.map(f64::to_bits);
+            // + 0.0 turns −0.0 into 0.0, so a corner written both ways is one vertex.
+            let key = p.map(|x| (x + 0.0).to_bits());
             t[k] = *index.entry(key).or_insert_with(|| {
                 m.vertices.push(*p);
                 m.vertices.len() - 1
@@ -224,6 +233,9 @@ pub struct MeshTemplate {
 /// largest distance between two hull vertices in plan view is `size` (m), centred.
 pub fn mesh_template(name: &str, m: &TriMesh, up: UpAxis, size: f64) -> Result<MeshTemplate, MeshError> {
     check_manifold(m)?;
+    if m.vertices.iter().flatten().any(|x| x.abs() > MAX_COORDINATE) {
+        return Err(MeshError::Shape(format!("a coordinate exceeds ±{MAX_COORDINATE:e} (scale the file down)")));
+    }
     let upright: Vec<[f64; 3]> = m
         .vertices
         .iter()
@@ -327,5 +339,22 @@ f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
         assert_eq!(a, b);
         check_manifold(&a).unwrap();
         assert!(parse_stl(&bin[..100]).unwrap_err().to_string().contains("bytes"));
+        // A binary header that begins "solid facet" is still binary; −0 and 0 are one vertex.
+        let mut tricky = bin.clone();
+        tricky[..11].copy_from_slice(b"solid facet");
+        let zero = (0.0f32).to_le_bytes();
+        for at in (96..tricky.len()).step_by(4).take(3) {
+            if tricky[at..at + 4] == zero {
+                tricky[at..at + 4].copy_from_slice(&(-0.0f32).to_le_bytes());
+            }
+        }
+        let t = parse_stl(&tricky).unwrap();
+        assert_eq!((t.vertices.len(), t.triangles.len()), (8, 12));
+        check_manifold(&t).unwrap();
+        let huge = CUBE_OBJ.replace("v 1 0 0\n", "v 1e39 0 0\n");
+        assert!(mesh_template("huge.obj", &parse_obj(&huge).unwrap(), UpAxis::Z, 0.05)
+            .unwrap_err()
+            .to_string()
+            .contains("exceeds"));
     }
 }

@@ -58,6 +58,17 @@ impl ValidScene {
         self
     }
 
+    /// Text that identifies the scene's content for fingerprints: its JSON, followed by the
+    /// loaded meshes when it has any (their geometry is not part of the scene's own
+    /// serialisation, so an edited mesh file changes this but not the scene file).
+    pub fn identity_text(&self) -> Result<String, serde_json::Error> {
+        let mut text = serde_json::to_string(&self.scene)?;
+        if !self.scene.objects.meshes.is_empty() {
+            text.push_str(&serde_json::to_string(&self.scene.objects.meshes)?);
+        }
+        Ok(text)
+    }
+
     /// The hand section, checked: what `GraspWorld::new` takes without checking it again.
     pub fn checked_hand(&self) -> &Checked<HandParams> {
         &self.hand

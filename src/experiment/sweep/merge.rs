@@ -16,7 +16,7 @@ use super::run::{is_complete, task_dir, FAILED_FILE};
 use super::stats::{mcnemar_exact, seed_interval, stratified_bootstrap, BOOTSTRAP_RESAMPLES};
 use super::sweep_plot::sweep_png;
 use crate::experiment::compare::TEST_CONDITIONS;
-use crate::experiment::inputs::load_scene;
+use crate::experiment::inputs::load_scene_settings;
 use crate::experiment::metrics::{overall_figures, Figures};
 use crate::experiment::output::{read_jsonl_prefix, write_atomic, write_json_atomic, write_png_atomic, OutputError};
 use crate::experiment::record::{EpisodeRecord, ONLINE};
@@ -172,7 +172,7 @@ pub fn merge(dir: &Path) -> Result<SweepSummary, SweepError> {
         if results.is_empty() {
             continue;
         }
-        let metrics = load_scene(plan.scene.as_deref(), &first.sets)?.metrics.clone();
+        let metrics = load_scene_settings(plan.scene.as_deref(), &first.sets)?.metrics.clone();
         points.push(point_stats(&plan, point, first.values.clone(), results, &metrics));
     }
     let summary = SweepSummary {
@@ -219,8 +219,8 @@ fn point_stats(
             let per_seed: Vec<f64> =
                 results.iter().filter_map(|r| r.summary.conditions.get(cond)).filter_map(|f| (m.get)(f)).collect();
             let mut seed = seed_interval(&per_seed);
-            if let (Some(i), true) = (seed.as_mut(), m.name.ends_with("_rate")) {
-                // A rate lies in [0, 1]: the t interval is cut there.
+            if let (Some(i), true) = (seed.as_mut(), m.name.ends_with("_rate") && per_seed.len() > 1) {
+                // A rate lies in [0, 1]: the t interval is cut there (one seed's stays unbounded).
                 (i.lo, i.hi) = (i.lo.max(0.0), i.hi.min(1.0));
             }
             metrics.insert(

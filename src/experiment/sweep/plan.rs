@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::error::SweepError;
-use crate::experiment::inputs::load_scene;
+use crate::experiment::inputs::{load_scene, load_scene_settings};
 use crate::experiment::output::fingerprint;
 
 /// The plan file in a sweep folder.
@@ -212,9 +212,10 @@ pub fn make_plan(req: &SweepRequest) -> Result<SweepPlan, SweepError> {
             return Err(SweepError::Argument(format!("--grid {}: the key is swept twice", g.key)));
         }
     }
-    let points: usize = req.grid.iter().map(|g| g.values.len()).product();
+    let too_many = || SweepError::Argument(format!("the plan has more than {MAX_TASKS} tasks"));
+    let points = req.grid.iter().try_fold(1usize, |n, g| n.checked_mul(g.values.len())).ok_or_else(too_many)?;
     if points.saturating_mul(req.seeds.len()) > MAX_TASKS {
-        return Err(SweepError::Argument(format!("the plan has more than {MAX_TASKS} tasks")));
+        return Err(too_many());
     }
     let scene = req.scene.as_deref().map(|p| absolute(p, "--scene")).transpose()?;
     let urdf = req.urdf.as_deref().map(|p| absolute(p, "--urdf")).transpose()?;
@@ -230,10 +231,17 @@ pub fn make_plan(req: &SweepRequest) -> Result<SweepPlan, SweepError> {
         let values = point_values(&req.grid, point);
         let mut sets = req.sets.clone();
         sets.extend(req.grid.iter().zip(&values).map(|(g, v)| format!("{}={v}", g.key)));
+        let settings = load_scene_settings(scene.as_deref(), &sets)?;
+        if scene.is_none() && settings.objects.mesh.iter().any(|m| Path::new(m).is_relative()) {
+            // Without a scene file they would be found from whatever folder a task starts in.
+            return Err(SweepError::Argument(
+                "objects.mesh: with the embedded scene give absolute paths (or put the meshes in a --scene file, \
+                 whose folder relative paths start from)"
+                    .into(),
+            ));
+        }
         let resolved = load_scene(scene.as_deref(), &sets)?;
-        let scene_fingerprint = fingerprint(
-            serde_json::to_string(&resolved).map_err(|e| SweepError::Argument(format!("scene: {e}")))?.as_bytes(),
-        );
+        let scene_fingerprint = scene_fingerprint(&resolved)?;
         for &seed in &req.seeds {
             let mut command = req.protocol.args();
             command.extend(["--seed".into(), seed.to_string()]);
@@ -275,6 +283,12 @@ pub fn make_plan(req: &SweepRequest) -> Result<SweepPlan, SweepError> {
     })
 }
 
+/// The fingerprint of a task's resolved scene, meshes included.
+pub fn scene_fingerprint(scene: &crate::scene::ValidScene) -> Result<String, SweepError> {
+    let text = scene.identity_text().map_err(|e| SweepError::Argument(format!("scene: {e}")))?;
+    Ok(fingerprint(text.as_bytes()))
+}
+
 /// The values of grid point `point` (row-major: the last key varies fastest).
 fn point_values(grid: &[GridKey], mut point: usize) -> Vec<String> {
     let mut values = vec![String::new(); grid.len()];
@@ -286,9 +300,9 @@ fn point_values(grid: &[GridKey], mut point: usize) -> Vec<String> {
 }
 
 impl SweepPlan {
-    /// The number of grid points.
+    /// The number of grid points (0 for a grid too large to count, which no plan has).
     pub fn points(&self) -> usize {
-        self.grid.iter().map(|g| g.values.len()).product()
+        self.grid.iter().try_fold(1usize, |n, g| n.checked_mul(g.values.len())).unwrap_or(0)
     }
 
     /// Reads and checks `DIR/plan.json`.
@@ -365,5 +379,10 @@ mod tests {
         let err = make_plan(&req("hand.fingertip_friction=0.3,-4")).unwrap_err().to_string();
         assert!(err.contains("fingertip_friction"), "{err}");
         assert!(make_plan(&req("no.such_key=1")).is_err());
+        // A grid whose size overflows is refused before anything is loaded.
+        let values: Vec<String> = (0..256).map(|i| i.to_string()).collect();
+        let mut big = req("hand.fingertip_friction=0.5");
+        big.grid = (0..8).map(|k| GridKey { key: format!("no.k{k}"), values: values.clone() }).collect();
+        assert!(make_plan(&big).unwrap_err().to_string().contains("more than"));
     }
 }

@@ -16,7 +16,10 @@ use super::plan::{Protocol, SweepPlan, Task};
 use crate::experiment::compare::{run_compare, CompareRun};
 use crate::experiment::inputs::load_scene;
 use crate::experiment::online::{run_learn, Checkpoints};
-use crate::experiment::output::{fingerprint, write_atomic, write_json_atomic, OutLock, OutputError, RUN_FILES};
+use crate::experiment::output::{
+    fingerprint, read_jsonl_prefix, write_atomic, write_json_atomic, OutLock, OutputError, RUN_FILES,
+};
+use crate::experiment::record::EpisodeRecord;
 use crate::experiment::{setup, ExperimentError, Silent};
 
 /// The folder of the task folders.
@@ -42,12 +45,23 @@ pub fn task_dir(dir: &Path, id: usize) -> PathBuf {
     dir.join(TASKS_DIR).join(id.to_string())
 }
 
-/// Whether task `task`'s folder holds its complete outputs for this plan.
+/// Whether task `task`'s folder holds its complete outputs for this plan: a matching
+/// `task.json`, a `summary.json`, and an episode log of exactly the protocol's records (a log
+/// damaged after the run makes the task incomplete, so it is run again).
 pub fn is_complete(dir: &Path, plan: &SweepPlan, task: &Task) -> bool {
     let out = task_dir(dir, task.id);
     let done: Option<TaskDone> =
         std::fs::read_to_string(out.join(DONE_FILE)).ok().and_then(|t| serde_json::from_str(&t).ok());
-    done.is_some_and(|d| d.id == task.id && d.identity == task.identity(plan)) && out.join("summary.json").is_file()
+    let matches = done.is_some_and(|d| d.id == task.id && d.identity == task.identity(plan));
+    matches && out.join("summary.json").is_file() && log_records(&out) == Some(plan.protocol.grasps())
+}
+
+/// The number of complete records in a task folder's episode log (`None` when unreadable or
+/// a line does not parse as a record).
+pub fn log_records(out: &Path) -> Option<u64> {
+    let (records, prefix) = read_jsonl_prefix::<EpisodeRecord>(&out.join("episodes.jsonl"), u64::MAX).ok()?;
+    let len = std::fs::metadata(out.join("episodes.jsonl")).ok()?.len();
+    (prefix.bytes == len).then_some(records.len() as u64)
 }
 
 /// What became of one task.
@@ -88,7 +102,10 @@ pub fn run_task(dir: &Path, plan: &SweepPlan, id: usize) -> Result<TaskOutcome, 
             Err(e) => e.into(),
         }
     };
-    check_inputs(plan, task)?;
+    if let Err(e) = check_inputs(plan, task) {
+        write_atomic(&out.join(FAILED_FILE), format!("{e}\n").as_bytes())?;
+        return Err(e);
+    }
     let scene = load_scene(plan.scene.as_deref(), &task.sets)?;
     let p = setup::pipeline(&scene, plan.urdf.as_deref(), task.seed).map_err(fail)?;
     let result = match plan.protocol {
@@ -106,7 +123,7 @@ pub fn run_task(dir: &Path, plan: &SweepPlan, id: usize) -> Result<TaskOutcome, 
 /// Refuses to run when the scene or hand-model file changed since the plan was made.
 fn check_inputs(plan: &SweepPlan, task: &Task) -> Result<(), SweepError> {
     let scene = load_scene(plan.scene.as_deref(), &task.sets)?;
-    let now = fingerprint(serde_json::to_string(&scene).map_err(|e| SweepError::Argument(e.to_string()))?.as_bytes());
+    let now = super::plan::scene_fingerprint(&scene)?;
     let changed = |what: &str| {
         SweepError::Argument(format!("task {}: the {what} changed since the plan was made; plan again", task.id))
     };
