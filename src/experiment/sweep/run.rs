@@ -102,11 +102,13 @@ pub fn run_task(dir: &Path, plan: &SweepPlan, id: usize) -> Result<TaskOutcome, 
             Err(e) => e.into(),
         }
     };
-    if let Err(e) = check_inputs(plan, task) {
-        write_atomic(&out.join(FAILED_FILE), format!("{e}\n").as_bytes())?;
-        return Err(e);
-    }
-    let scene = load_scene(plan.scene.as_deref(), &task.sets)?;
+    let scene = match checked_inputs(plan, task) {
+        Ok(scene) => scene,
+        Err(e) => {
+            write_atomic(&out.join(FAILED_FILE), format!("{e}\n").as_bytes())?;
+            return Err(e);
+        }
+    };
     let p = setup::pipeline(&scene, plan.urdf.as_deref(), task.seed).map_err(fail)?;
     let result = match plan.protocol {
         Protocol::Compare { train, test } => {
@@ -120,8 +122,9 @@ pub fn run_task(dir: &Path, plan: &SweepPlan, id: usize) -> Result<TaskOutcome, 
     Ok(TaskOutcome::Ran { wall_s })
 }
 
-/// Refuses to run when the scene or hand-model file changed since the plan was made.
-fn check_inputs(plan: &SweepPlan, task: &Task) -> Result<(), SweepError> {
+/// The task's scene, loaded once; refused when it (a mesh included) or the hand-model file
+/// changed since the plan was made.
+fn checked_inputs(plan: &SweepPlan, task: &Task) -> Result<crate::scene::ValidScene, SweepError> {
     let scene = load_scene(plan.scene.as_deref(), &task.sets)?;
     let now = super::plan::scene_fingerprint(&scene)?;
     let changed = |what: &str| {
@@ -136,7 +139,7 @@ fn check_inputs(plan: &SweepPlan, task: &Task) -> Result<(), SweepError> {
             return Err(changed("hand model"));
         }
     }
-    Ok(())
+    Ok(scene)
 }
 
 /// What `run_all` reports as it goes, on the calling thread.
