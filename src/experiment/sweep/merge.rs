@@ -12,13 +12,13 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SweepError;
 use super::plan::{GridKey, Protocol, SweepPlan};
-use super::run::{is_complete, task_dir, FAILED_FILE};
+use super::run::{complete_records, task_dir, FAILED_FILE};
 use super::stats::{mcnemar_exact, seed_interval, stratified_bootstrap, BOOTSTRAP_RESAMPLES};
 use super::sweep_plot::sweep_png;
 use crate::experiment::compare::TEST_CONDITIONS;
 use crate::experiment::inputs::load_scene_settings;
 use crate::experiment::metrics::{overall_figures, Figures};
-use crate::experiment::output::{read_jsonl_prefix, write_atomic, write_json_atomic, write_png_atomic, OutputError};
+use crate::experiment::output::{write_atomic, write_json_atomic, write_png_atomic, OutputError};
 use crate::experiment::record::{EpisodeRecord, ONLINE};
 use crate::experiment::report::Summary;
 use crate::grading::MetricsParams;
@@ -151,19 +151,18 @@ pub fn merge(dir: &Path) -> Result<SweepSummary, SweepError> {
     let (mut missing, mut failed) = (Vec::new(), Vec::new());
     for task in &plan.tasks {
         let out = task_dir(dir, task.id);
-        if !is_complete(dir, &plan, task) {
+        let Some(records) = complete_records(dir, &plan, task) else {
             if out.join(FAILED_FILE).is_file() {
                 failed.push(task.id);
             } else {
                 missing.push(task.id);
             }
             continue;
-        }
+        };
         let path = out.join("summary.json");
         let text = std::fs::read_to_string(&path).map_err(|e| OutputError::io(&path, e))?;
         let summary: Summary = serde_json::from_str(&text)
             .map_err(|e| SweepError::Plan { file: path.display().to_string(), reason: e.to_string() })?;
-        let (records, _) = read_jsonl_prefix::<EpisodeRecord>(&out.join("episodes.jsonl"), u64::MAX)?;
         by_point[task.point].push(TaskResult { seed: task.seed, summary, records });
     }
     let mut points = Vec::new();

@@ -45,23 +45,26 @@ pub fn task_dir(dir: &Path, id: usize) -> PathBuf {
     dir.join(TASKS_DIR).join(id.to_string())
 }
 
-/// Whether task `task`'s folder holds its complete outputs for this plan: a matching
-/// `task.json`, a `summary.json`, and an episode log of exactly the protocol's records (a log
-/// damaged after the run makes the task incomplete, so it is run again).
+/// Whether task `task`'s folder holds its complete outputs for this plan (see
+/// [`complete_records`]).
 pub fn is_complete(dir: &Path, plan: &SweepPlan, task: &Task) -> bool {
-    let out = task_dir(dir, task.id);
-    let done: Option<TaskDone> =
-        std::fs::read_to_string(out.join(DONE_FILE)).ok().and_then(|t| serde_json::from_str(&t).ok());
-    let matches = done.is_some_and(|d| d.id == task.id && d.identity == task.identity(plan));
-    matches && out.join("summary.json").is_file() && log_records(&out) == Some(plan.protocol.grasps())
+    complete_records(dir, plan, task).is_some()
 }
 
-/// The number of complete records in a task folder's episode log (`None` when unreadable or
-/// a line does not parse as a record).
-pub fn log_records(out: &Path) -> Option<u64> {
-    let (records, prefix) = read_jsonl_prefix::<EpisodeRecord>(&out.join("episodes.jsonl"), u64::MAX).ok()?;
-    let len = std::fs::metadata(out.join("episodes.jsonl")).ok()?.len();
-    (prefix.bytes == len).then_some(records.len() as u64)
+/// The episode records of task `task` when its folder holds its complete outputs for this
+/// plan: a matching `task.json`, a `summary.json`, and an episode log of exactly the
+/// protocol's records (a log damaged after the run makes the task incomplete, so it is run
+/// again). `None` otherwise.
+pub fn complete_records(dir: &Path, plan: &SweepPlan, task: &Task) -> Option<Vec<EpisodeRecord>> {
+    let out = task_dir(dir, task.id);
+    let done: TaskDone = serde_json::from_str(&std::fs::read_to_string(out.join(DONE_FILE)).ok()?).ok()?;
+    if done.id != task.id || done.identity != task.identity(plan) || !out.join("summary.json").is_file() {
+        return None;
+    }
+    let log = out.join("episodes.jsonl");
+    let (records, prefix) = read_jsonl_prefix::<EpisodeRecord>(&log, u64::MAX).ok()?;
+    let whole = std::fs::metadata(&log).ok()?.len() == prefix.bytes;
+    (whole && records.len() as u64 == plan.protocol.grasps()).then_some(records)
 }
 
 /// What became of one task.

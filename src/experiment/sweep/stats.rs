@@ -67,11 +67,14 @@ pub fn stratified_bootstrap(
     seed: u64,
     statistics: impl Fn(&[(usize, usize)]) -> Vec<Option<f64>>,
 ) -> Vec<Option<(f64, f64)>> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let total: usize = group_sizes.iter().sum();
+    if total == 0 {
+        return Vec::new();
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut stats: Vec<Vec<f64>> = Vec::new();
     let mut sample = Vec::with_capacity(total);
-    for _ in 0..if total == 0 { 0 } else { BOOTSTRAP_RESAMPLES } {
+    for _ in 0..BOOTSTRAP_RESAMPLES {
         sample.clear();
         for (g, &n) in group_sizes.iter().enumerate() {
             for _ in 0..n {
