@@ -18,6 +18,7 @@ pub mod haptics;
 pub mod learn;
 pub mod object;
 pub mod params;
+pub mod reach;
 pub mod render;
 pub mod rng;
 pub mod scene;

@@ -164,6 +164,16 @@ enum Command {
         #[arg(long = "test-set", value_name = "KEY=VALUE")]
         test_set: Vec<String>,
     },
+    /// Train the grasp-point classifier of the reach cue on synthetic views (Saxena's features,
+    /// logistic regression) and measure it on held-out objects.
+    TrainReach {
+        /// Run seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder (reach_model.json, reach_report.json, reach_maps.png).
+        #[arg(long, default_value = "out/reach")]
+        out: PathBuf,
+    },
     /// Parameter studies: a grid of scene keys x seeds as a Slurm job array (plan), its tasks
     /// (run), pooled with intervals and a paired test (merge).
     Sweep {
@@ -278,6 +288,12 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let _lock = lock(&out)?;
             let run = compare::CompareRun { train, test, ceiling };
             output::summary(&compare::run_compare(&train_p, &test_p, &bars, run, &out)?, &out)
+        }
+        Command::TrainReach { seed, out } => {
+            let p = pipeline(seed)?;
+            let _lock = lock(&out)?;
+            let report = preshape::experiment::reach_run::run_train_reach(&p, &bars, &out)?;
+            output::json(&serde_json::to_value(&report).map_err(|e| CliError::Encode(e.to_string()))?)
         }
         Command::Render { object, seed, count, out } => {
             let (w, h) = tools::render(&pipeline(seed)?, object.map(Into::into), count, &out)?;

@@ -25,6 +25,8 @@ pub enum Stage {
     Controller = 5,
     /// Learning updates (mixture restarts, feature generation).
     Learn = 6,
+    /// The reach cue: camera-pose errors and the oblique views' texture and noise.
+    Reach = 7,
 }
 
 /// SplitMix64 finaliser: a bijective mixer with good avalanche.

@@ -26,6 +26,10 @@ pub enum Phase {
     Train,
     /// The test objects of `compare`.
     Test,
+    /// The objects the grasp-point classifier is trained on.
+    ReachTrain,
+    /// Held-out objects the grasp-point classifier is evaluated on.
+    ReachCheck,
 }
 
 impl Phase {
@@ -34,6 +38,8 @@ impl Phase {
         match self {
             Phase::Train => index,
             Phase::Test => (1 << 40) | index,
+            Phase::ReachTrain => (2 << 40) | index,
+            Phase::ReachCheck => (3 << 40) | index,
         }
     }
 }

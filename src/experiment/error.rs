@@ -5,6 +5,7 @@ use super::inputs::ImageInputError;
 use super::output::OutputError;
 use crate::hand::HandError;
 use crate::params::ParamError;
+use crate::reach::ReachError;
 use crate::vision::VisionError;
 
 /// Why an experiment could not run or finish.
@@ -48,6 +49,18 @@ pub enum ExperimentError {
     /// A request outside what the command accepts (bad input).
     #[error("{0}")]
     Argument(String),
+    /// The grasp-point classifier could not be trained (a failed run) or does not fit the
+    /// scene (bad input).
+    #[error(transparent)]
+    Reach(#[from] ReachError),
+    /// A saved grasp-point classifier could not be read (bad input).
+    #[error("{file}: {problem}")]
+    ReachModel {
+        /// The model file.
+        file: String,
+        /// Why it cannot be used.
+        problem: String,
+    },
 }
 
 impl ExperimentError {
@@ -55,7 +68,8 @@ impl ExperimentError {
     pub fn is_bad_input(&self) -> bool {
         match self {
             Self::Hand(_) | Self::Params(_) | Self::Image(_) | Self::Vision { .. } | Self::Resume(_) => true,
-            Self::Argument(_) => true,
+            Self::Argument(_) | Self::ReachModel { .. } => true,
+            Self::Reach(e) => matches!(e, ReachError::Mismatch(_)),
             Self::Output(e) => e.is_bad_input(),
             Self::Grasp(_) | Self::Encode { .. } => false,
         }

@@ -17,6 +17,8 @@ pub mod output;
 pub mod parallel;
 pub mod plot;
 pub mod progress;
+pub mod reach;
+pub mod reach_run;
 pub mod record;
 pub mod report;
 pub mod setup;

@@ -182,6 +182,12 @@ impl ObjectSpec {
         }
     }
 
+    /// The grasping point the reach cue is trained to find: the footprint centre at
+    /// mid-height, where the arm centres the hand and the fingertips close (m, world).
+    pub fn grasp_point(&self) -> [f64; 3] {
+        [self.center[0], self.center[1], self.height / 2.0]
+    }
+
     /// Mass (kg): volume × density (a hull's volume from parry's mass properties).
     pub fn mass(&self) -> f64 {
         match &self.section {

@@ -5,6 +5,8 @@ pub mod camera;
 pub mod intersect;
 pub mod lighting;
 pub mod params;
+pub mod posed_camera;
+pub mod posed_trace;
 pub mod projection;
 pub mod renderer;
 pub mod sensor;
@@ -15,6 +17,7 @@ pub mod tracer;
 
 pub use camera::Camera;
 pub use params::RenderParams;
+pub use posed_camera::PosedCamera;
 pub use renderer::{render_object, Renderer};
 pub use sheet::contact_sheet;
 pub use tracer::{FloatImage, TracedImage};

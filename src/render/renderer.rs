@@ -5,6 +5,7 @@ use image::GrayImage;
 use super::camera::Camera;
 use super::lighting::Lighting;
 use super::params::RenderParams;
+use super::posed_camera::PosedCamera;
 use super::sensor;
 use super::target::TracedObject;
 use super::texture::TableTexture;
@@ -72,12 +73,39 @@ impl Renderer {
         sensor::expose(&traced.radiance, self.params.blur_sigma, self.params.noise_sigma, rng)
     }
 
+    /// The 8-bit image of `object` seen by a posed camera, with this renderer's light, table
+    /// and sensor model. The table texture covers a wider square than the overhead view's
+    /// (oblique views see farther); the stream is consumed as by [`Renderer::render`].
+    pub fn render_posed(&self, object: &ObjectSpec, camera: &PosedCamera, rng: &mut PreshapeRng) -> GrayImage {
+        let p = &self.params;
+        let half = OBLIQUE_TEXTURE_HALF_EXTENT.max(self.texture_half_extent);
+        let texture = TableTexture::new(p.table_albedo, p.texture_amplitude, p.texture_scale_m, half, rng);
+        let traced = self.tracer.trace_posed(camera, &TracedObject::new(object), &texture);
+        sensor::expose(&traced.radiance, p.blur_sigma, p.noise_sigma, rng)
+    }
+
+    /// The ray-hit silhouette of `object` seen by a posed camera (no shading, no randomness).
+    pub fn silhouette_posed(&self, object: &ObjectSpec, camera: &PosedCamera) -> FloatImage {
+        let p = &self.params;
+        let texture = TableTexture::new(
+            p.table_albedo,
+            0.0,
+            p.texture_scale_m,
+            0.01,
+            &mut crate::rng::stream(0, 0, crate::rng::Stage::Render),
+        );
+        self.tracer.trace_posed(camera, &TracedObject::new(object), &texture).coverage
+    }
+
     /// The silhouette by ray hit: per pixel, the fraction of camera rays that hit the object
     /// (no shading, no randomness).
     pub fn silhouette(&self, object: &ObjectSpec) -> FloatImage {
         self.tracer.coverage(object)
     }
 }
+
+/// Half-width of the table square textured for oblique views (m).
+const OBLIQUE_TEXTURE_HALF_EXTENT: f64 = 0.35;
 
 /// One-off convenience: validates `params`, renders `object` once.
 pub fn render_object(

@@ -24,7 +24,7 @@ use crate::object::ObjectSpec;
 pub type FloatImage = ImageBuffer<Luma<f32>, Vec<f32>>;
 
 /// Height above the table from which shadow rays start (m), so they never re-hit the table.
-const SHADOW_EPS: f32 = 1e-5;
+pub(super) const SHADOW_EPS: f32 = 1e-5;
 
 /// What the tracer produces before the sensor model: noise- and blur-free.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,10 +39,10 @@ pub struct TracedImage {
 #[derive(Debug, Clone)]
 pub struct Tracer {
     camera: Camera,
-    lighting: Lighting,
+    pub(super) lighting: Lighting,
     /// Sub-sample offsets from the pixel centre (px), row-major over an s×s grid.
-    offsets: Vec<[f32; 2]>,
-    shadows: bool,
+    pub(super) offsets: Vec<[f32; 2]>,
+    pub(super) shadows: bool,
 }
 
 impl Tracer {
@@ -216,6 +216,6 @@ impl Culls {
     }
 }
 
-fn to_image(w: u32, h: u32, data: Vec<f32>) -> FloatImage {
+pub(super) fn to_image(w: u32, h: u32, data: Vec<f32>) -> FloatImage {
     ImageBuffer::from_raw(w, h, data).expect("buffer sized to the image")
 }

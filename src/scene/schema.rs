@@ -8,6 +8,7 @@ use crate::haptics::ControllerParams;
 use crate::learn::LearnerParams;
 use crate::object::ObjectParams;
 use crate::params::{in_section, ParamError, Validate};
+use crate::reach::ReachParams;
 use crate::render::RenderParams;
 use crate::vision::VisionParams;
 
@@ -36,6 +37,8 @@ pub struct Scene {
     pub learner: LearnerParams,
     /// Outcome classification.
     pub metrics: MetricsParams,
+    /// The reach cue: oblique cameras, grasp-point classifier, triangulation.
+    pub reach: ReachParams,
 }
 
 impl Scene {
@@ -48,6 +51,7 @@ impl Scene {
         in_section("render", || self.render.validate())?;
         in_section("vision", || self.vision.validate())?;
         in_section("learner", || self.learner.validate())?;
-        in_section("metrics", || self.metrics.validate())
+        in_section("metrics", || self.metrics.validate())?;
+        in_section("reach", || self.reach.validate())
     }
 }

@@ -97,7 +97,7 @@ pub fn stratified_bootstrap(
 }
 
 /// The `q` quantile of ascending `sorted` by linear interpolation between order statistics.
-fn percentile(sorted: &[f64], q: f64) -> f64 {
+pub fn percentile(sorted: &[f64], q: f64) -> f64 {
     let pos = q * (sorted.len() - 1) as f64;
     let (i, frac) = (pos.floor() as usize, pos - pos.floor());
     match sorted.get(i + 1) {

@@ -1,0 +1,250 @@
+//! The reach cue in experiments: rendering every episode's oblique views, training the
+//! grasp-point classifier on synthetic views with exact labels, and measuring it on
+//! held-out objects (balanced patch accuracy, 3-D reach error).
+
+use std::time::Instant;
+
+use image::GrayImage;
+use serde::{Deserialize, Serialize};
+
+use super::episode::{Phase, Pipeline, Trial};
+use super::error::ExperimentError;
+use super::parallel::ordered_par_map;
+use super::progress::Progress;
+use crate::reach::classifier::{balance, view_accuracy, view_examples};
+use crate::reach::logistic::{Examples, FitReport};
+use crate::reach::{features::DIM, CameraRig, Detection, GraspPointClassifier, ReachEstimate, VisionReach};
+use crate::render::PosedCamera;
+use crate::rng::Stage;
+
+/// Held-out objects the trained classifier is measured on.
+pub const HELD_OUT_OBJECTS: u64 = 100;
+
+/// Every view of one trial, overhead first, and the poses the cameras really had.
+#[derive(Debug, Clone)]
+pub struct TrialViews {
+    /// The oblique views' images (the overhead image is the trial's).
+    pub oblique: Vec<GrayImage>,
+    /// The cameras' actual poses (overhead first).
+    pub actual: Vec<PosedCamera>,
+    /// Time spent rendering them (ms).
+    pub render_ms: f64,
+}
+
+impl TrialViews {
+    /// All images, overhead (`overhead`) first.
+    pub fn images<'a>(&'a self, overhead: &'a GrayImage) -> Vec<&'a GrayImage> {
+        std::iter::once(overhead).chain(&self.oblique).collect()
+    }
+}
+
+/// The rig of the pipeline's scene.
+pub fn camera_rig(p: &Pipeline<'_>) -> CameraRig {
+    CameraRig::new(&p.scene.reach, p.renderer.camera())
+}
+
+/// Renders the trial's oblique views from the cameras' actual poses, drawn with the textures
+/// and noise from the episode's reach stream.
+pub fn trial_views(p: &Pipeline<'_>, rig: &CameraRig, trial: &Trial) -> TrialViews {
+    let t0 = Instant::now();
+    let mut rng = p.rng(trial.key, Stage::Reach);
+    let actual = rig.actual(&mut rng);
+    let oblique = actual[1..].iter().map(|cam| p.renderer.render_posed(&trial.object, cam, &mut rng)).collect();
+    TrialViews { oblique, actual, render_ms: t0.elapsed().as_secs_f64() * 1e3 }
+}
+
+/// What training produced and how well the classifier does on held-out objects.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReachReport {
+    /// Training objects (each seen in every view).
+    pub train_objects: u64,
+    /// Training examples (locations).
+    pub examples: usize,
+    /// The fit.
+    pub fit: FitReport,
+    /// Held-out objects evaluated.
+    pub test_objects: u64,
+    /// Balanced accuracy at p ≥ 0.5: positive patches and as many random ones (Saxena's test).
+    pub accuracy: f64,
+    /// The same, with the negatives drawn within 24 px of the grasping point's image.
+    pub accuracy_near: f64,
+    /// Positive patches in the accuracy test.
+    pub positives: usize,
+    /// Median / 90th percentile 3-D error of the MAP point (mm).
+    pub reach_error_mm_median: f64,
+    /// 90th percentile of the MAP point's error (mm).
+    pub reach_error_mm_p90: f64,
+    /// Median error of the MAP cell's centre (mm).
+    pub map_cell_error_mm_median: f64,
+    /// Median error of the least-squares ray intersection (mm).
+    pub least_squares_error_mm_median: f64,
+    /// Median horizontal (x/y) error of the estimate (mm): what places the hand.
+    pub horizontal_error_mm_median: f64,
+    /// Wall time of training (s).
+    pub train_s: f64,
+}
+
+/// The examples one training object contributes from every view.
+fn object_examples(p: &Pipeline<'_>, rig: &CameraRig, index: u64) -> Examples {
+    let params = &p.scene.reach;
+    let trial = p.trial(Phase::ReachTrain.key(index), None);
+    let views = trial_views(p, rig, &trial);
+    let mut rng = p.rng(trial.key, Stage::Learn);
+    let point = trial.object.grasp_point();
+    let mut out = Examples::new(DIM);
+    for (v, image) in views.images(&trial.image).into_iter().enumerate() {
+        let cam = &views.actual[v];
+        let Some(px) = cam.project(point) else { continue };
+        let maps = crate::reach::features::FeatureMaps::new(image, params.patch_px as usize, params.stride_px as usize);
+        let sigma = label_sigma(p, &rig.nominal[v]);
+        out.extend(&view_examples(
+            &maps,
+            px,
+            params.patch_px as f64,
+            sigma,
+            params.negatives_per_view as usize,
+            &mut rng,
+        ));
+    }
+    out
+}
+
+/// The label smoothing σ of a view (px): its pose error's image displacement (Eq. 2), at
+/// least one pixel (the sensor's own blur and the patch grid's half step).
+fn label_sigma(p: &Pipeline<'_>, cam: &PosedCamera) -> f64 {
+    let overhead = p.renderer.camera().position();
+    if cam.position == overhead {
+        return 1.0;
+    }
+    let d = (0..3).map(|k| cam.position[k].powi(2)).sum::<f64>().sqrt();
+    p.scene.reach.pose_sigma_px(d).max(1.0)
+}
+
+/// Trains the grasp-point classifier on `reach.train_objects` synthetic objects of the
+/// pipeline's scene (episode keys disjoint from training and test grasps).
+pub fn train_reach(p: &Pipeline<'_>, progress: &dyn Progress) -> Result<(VisionReach, ReachReport), ExperimentError> {
+    let t0 = Instant::now();
+    let rig = camera_rig(p);
+    let params = &p.scene.reach;
+    let n = params.train_objects as u64;
+    let mut data = Examples::new(DIM);
+    progress.start("reach training views", n, 0);
+    ordered_par_map::<_, ExperimentError, _, _>(
+        0..n,
+        |i| Ok(object_examples(p, &rig, i)),
+        |_, ex| {
+            data.extend(&ex);
+            progress.step();
+            Ok(())
+        },
+    )?;
+    progress.finish();
+    balance(&mut data);
+    let classifier = GraspPointClassifier::fit(&data, params)?;
+    let reach = VisionReach::new(classifier, rig, params);
+    let mut report = evaluate_reach(p, &reach, HELD_OUT_OBJECTS)?;
+    report.train_objects = n;
+    report.train_s = t0.elapsed().as_secs_f64();
+    Ok((reach, report))
+}
+
+/// The reach error of one estimate against the true grasping point (mm).
+pub fn reach_error_mm(estimate: &[f64; 3], truth: [f64; 3]) -> f64 {
+    (0..3).map(|k| (estimate[k] - truth[k]).powi(2)).sum::<f64>().sqrt() * 1e3
+}
+
+/// The reach cue on a trial: its views, the estimate and the error against the truth.
+pub fn locate_trial(p: &Pipeline<'_>, reach: &VisionReach, trial: &Trial) -> (TrialViews, ReachEstimate) {
+    let views = trial_views(p, &reach.rig, trial);
+    let estimate = reach.locate(&views.images(&trial.image));
+    (views, estimate)
+}
+
+/// Balanced accuracy and reach error of `reach` on `objects` held-out objects.
+pub fn evaluate_reach(p: &Pipeline<'_>, reach: &VisionReach, objects: u64) -> Result<ReachReport, ExperimentError> {
+    struct One {
+        counts: [usize; 4],
+        near: [usize; 4],
+        error: f64,
+        map_error: f64,
+        xy_error: f64,
+        ls_error: f64,
+    }
+    let mut all = Vec::new();
+    ordered_par_map::<_, ExperimentError, _, _>(
+        0..objects,
+        |i| {
+            let trial = p.trial(Phase::ReachCheck.key(i), None);
+            let (views, estimate) = locate_trial(p, reach, &trial);
+            let point = trial.object.grasp_point();
+            let mut rng = p.rng(trial.key, Stage::Learn);
+            let (mut counts, mut near) = ([0; 4], [0; 4]);
+            for (v, image) in views.images(&trial.image).into_iter().enumerate() {
+                let Some(px) = views.actual[v].project(point) else { continue };
+                let c = view_accuracy(&reach.classifier, image, px, false, &mut rng);
+                let c2 = view_accuracy(&reach.classifier, image, px, true, &mut rng);
+                for k in 0..4 {
+                    counts[k] += c[k];
+                    near[k] += c2[k];
+                }
+            }
+            let ls_error = estimate.least_squares.map_or(f64::INFINITY, |q| reach_error_mm(&q, point));
+            let e = &estimate.point;
+            Ok(One {
+                counts,
+                near,
+                error: reach_error_mm(e, point),
+                map_error: reach_error_mm(&estimate.map_cell, point),
+                xy_error: (e[0] - point[0]).hypot(e[1] - point[1]) * 1e3,
+                ls_error,
+            })
+        },
+        |_, one| {
+            all.push(one);
+            Ok(())
+        },
+    )?;
+    let sum = |f: &dyn Fn(&One) -> [usize; 4]| {
+        all.iter().fold([0usize; 4], |mut a, o| {
+            let c = f(o);
+            (0..4).for_each(|k| a[k] += c[k]);
+            a
+        })
+    };
+    let balanced = |c: [usize; 4]| 0.5 * (c[0] as f64 / c[1].max(1) as f64 + c[2] as f64 / c[3].max(1) as f64);
+    let (counts, near) = (sum(&|o| o.counts), sum(&|o| o.near));
+    let errors: Vec<f64> = all.iter().map(|o| o.error).collect();
+    let ls: Vec<f64> = all.iter().map(|o| o.ls_error).collect();
+    let map: Vec<f64> = all.iter().map(|o| o.map_error).collect();
+    let xy: Vec<f64> = all.iter().map(|o| o.xy_error).collect();
+    Ok(ReachReport {
+        train_objects: 0,
+        examples: reach.classifier.examples,
+        fit: reach.classifier.fit.clone(),
+        test_objects: objects,
+        accuracy: balanced(counts),
+        accuracy_near: balanced(near),
+        positives: counts[1],
+        reach_error_mm_median: quantile(&errors, 0.5),
+        reach_error_mm_p90: quantile(&errors, 0.9),
+        map_cell_error_mm_median: quantile(&map, 0.5),
+        least_squares_error_mm_median: quantile(&ls, 0.5),
+        horizontal_error_mm_median: quantile(&xy, 0.5),
+        train_s: 0.0,
+    })
+}
+
+/// The `q` quantile of `values` (linear interpolation); NaN when empty.
+pub fn quantile(values: &[f64], q: f64) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    super::sweep::stats::percentile(&v, q)
+}
+
+/// The per-view detections for a record.
+pub fn detections(estimate: &ReachEstimate) -> Vec<Detection> {
+    estimate.detections.clone()
+}
