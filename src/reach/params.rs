@@ -50,7 +50,7 @@ pub struct ReachParams {
 impl Default for ReachParams {
     fn default() -> Self {
         Self {
-            views: 3,
+            views: 4,
             camera_elevation_deg: 35.0,
             camera_distance_m: 0.55,
             camera_azimuth_deg: -60.0,
@@ -60,7 +60,7 @@ impl Default for ReachParams {
             pose_sigma_deg: 0.1,
             patch_px: 8,
             stride_px: 2,
-            train_objects: 150,
+            train_objects: 200,
             negatives_per_view: 24,
             ridge: 1e-3,
             max_iterations: 12,
