@@ -163,6 +163,10 @@ enum Command {
         /// Override a scene key for the test phase only (after --set; repeatable).
         #[arg(long = "test-set", value_name = "KEY=VALUE")]
         test_set: Vec<String>,
+        /// The grasp-point classifier for cued_vision_reach (a reach_model.json of train-reach);
+        /// without it one is trained under the training scene first.
+        #[arg(long, value_name = "FILE")]
+        reach_model: Option<PathBuf>,
     },
     /// Train the grasp-point classifier of the reach cue on synthetic views (Saxena's features,
     /// logistic regression) and measure it on held-out objects.
@@ -277,7 +281,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let every = checkpoint_every.map_or(online::Checkpoints::Auto, online::Checkpoints::Every);
             output::summary(&online::run_learn(&p, &bars, episodes, &out, resume, every)?, &out)
         }
-        Command::Compare { train, test, seed, out, ceiling, train_scene, test_set } => {
+        Command::Compare { train, test, seed, out, ceiling, train_scene, test_set, reach_model } => {
             let train_loaded = train_scene.as_deref().map(|f| inputs::load_scene(Some(f), &c.set)).transpose()?;
             let test_loaded = match test_set.is_empty() {
                 true => None,
@@ -286,7 +290,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let train_p = setup::pipeline(train_loaded.as_ref().unwrap_or(&scene), c.urdf.as_deref(), seed)?;
             let test_p = setup::pipeline(test_loaded.as_ref().unwrap_or(&scene), c.urdf.as_deref(), seed)?;
             let _lock = lock(&out)?;
-            let run = compare::CompareRun { train, test, ceiling };
+            let run = compare::CompareRun { train, test, ceiling, reach_model: reach_model.as_deref() };
             output::summary(&compare::run_compare(&train_p, &test_p, &bars, run, &out)?, &out)
         }
         Command::TrainReach { seed, out } => {

@@ -23,12 +23,13 @@ impl Cue for Oracle {
     type Context = ();
 
     fn recommend(&self, view: &View<'_>, rng: &mut PreshapeRng) -> Decision<()> {
-        let t = view.truth;
         // The thumb's azimuth: towards the midpoint direction of face 0, i.e. along its outward normal.
-        let face0 = t.face_normals.first().map(|n| n[1].atan2(n[0]));
-        let (class, azimuth) = match (t.category, face0) {
-            (Category::Triangle, Some(a)) => (FingerClass::Three, a),
-            (Category::Cube, Some(a)) => (FingerClass::Two, a),
+        // Without ground truth (an image-only view) the oracle knows nothing: two fingers, random azimuth.
+        let category = view.truth.map(|t| t.category);
+        let face0 = view.truth.and_then(|t| t.face_normals.first()).map(|n| n[1].atan2(n[0]));
+        let (class, azimuth) = match (category, face0) {
+            (Some(Category::Triangle), Some(a)) => (FingerClass::Three, a),
+            (Some(Category::Cube), Some(a)) => (FingerClass::Two, a),
             _ => (FingerClass::Two, rng.random::<f64>() * TAU),
         };
         Decision::fixed(Preshape { class, azimuth: crate::angles::wrap_0_2pi(azimuth), cued: false, feature_id: None })

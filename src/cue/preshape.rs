@@ -25,8 +25,16 @@ pub struct Preshape {
 pub struct View<'a> {
     /// The rendered overhead image.
     pub image: &'a GrayImage,
-    /// Ground truth of the object (oracle only).
-    pub truth: &'a GroundTruth,
+    /// Ground truth of the object (oracle only); `None` where a decision must come from
+    /// images alone (`cued_vision_reach`).
+    pub truth: Option<&'a GroundTruth>,
+}
+
+impl<'a> View<'a> {
+    /// A view of the image alone: no source can read ground truth through it.
+    pub fn image_only(image: &'a GrayImage) -> Self {
+        Self { image, truth: None }
+    }
 }
 
 /// The executed grasp's result, as the learner needs it.

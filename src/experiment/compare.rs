@@ -1,6 +1,8 @@
-//! The comparison: on-line training, then every test object grasped under
-//! `haptic2`, `haptic3`, `cued` (learning frozen) and `oracle` — and with `--ceiling` the
-//! exhaustive search `exhaustive` — paired on the same objects, images and sensor noise.
+//! The comparison: on-line training (and the grasp-point classifier's), then every test
+//! object grasped under `haptic2`, `haptic3`, `cued` (learning frozen, true reach),
+//! `cued_vision_reach` (the same pre-shape, reach from vision) and `oracle` — and with
+//! `--ceiling` the exhaustive search `exhaustive` — paired on the same objects, images and
+//! sensor noise.
 //! Training and test may use different scenes (`--train-scene`, `--test-set`): the learner
 //! trained under one is tested under the other, for studies of novel objects and shifts.
 
@@ -13,27 +15,52 @@ use super::error::ExperimentError;
 use super::figures::write_features_png;
 use super::haptic::BLIND;
 use super::online::{learner_summary, run_online, Checkpoints, OnlineRun, EXAMPLES, ONLINE};
+use super::output::write_json_atomic;
 use super::parallel::ordered_par_map;
-use super::progress::Progress;
+use super::progress::{Progress, Silent};
+use super::reach::{train_reach, vision_reach_record, ReachReport, VISION_REACH};
+use super::reach_run::{load_classifier, save_classifier, REPORT_FILE};
 use super::record::EpisodeRecord;
 use super::report::{timing_summary, write_reports, ConditionGroup, ReportExtras, Summary};
 use crate::cue::{Blind, Cue, Oracle, VisualCue};
 use crate::object::Category;
+use crate::reach::VisionReach;
 use crate::rng::Stage;
 
 /// The test conditions, in the order of the histogram columns (`exhaustive` follows with
 /// `--ceiling`).
-pub const TEST_CONDITIONS: [&str; 4] = ["haptic2", "haptic3", "cued", "oracle"];
+pub const TEST_CONDITIONS: [&str; 5] = ["haptic2", "haptic3", "cued", VISION_REACH, "oracle"];
 
 /// What one comparison runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct CompareRun {
+pub struct CompareRun<'a> {
     /// On-line training episodes.
     pub train: u64,
     /// Test objects, each grasped under every condition.
     pub test: u64,
     /// Also grasp every test object exhaustively (condition `exhaustive`).
     pub ceiling: bool,
+    /// A saved grasp-point classifier (`train-reach`); trained afresh under the training
+    /// scene when `None`.
+    pub reach_model: Option<&'a Path>,
+}
+
+/// The reach cue for the test phase: the saved classifier, or one trained under the training
+/// scene (then saved into `out` with its report), with the test scene's cameras.
+fn reach_cue(
+    train_p: &Pipeline<'_>,
+    test_p: &Pipeline<'_>,
+    model: Option<&Path>,
+    out: &Path,
+) -> Result<(VisionReach, Option<ReachReport>), ExperimentError> {
+    if let Some(path) = model {
+        return Ok((load_classifier(test_p, path)?, None));
+    }
+    let (trained, report) = train_reach(train_p, &Silent)?;
+    save_classifier(train_p, &trained, out)?;
+    write_json_atomic(&out.join(REPORT_FILE), &report)?;
+    let reach = VisionReach::new(trained.classifier, super::reach::camera_rig(test_p), &test_p.scene.reach);
+    Ok((reach, Some(report)))
 }
 
 /// The conditions that do not depend on the learner (the blind controllers, the oracle and
@@ -57,12 +84,20 @@ fn fixed_records(p: &Pipeline<'_>, episode: u64, ceiling: bool) -> Result<Vec<Ep
     Ok(out)
 }
 
-/// Test object `episode` under the trained cue, with its image.
-fn cued_record(p: &Pipeline<'_>, cue: &VisualCue, episode: u64) -> Result<(EpisodeRecord, Trial), ExperimentError> {
+/// Test object `episode` under the trained cue with the true reach and with the reach from
+/// vision, with its image.
+fn cued_records(
+    p: &Pipeline<'_>,
+    cue: &VisualCue,
+    reach: &VisionReach,
+    episode: u64,
+) -> Result<([EpisodeRecord; 2], Trial), ExperimentError> {
     let trial = p.trial(Phase::Test.key(episode), None);
     let d = cue.recommend(&trial.view(), &mut p.rng(trial.key, Stage::Cue));
     let g = p.grasp(&trial, &d.preshape).map_err(ExperimentError::Grasp)?;
-    Ok((p.record("cued", episode, &trial, &d, &g, 0.0), trial))
+    let cued = p.record("cued", episode, &trial, &d, &g, 0.0);
+    let vision = vision_reach_record(p, cue, reach, episode, &trial)?;
+    Ok(([cued, vision], trial))
 }
 
 /// Trains on `run.train` on-line episodes under `train_p`, tests on `run.test` objects under
@@ -77,16 +112,20 @@ pub fn run_compare(
     let t0 = Instant::now();
     // On-line training is serial; the test conditions that do not need the learner run beside
     // it on the pool's other workers (the same records whatever the number of threads).
+    // So does the grasp-point classifier's training.
     let mut fixed: Option<Result<Vec<Vec<EpisodeRecord>>, ExperimentError>> = None;
+    let mut reach = None;
     let online = rayon::in_place_scope(|s| {
         s.spawn(|_| {
             use rayon::prelude::*;
             fixed = Some((0..run.test).into_par_iter().map(|i| fixed_records(test_p, i, run.ceiling)).collect());
         });
+        s.spawn(|_| reach = Some(reach_cue(train_p, test_p, run.reach_model, out)));
         run_online(train_p, progress, run.train, out, false, Checkpoints::Auto)
     });
     let OnlineRun { mut cue, records: train_records, examples, mut log, .. } = online?;
     let mut fixed = fixed.unwrap_or_else(|| Ok(Vec::new()))?.into_iter();
+    let (reach, reach_report) = reach.ok_or_else(|| ExperimentError::Argument("no reach cue".into()))??;
     cue.learner.set_frozen(true);
     // The on-line log already holds the training episodes; the test phase is appended to it,
     // each object's conditions in the order of TEST_CONDITIONS (then `exhaustive`).
@@ -95,10 +134,11 @@ pub fn run_compare(
     let mut test_images = Vec::new();
     ordered_par_map(
         0..run.test,
-        |i| cued_record(test_p, &cue, i),
-        |_, (cued, trial)| {
+        |i| cued_records(test_p, &cue, &reach, i),
+        |_, ([cued, vision], trial)| {
             let mut recs = fixed.next().unwrap_or_default();
             let at = recs.len().min(2);
+            recs.insert(at, vision);
             recs.insert(at, cued);
             for r in recs {
                 log.append(&r)?;
@@ -131,7 +171,8 @@ pub fn run_compare(
             train_p.scene.name, test_p.scene.name
         ));
     }
-    let extras = ReportExtras { learner: Some(learner_summary(&cue)), notes };
+    let reach_json = reach_report.as_ref().and_then(|r| serde_json::to_value(r).ok());
+    let extras = ReportExtras { learner: Some(learner_summary(&cue)), notes, reach: reach_json };
     let summary = write_reports(out, &groups, &tests, &curves, &test_p.scene.metrics, timing, extras)?;
     let mut shown = test_images;
     shown.extend(examples);

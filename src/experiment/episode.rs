@@ -62,7 +62,7 @@ pub struct Trial {
 impl Trial {
     /// What a cue sees of this trial.
     pub fn view(&self) -> View<'_> {
-        View { image: &self.image, truth: &self.truth }
+        View { image: &self.image, truth: Some(&self.truth) }
     }
 }
 
@@ -92,6 +92,29 @@ impl GraspResult {
             mu0: self.outcome.mu0,
             probes: self.outcome.probes,
         }
+    }
+}
+
+/// Where the arm brings the hand: the grasp centre on the table and the fingertips' height
+/// (the object's top is taken to be twice that: fingertips close at mid-height).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReachTarget {
+    /// Grasp centre (world x, y; m).
+    pub center: [f64; 2],
+    /// Fingertip height (m).
+    pub contact_height: f64,
+}
+
+impl ReachTarget {
+    /// The true reach: the object's centre at mid-height (the arm's positioning is given).
+    pub fn truth(object: &ObjectSpec) -> Self {
+        let [x, y, z] = object.grasp_point();
+        Self { center: [x, y], contact_height: z }
+    }
+
+    /// A reach to an estimated grasping point (world, m).
+    pub fn at_point(point: [f64; 3]) -> Self {
+        Self { center: [point[0], point[1]], contact_height: point[2] }
     }
 }
 
@@ -161,19 +184,24 @@ impl<'a> Pipeline<'a> {
         Trial { key, object, truth, image, render_ms }
     }
 
-    /// The arm's plan for a pre-shape: the hand centred above the object (the
-    /// arm's positioning is not part of the experiment), fingertips at mid-height.
+    /// The arm's plan for a pre-shape with the true reach: the hand centred above the object,
+    /// fingertips at mid-height.
     pub fn plan(&self, trial: &Trial, preshape: &Preshape) -> GraspPlan {
+        self.plan_at(&ReachTarget::truth(&trial.object), preshape)
+    }
+
+    /// The arm's plan for a pre-shape at `reach`.
+    pub fn plan_at(&self, reach: &ReachTarget, preshape: &Preshape) -> GraspPlan {
         GraspPlan {
-            center: trial.object.center,
-            contact_height: trial.object.height / 2.0,
+            center: reach.center,
+            contact_height: reach.contact_height,
             open_radius: self.scene.arm.open_radius,
             fingers: finger_set(preshape.class),
             azimuth: preshape.azimuth,
         }
     }
 
-    /// Executes `preshape` on the trial's object in a fresh physical world.
+    /// Executes `preshape` on the trial's object in a fresh physical world, with the true reach.
     pub fn grasp(&self, trial: &Trial, preshape: &Preshape) -> Result<GraspResult, HandError> {
         self.grasp_with_lift(trial, preshape, self.scene.arm.lift_test)
     }
@@ -181,10 +209,27 @@ impl<'a> Pipeline<'a> {
     /// [`Pipeline::grasp`], with the lift test only when `lift` (and the grasp is complete). The
     /// grasp itself does not depend on it: the lift only follows it.
     pub fn grasp_with_lift(&self, trial: &Trial, preshape: &Preshape, lift: bool) -> Result<GraspResult, HandError> {
+        self.execute(trial, &ReachTarget::truth(&trial.object), preshape, lift)
+    }
+
+    /// Executes `preshape` at `reach` (the lift test as the scene says): the world holds the
+    /// real object; only the hand's placement comes from `reach`.
+    pub fn grasp_at(&self, trial: &Trial, reach: &ReachTarget, preshape: &Preshape) -> Result<GraspResult, HandError> {
+        self.execute(trial, reach, preshape, self.scene.arm.lift_test)
+    }
+
+    fn execute(
+        &self,
+        trial: &Trial,
+        reach: &ReachTarget,
+        preshape: &Preshape,
+        lift: bool,
+    ) -> Result<GraspResult, HandError> {
         let t0 = Instant::now();
-        let mut world =
-            GraspWorld::new(&trial.object, &self.hand, self.scene.checked_hand(), self.rng(trial.key, Stage::Sensor))?;
-        let outcome = run_grasp(&mut world, &self.plan(trial, preshape), self.scene.checked_controller());
+        let over = [reach.center[0], reach.center[1], 2.0 * reach.contact_height];
+        let sensor = self.rng(trial.key, Stage::Sensor);
+        let mut world = GraspWorld::new_over(&trial.object, &self.hand, self.scene.checked_hand(), sensor, over)?;
+        let outcome = run_grasp(&mut world, &self.plan_at(reach, preshape), self.scene.checked_controller());
         // Measured before the lift test, which moves the object on purpose.
         let object_shift = world.object_shift();
         let lift = (lift && outcome.contacts.len() == outcome.fingers.count())
@@ -245,6 +290,7 @@ impl<'a> Pipeline<'a> {
                 learn: decision.learn_ms + learn_ms,
                 physics: grasp.physics_ms,
             },
+            reach: None,
         }
     }
 }

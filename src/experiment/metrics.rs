@@ -34,6 +34,13 @@ pub struct Figures {
     /// Fraction of lift tests whose outcome the physical prediction got right (`held` equals
     /// `mu_lift < hand.fingertip_friction`).
     pub lift_agreement: Option<f64>,
+    /// Median distance of the reach cue's grasping point from the true one (mm; conditions
+    /// that reach from vision only).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub reach_error_mm_median: Option<f64>,
+    /// 90th percentile of that distance (mm).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub reach_error_mm_p90: Option<f64>,
     /// The same figures per object category (absent inside a category).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub by_object: Option<BTreeMap<String, Figures>>,
@@ -56,6 +63,9 @@ pub fn overall_figures(records: &[&EpisodeRecord], params: &MetricsParams) -> Fi
     probes.sort_by(f64::total_cmp);
     let lifted: Vec<bool> = records.iter().filter_map(|r| r.held).collect();
     let med = median(&sorted_mu0);
+    let mut reach: Vec<f64> = records.iter().filter_map(|r| r.reach.as_ref().map(|x| x.error_mm)).collect();
+    reach.sort_by(f64::total_cmp);
+    let reach_quantile = |q: f64| (!reach.is_empty()).then(|| super::sweep::stats::percentile(&reach, q));
     Figures {
         n,
         good_rate: records.iter().filter(|r| params.is_good(r.mu0)).count() as f64 / nf,
@@ -71,6 +81,8 @@ pub fn overall_figures(records: &[&EpisodeRecord], params: &MetricsParams) -> Fi
             let agree = records.iter().filter(|r| r.held.is_some() && r.held == r.lift_predicted).count();
             agree as f64 / lifted.len() as f64
         }),
+        reach_error_mm_median: reach_quantile(0.5),
+        reach_error_mm_p90: reach_quantile(0.9),
         by_object: None,
     }
 }
@@ -123,6 +135,7 @@ pub(crate) mod tests {
             prediction_error_deg: None,
             status: "converged".into(),
             timing_ms: StageTiming::default(),
+            reach: None,
         }
     }
 

@@ -171,7 +171,7 @@ pub fn run_learn(
         &[all()],
         &p.scene.metrics,
         timing,
-        ReportExtras { learner, notes: Vec::new() },
+        ReportExtras { learner, ..ReportExtras::default() },
     )?;
     write_features_png(p, &run.cue, &run.examples, out)?;
     Ok(summary)

@@ -19,7 +19,7 @@ use serde::Serialize;
 pub const LOCK_FILE: &str = ".preshape.lock";
 
 /// The files `haptic`, `learn` and `compare` write into their output folder.
-pub const RUN_FILES: [&str; 8] = [
+pub const RUN_FILES: [&str; 11] = [
     "episodes.jsonl",
     "learner.json",
     "summary.json",
@@ -28,6 +28,9 @@ pub const RUN_FILES: [&str; 8] = [
     "learning_curve.csv",
     "learning_curve.png",
     "features.png",
+    "reach_model.json",
+    "reach_report.json",
+    "reach_maps.png",
 ];
 
 /// Why an output could not be written; always names the path.

@@ -7,14 +7,18 @@ use std::time::Instant;
 use image::GrayImage;
 use serde::{Deserialize, Serialize};
 
-use super::episode::{Phase, Pipeline, Trial};
+use super::episode::{Phase, Pipeline, ReachTarget, Trial};
 use super::error::ExperimentError;
 use super::parallel::ordered_par_map;
 use super::progress::Progress;
+use super::record::{EpisodeRecord, ReachRecord};
+use crate::cue::visual::VisualContext;
+use crate::cue::{Cue, Decision, View, VisualCue};
 use crate::reach::classifier::{balance, view_accuracy, view_examples};
 use crate::reach::logistic::{Examples, FitReport};
-use crate::reach::{features::DIM, CameraRig, Detection, GraspPointClassifier, ReachEstimate, VisionReach};
+use crate::reach::{features::DIM, CameraRig, GraspPointClassifier, ReachEstimate, VisionReach};
 use crate::render::PosedCamera;
+use crate::rng::PreshapeRng;
 use crate::rng::Stage;
 
 /// Held-out objects the trained classifier is measured on.
@@ -181,8 +185,9 @@ pub fn evaluate_reach(p: &Pipeline<'_>, reach: &VisionReach, objects: u64) -> Re
             let (mut counts, mut near) = ([0; 4], [0; 4]);
             for (v, image) in views.images(&trial.image).into_iter().enumerate() {
                 let Some(px) = views.actual[v].project(point) else { continue };
-                let c = view_accuracy(&reach.classifier, image, px, false, &mut rng);
-                let c2 = view_accuracy(&reach.classifier, image, px, true, &mut rng);
+                let maps = reach.classifier.features(image);
+                let c = view_accuracy(&reach.classifier, &maps, px, false, &mut rng);
+                let c2 = view_accuracy(&reach.classifier, &maps, px, true, &mut rng);
                 for k in 0..4 {
                     counts[k] += c[k];
                     near[k] += c2[k];
@@ -244,7 +249,53 @@ pub fn quantile(values: &[f64], q: f64) -> f64 {
     super::sweep::stats::percentile(&v, q)
 }
 
-/// The per-view detections for a record.
-pub fn detections(estimate: &ReachEstimate) -> Vec<Detection> {
-    estimate.detections.clone()
+/// The condition that takes the learned pre-shape and reaches from vision.
+pub const VISION_REACH: &str = "cued_vision_reach";
+
+/// What `cued_vision_reach` decides, from images alone: the learned pre-shape from the
+/// overhead image and the grasping point from every view. Neither argument holds the object
+/// or its ground truth (the view is [`View::image_only`]), so neither decision can read them.
+pub fn decide_from_images(
+    cue: &VisualCue,
+    reach: &VisionReach,
+    overhead: &GrayImage,
+    oblique: &[GrayImage],
+    rng: &mut PreshapeRng,
+) -> (Decision<VisualContext>, ReachEstimate) {
+    let decision = cue.recommend(&View::image_only(overhead), rng);
+    let images: Vec<&GrayImage> = std::iter::once(overhead).chain(oblique).collect();
+    (decision, reach.locate(&images))
+}
+
+/// Test object `episode` (its `trial`, as `cued` saw it) under the learned pre-shape with the
+/// reach from vision; the record carries the reach error against the truth (evaluation).
+pub fn vision_reach_record(
+    p: &Pipeline<'_>,
+    cue: &VisualCue,
+    reach: &VisionReach,
+    episode: u64,
+    trial: &Trial,
+) -> Result<EpisodeRecord, ExperimentError> {
+    let views = trial_views(p, &reach.rig, trial);
+    let t0 = Instant::now();
+    // The cue's stream is `cued`'s: the same pre-shape, so the conditions differ in the reach only.
+    let (decision, estimate) =
+        decide_from_images(cue, reach, &trial.image, &views.oblique, &mut p.rng(trial.key, Stage::Cue));
+    let reach_ms = t0.elapsed().as_secs_f64() * 1e3 - decision.vision_ms - decision.learn_ms;
+    let grasp = p
+        .grasp_at(trial, &ReachTarget::at_point(estimate.point), &decision.preshape)
+        .map_err(ExperimentError::Grasp)?;
+    let mut record = p.record(VISION_REACH, episode, trial, &decision, &grasp, 0.0);
+    record.timing_ms.render += views.render_ms;
+    record.timing_ms.vision += reach_ms.max(0.0);
+    let truth = trial.object.grasp_point();
+    let e = estimate.point;
+    record.reach = Some(ReachRecord {
+        point_mm: e.map(|v| v * 1e3),
+        error_mm: reach_error_mm(&e, truth),
+        horizontal_error_mm: (e[0] - truth[0]).hypot(e[1] - truth[1]) * 1e3,
+        least_squares_mm: estimate.least_squares.map(|q| q.map(|v| v * 1e3)),
+        detections: estimate.detections,
+    });
+    Ok(record)
 }

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::object::Category;
+use crate::reach::Detection;
 
 /// The condition name of on-line learning episodes.
 pub const ONLINE: &str = "online";
@@ -79,4 +80,22 @@ pub struct EpisodeRecord {
     pub status: String,
     /// Per-stage time (ms).
     pub timing_ms: StageTiming,
+    /// Where the reach cue put the grasping point (`cued_vision_reach` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach: Option<ReachRecord>,
+}
+
+/// The reach cue's result in one episode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReachRecord {
+    /// The triangulated grasping point the hand was sent to (mm, world).
+    pub point_mm: [f64; 3],
+    /// Its distance from the true grasping point (mm; evaluation only).
+    pub error_mm: f64,
+    /// Its horizontal (x/y) distance from the true grasping point (mm).
+    pub horizontal_error_mm: f64,
+    /// The least-squares intersection of the detections' rays, for comparison (mm, world).
+    pub least_squares_mm: Option<[f64; 3]>,
+    /// Each view's most probable pixel and its probability.
+    pub detections: Vec<Detection>,
 }

@@ -52,6 +52,9 @@ pub struct Summary {
     /// every object category).
     #[serde(skip_serializing_if = "Vec::is_empty", default)]
     pub notes: Vec<String>,
+    /// The grasp-point classifier's training and held-out figures, where one was trained.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub reach: Option<serde_json::Value>,
 }
 
 /// The median, 0 when there is nothing.
@@ -90,6 +93,8 @@ pub struct ReportExtras {
     pub learner: Option<serde_json::Value>,
     /// Notes for the reader ([`Summary::notes`]).
     pub notes: Vec<String>,
+    /// The classifier's report ([`Summary::reach`]).
+    pub reach: Option<serde_json::Value>,
 }
 
 /// Writes `summary.json` with the figures of `groups` (and `extras`), `histograms.csv` and
@@ -104,7 +109,7 @@ pub fn write_reports(
     timing: TimingSummary,
     extras: ReportExtras,
 ) -> Result<Summary, OutputError> {
-    let ReportExtras { learner, notes } = extras;
+    let ReportExtras { learner, notes, reach } = extras;
     let conditions: BTreeMap<String, Figures> =
         groups.iter().map(|g| (g.name.clone(), summarize(&g.records, metrics))).collect();
     let good_rate_vs_exhaustive = conditions
@@ -112,7 +117,7 @@ pub fn write_reports(
         .map(|e| e.good_rate)
         .filter(|&g| g > 0.0)
         .map(|ceiling| conditions.iter().map(|(n, f)| (n.clone(), f.good_rate / ceiling)).collect());
-    let summary = Summary { conditions, timing, learner, good_rate_vs_exhaustive, notes };
+    let summary = Summary { conditions, timing, learner, good_rate_vs_exhaustive, notes, reach };
     write_json_atomic(&out.join("summary.json"), &summary)?;
     let hist_groups: Vec<(String, Vec<&EpisodeRecord>)> =
         hist_groups.iter().map(|g| (g.name.clone(), g.records.clone())).collect();

@@ -110,13 +110,14 @@ impl GraspPointClassifier {
     /// The probability map of `image`.
     pub fn probability_map(&self, image: &GrayImage) -> ProbabilityMap {
         let maps = self.features(image);
+        let model = self.model.folded();
         let [gw, gh] = maps.grid;
         let mut x = vec![0.0f32; DIM];
         let mut values = Vec::with_capacity(gw * gh);
         for gy in 0..gh {
             for gx in 0..gw {
                 maps.vector(gx, gy, &mut x);
-                values.push(self.model.probability(&x) as f32);
+                values.push(model.probability(&x) as f32);
             }
         }
         ProbabilityMap { grid: maps.grid, stride: maps.stride, values }
@@ -186,19 +187,29 @@ pub fn balance(data: &mut Examples) {
     }
 }
 
-/// Balanced accuracy counts on one held-out view: every location whose patch holds the exact
-/// image of the point (positives) and as many other locations drawn uniformly (negatives),
-/// classified at p ≥ 0.5. Returns (positives right, positives, negatives right, negatives).
+/// The location nearest to a point drawn uniformly from the disc of [`NEAR_RADIUS_PX`]
+/// around `point_px`, from two uniform draws `u`, `v`.
+fn near_location(maps: &FeatureMaps, point_px: [f64; 2], u: f64, v: f64) -> (usize, usize) {
+    let (r, a) = (NEAR_RADIUS_PX * u.sqrt(), std::f64::consts::TAU * v);
+    let half = (maps.stride as f64 - 1.0) / 2.0;
+    let g = |c: f64, n: usize| (((c - half) / maps.stride as f64).round().max(0.0) as usize).min(n - 1);
+    (g(point_px[0] + r * a.cos(), maps.grid[0]), g(point_px[1] + r * a.sin(), maps.grid[1]))
+}
+
+/// Balanced accuracy counts on one held-out view (its feature `maps`): every location whose
+/// patch holds the exact image of the point (positives) and as many others (negatives),
+/// drawn uniformly over the image, or near the point when `near_only`, classified at
+/// p ≥ 0.5. Returns (positives right, positives, negatives right, negatives).
 pub fn view_accuracy(
     classifier: &GraspPointClassifier,
-    image: &GrayImage,
+    maps: &FeatureMaps,
     point_px: [f64; 2],
     near_only: bool,
     rng: &mut impl RngExt,
 ) -> [usize; 4] {
-    let maps = classifier.features(image);
     let [gw, gh] = maps.grid;
     let patch = classifier.patch_px as f64;
+    let model = classifier.model.folded();
     let mut x = vec![0.0f32; DIM];
     let loc = |gx: usize, gy: usize| [FeatureMaps::centre(gx, maps.stride), FeatureMaps::centre(gy, maps.stride)];
     let mut counts = [0usize; 4];
@@ -207,7 +218,7 @@ pub fn view_accuracy(
             if contains(loc(gx, gy), point_px, patch) {
                 maps.vector(gx, gy, &mut x);
                 counts[1] += 1;
-                counts[0] += (classifier.model.probability(&x) >= 0.5) as usize;
+                counts[0] += (model.probability(&x) >= 0.5) as usize;
             }
         }
     }
@@ -218,11 +229,7 @@ pub fn view_accuracy(
         }
         let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
         let (gx, gy) = if near_only {
-            let (r, a) = (NEAR_RADIUS_PX * u.sqrt(), std::f64::consts::TAU * v);
-            let g = |c: f64, n: usize| {
-                (((c - (maps.stride as f64 - 1.0) / 2.0) / maps.stride as f64).round().max(0.0) as usize).min(n - 1)
-            };
-            (g(point_px[0] + r * a.cos(), gw), g(point_px[1] + r * a.sin(), gh))
+            near_location(maps, point_px, u, v)
         } else {
             (((u * gw as f64) as usize).min(gw - 1), ((v * gh as f64) as usize).min(gh - 1))
         };
@@ -231,7 +238,7 @@ pub fn view_accuracy(
         }
         maps.vector(gx, gy, &mut x);
         counts[3] += 1;
-        counts[2] += (classifier.model.probability(&x) < 0.5) as usize;
+        counts[2] += (model.probability(&x) < 0.5) as usize;
         drawn += 1;
     }
     counts

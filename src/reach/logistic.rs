@@ -103,7 +103,41 @@ fn softplus(a: f64) -> f64 {
     }
 }
 
+/// A model with its standardisation folded into the weights, for dense evaluation:
+/// σ(v · x + c) with v = w / s and c = b − Σ w μ / s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoldedModel {
+    weights: Vec<f32>,
+    bias: f64,
+}
+
+impl FoldedModel {
+    /// P(label = 1 | x), the dot product in eight f32 lanes (the same bits on every machine
+    /// and thread count: the order of the sums is fixed).
+    pub fn probability(&self, x: &[f32]) -> f64 {
+        let mut lanes = [0.0f32; 8];
+        let (w, x) = (&self.weights[..], &x[..self.weights.len()]);
+        let (wc, xc) = (w.chunks_exact(8), x.chunks_exact(8));
+        let (wr, xr) = (wc.remainder(), xc.remainder());
+        for (a, b) in wc.zip(xc) {
+            for k in 0..8 {
+                lanes[k] += a[k] * b[k];
+            }
+        }
+        let tail: f32 = wr.iter().zip(xr).map(|(a, b)| a * b).sum();
+        let dot = lanes.iter().map(|&l| l as f64).sum::<f64>() + tail as f64;
+        sigmoid(dot + self.bias)
+    }
+}
+
 impl LogisticModel {
+    /// The model with its standardisation folded in ([`FoldedModel`]).
+    pub fn folded(&self) -> FoldedModel {
+        let weights = self.weights.iter().zip(&self.scale).map(|(w, s)| (w / s) as f32).collect();
+        let shift: f64 = (0..self.weights.len()).map(|k| self.weights[k] * self.mean[k] / self.scale[k]).sum();
+        FoldedModel { weights, bias: self.bias - shift }
+    }
+
     /// P(label = 1 | x).
     pub fn probability(&self, x: &[f32]) -> f64 {
         sigmoid(self.activation(x))

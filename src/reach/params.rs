@@ -66,7 +66,7 @@ impl Default for ReachParams {
             max_iterations: 12,
             grid_half_width_m: 0.05,
             grid_top_m: 0.08,
-            grid_step_mm: 2.0,
+            grid_step_mm: 3.0,
         }
     }
 }

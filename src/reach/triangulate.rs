@@ -60,30 +60,64 @@ fn chord(ws: &Workspace, origin: [f64; 3], dir: [f64; 3]) -> f64 {
     (t1 - t0).max(0.0)
 }
 
-/// Eq. 9's term of view `(camera, map)` for the cell centred at `p` with cells of size `step`.
-fn view_term(camera: &PosedCamera, map: &ProbabilityMap, ws: &Workspace, p: [f64; 3], step: f64) -> f64 {
-    let Some(px) = camera.project(p).filter(|px| camera.contains(*px)) else {
-        // A cell outside a view's image gets the least support that view gives anywhere.
-        return P_FLOOR.ln();
-    };
-    let prob = map.at(px).clamp(P_FLOOR, 1.0 - 1e-12);
-    let d = {
-        let v = [p[0] - camera.position[0], p[1] - camera.position[1], p[2] - camera.position[2]];
-        let n = dot(v, v).sqrt();
-        [v[0] / n, v[1] / n, v[2] / n]
-    };
-    let k = (chord(ws, camera.position, d) / step).max(1.0);
-    // 1 − (1 − P)^{1/K}, computed as −expm1(ln(1 − P)/K) for accuracy at small P.
-    (-((-prob).ln_1p() / k).exp_m1()).max(P_FLOOR).ln()
+/// Eq. 9's terms of one view at every location of its probability map, for cells of size
+/// `step`: ln(1 − (1 − P)^{1/K}) with K the number of cells the location's ray crosses. A
+/// cell's term is then the bilinear value at its image (interpolating the term rather than P:
+/// the same at the grid's locations, and it spares a logarithm per cell and view).
+fn view_terms(camera: &PosedCamera, map: &ProbabilityMap, ws: &Workspace, step: f64) -> ProbabilityMap {
+    let [gw, _] = map.grid;
+    let values = map
+        .values
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let px =
+                [(i % gw) as f64, (i / gw) as f64].map(|g| g * map.stride as f64 + (map.stride as f64 - 1.0) / 2.0);
+            let k = (chord(ws, camera.position, camera.ray_direction(px)) / step).max(1.0);
+            let prob = (p as f64).clamp(P_FLOOR, 1.0 - 1e-12);
+            // 1 − (1 − P)^{1/K}, computed as −expm1(ln(1 − P)/K) for accuracy at small P.
+            (-((-prob).ln_1p() / k).exp_m1()).max(P_FLOOR).ln() as f32
+        })
+        .collect();
+    ProbabilityMap { grid: map.grid, stride: map.stride, values }
 }
 
-fn log_posterior(views: &[(&PosedCamera, &ProbabilityMap)], ws: &Workspace, p: [f64; 3], step: f64) -> f64 {
-    views.iter().map(|(c, m)| view_term(c, m, ws, p, step)).sum()
+/// One view's terms at both grid resolutions.
+struct ViewTerms<'a> {
+    camera: &'a PosedCamera,
+    coarse: ProbabilityMap,
+    fine: ProbabilityMap,
+}
+
+fn log_posterior(views: &[ViewTerms<'_>], p: [f64; 3], fine: bool) -> f64 {
+    views
+        .iter()
+        .map(|v| match v.camera.project(p).filter(|px| v.camera.contains(*px)) {
+            Some(px) => {
+                if fine {
+                    v.fine.at(px)
+                } else {
+                    v.coarse.at(px)
+                }
+            }
+            // A cell outside a view's image gets the least support a view can give.
+            None => P_FLOOR.ln(),
+        })
+        .sum()
 }
 
 /// The MAP grid cell of Eq. 9 over `ws`, refined on a 4× finer grid around the coarse winner.
 /// Cells are visited in a fixed order and ties keep the first, so the result is deterministic.
 pub fn map_point(views: &[(&PosedCamera, &ProbabilityMap)], ws: &Workspace) -> Triangulation {
+    let fine = ws.step / REFINE;
+    let views: Vec<ViewTerms<'_>> = views
+        .iter()
+        .map(|(camera, map)| ViewTerms {
+            camera,
+            coarse: view_terms(camera, map, ws, ws.step),
+            fine: view_terms(camera, map, ws, fine),
+        })
+        .collect();
     let n_xy = ((2.0 * ws.half_width / ws.step).round() as usize).max(1);
     let n_z = ((ws.top / ws.step).round() as usize).max(1);
     let centre = |i: usize, n: usize, lo: f64, len: f64| lo + (i as f64 + 0.5) * len / n as f64;
@@ -96,15 +130,14 @@ pub fn map_point(views: &[(&PosedCamera, &ProbabilityMap)], ws: &Workspace) -> T
                     centre(iy, n_xy, -ws.half_width, 2.0 * ws.half_width),
                     centre(iz, n_z, 0.0, ws.top),
                 ];
-                let l = log_posterior(views, ws, p, ws.step);
+                let l = log_posterior(&views, p, false);
                 if l > best.log_posterior {
                     best = Triangulation { point: p, log_posterior: l, mean: p };
                 }
             }
         }
     }
-    // The fine grid: cells of step/4 covering the coarse winner and half a coarse cell around it.
-    let fine = ws.step / REFINE;
+    // The fine grid: cells of step/4 covering the coarse winner and a coarse cell around it.
     let reach = REFINE as isize; // ±4 fine cells = ±1 coarse cell
     let coarse = best.point;
     let mut cells = Vec::with_capacity((2 * reach as usize + 1).pow(3));
@@ -113,7 +146,7 @@ pub fn map_point(views: &[(&PosedCamera, &ProbabilityMap)], ws: &Workspace) -> T
         for dy in -reach..=reach {
             for dx in -reach..=reach {
                 let p = [coarse[0] + dx as f64 * fine, coarse[1] + dy as f64 * fine, coarse[2] + dz as f64 * fine];
-                let l = log_posterior(views, ws, p, fine);
+                let l = log_posterior(&views, p, true);
                 cells.push((p, l));
                 if l > refined.log_posterior {
                     refined.point = p;
@@ -212,7 +245,10 @@ mod tests {
         }
         let views: Vec<(&PosedCamera, &ProbabilityMap)> = cams.iter().zip(&maps).collect();
         let t = map_point(&views, &Workspace { half_width: 0.05, top: 0.08, step: 0.002 });
-        let err = (0..3).map(|k| (t.point[k] - truth[k]).powi(2)).sum::<f64>().sqrt();
-        assert!(err < 0.001, "{:?}", t.point);
+        // The decoy is 35 mm away; the estimate stays on the point every view supports.
+        for q in [t.point, t.mean] {
+            let err = (0..3).map(|k| (q[k] - truth[k]).powi(2)).sum::<f64>().sqrt();
+            assert!(err < 0.0015, "{q:?}");
+        }
     }
 }

@@ -97,6 +97,19 @@ impl GraspWorld {
         params: &impl Guard<HandParams>,
         sensor_rng: PreshapeRng,
     ) -> Result<Self, HandError> {
+        Self::new_over(object, model, params, sensor_rng, [object.center[0], object.center[1], object.height])
+    }
+
+    /// [`GraspWorld::new`] with the parked hand above `over` = (x, y, top): where the arm
+    /// believes the grasp centre and the object's top are (the reach cue's estimate, or the
+    /// truth), the palm `hand.palm_clearance` above that top.
+    pub fn new_over(
+        object: &ObjectSpec,
+        model: &HandModel,
+        params: &impl Guard<HandParams>,
+        sensor_rng: PreshapeRng,
+        over: [f64; 3],
+    ) -> Result<Self, HandError> {
         let params = params.checked().map_err(HandError::Params)?;
         let mass = object.mass();
         if !(object.height > 0.0 && mass.is_finite() && mass > 0.0) {
@@ -105,8 +118,10 @@ impl GraspWorld {
         let mut physics = physics_world(params);
         let (body, object_collider) = insert_table_and_object(&mut physics, object, mass);
         let object_top = object.height;
-        let palm_pose =
-            PalmPose { x: object.center[0], y: object.center[1], z: object_top + params.palm_clearance, azimuth: 0.0 };
+        if !over.iter().all(|v| v.is_finite()) {
+            return Err(HandError::Object(format!("the hand's start above {over:?} is not finite")));
+        }
+        let palm_pose = PalmPose { x: over[0], y: over[1], z: over[2] + params.palm_clearance, azimuth: 0.0 };
         let hand = insert_hand(&mut physics, model, params, palm_pose)?;
         mount_fingers(&mut physics, hand.palm, &hand.mounts);
         let object_start = body_translation(&physics, body);

@@ -271,8 +271,9 @@ impl Fingertips for GraspWorld {
             active[p.finger] = true;
         }
         let az = palm_azimuth(placements);
-        let palm =
-            PalmPose { x: center[0], y: center[1], z: self.object_top() + self.params.palm_clearance, azimuth: az };
+        // The plan puts the fingertips at the object's mid-height, so its top is at 2z: the palm
+        // clears that (the truth for a true reach, the estimate for a reach from vision).
+        let palm = PalmPose { x: center[0], y: center[1], z: 2.0 * z + self.params.palm_clearance, azimuth: az };
         let mut goal = self.model.fingers.map(|f| f.parked());
         for p in placements {
             let rel = wrap_pm_pi(p.azimuth - az);

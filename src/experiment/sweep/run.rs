@@ -115,7 +115,7 @@ pub fn run_task(dir: &Path, plan: &SweepPlan, id: usize) -> Result<TaskOutcome, 
     let p = setup::pipeline(&scene, plan.urdf.as_deref(), task.seed).map_err(fail)?;
     let result = match plan.protocol {
         Protocol::Compare { train, test } => {
-            run_compare(&p, &p, &Silent, CompareRun { train, test, ceiling: false }, &out)
+            run_compare(&p, &p, &Silent, CompareRun { train, test, ceiling: false, reach_model: None }, &out)
         }
         Protocol::Learn { episodes } => run_learn(&p, &Silent, episodes, &out, false, Checkpoints::Auto),
     };
