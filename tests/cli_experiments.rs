@@ -40,7 +40,21 @@ const FIGURE_KEYS: [&str; 11] = [
 #[test]
 fn short_compare_writes_every_file_with_the_documented_schema() {
     let out = out_dir("compare");
-    run(&["compare", "--train", "6", "--test", "3", "--seed", "5", "--out", out.to_str().unwrap()]);
+    run(&[
+        "compare",
+        "--train",
+        "6",
+        "--test",
+        "3",
+        "--seed",
+        "5",
+        "--set",
+        "reach.train_objects=12",
+        "--set",
+        "reach.check_objects=4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     for f in [
         "episodes.jsonl",
         "summary.json",
@@ -50,11 +64,13 @@ fn short_compare_writes_every_file_with_the_documented_schema() {
         "learning_curve.png",
         "features.png",
         "learner.json",
+        "reach_model.json",
+        "reach_report.json",
     ] {
         assert!(out.join(f).is_file(), "missing {f}");
     }
     let eps = lines(&out.join("episodes.jsonl"));
-    assert_eq!(eps.len(), 6 + 3 * 4);
+    assert_eq!(eps.len(), 6 + 3 * 5);
     let keys = [
         "condition",
         "episode",
@@ -81,7 +97,7 @@ fn short_compare_writes_every_file_with_the_documented_schema() {
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    for cond in ["haptic2", "haptic3", "cued", "oracle", "online"] {
+    for cond in ["haptic2", "haptic3", "cued", "cued_vision_reach", "oracle", "online"] {
         let f = &summary["conditions"][cond];
         for k in FIGURE_KEYS {
             assert!(f.get(k).is_some(), "{cond} lacks {k}");
@@ -94,8 +110,8 @@ fn short_compare_writes_every_file_with_the_documented_schema() {
     assert!(summary["learner"]["features2"].as_u64().is_some());
     let csv = std::fs::read_to_string(out.join("histograms.csv")).unwrap();
     assert!(csv.starts_with("condition,metric,bin_lo,bin_hi,count\n"));
-    // Four conditions × (20 probe bins + 21 μ0 bins), counts summing to the test objects.
-    assert_eq!(csv.lines().count(), 1 + 4 * 41);
+    // Five conditions × (20 probe bins + 21 μ0 bins), counts summing to the test objects.
+    assert_eq!(csv.lines().count(), 1 + 5 * 41);
     let probes_total: u64 = csv
         .lines()
         .filter(|l| l.starts_with("cued,probes,"))
@@ -264,6 +280,10 @@ fn results_do_not_depend_on_the_thread_count() {
             "8",
             "--threads",
             threads,
+            "--set",
+            "reach.train_objects=12",
+            "--set",
+            "reach.check_objects=4",
             "--out",
             dir.to_str().unwrap(),
         ]);

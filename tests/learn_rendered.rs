@@ -1,6 +1,7 @@
 //! The visual learner on the ray tracer's images and the physical hand: after
 //! a short on-line training it chooses the finger class by what it sees and
-//! beats both blind controllers on the same test objects.
+//! beats both blind controllers on the same test objects, also when the reach comes from
+//! vision.
 
 use std::process::Command;
 
@@ -25,5 +26,11 @@ fn cued_grasps_beat_blind_ones_after_short_online_training() {
     assert!(by("cued", "cube") >= 0.8 && by("cued", "triangle") >= 0.8, "{s}");
     let probes = |c: &str| s["conditions"][c]["probes_mean"].as_f64().unwrap();
     assert!(probes("cued") < probes("haptic2").min(probes("haptic3")), "{s}");
+    // Reaching from vision instead of the true centre costs little: the grasping point is
+    // triangulated within millimetres, and the same pre-shapes stay nearly as good.
+    assert!(good("cued_vision_reach") >= good("cued") - 0.1, "{s}");
+    let reach = s["conditions"]["cued_vision_reach"]["reach_error_mm_median"].as_f64().unwrap();
+    assert!(reach <= 4.0, "median reach error {reach} mm");
+    assert!(s["reach"]["accuracy"].as_f64().unwrap() >= 0.9, "{}", s["reach"]);
     let _ = std::fs::remove_dir_all(&out);
 }

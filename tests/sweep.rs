@@ -41,6 +41,10 @@ fn plan(dir: &Path) {
         "5",
         "--test",
         "3",
+        "--set",
+        "reach.train_objects=8",
+        "--set",
+        "reach.check_objects=2",
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -82,6 +86,10 @@ fn merged_sweep_equals_the_individual_compare_runs() {
             "render.noise_sigma=0.2",
             "--set",
             "hand.fingertip_friction=0.8",
+            "--set",
+            "reach.train_objects=8",
+            "--set",
+            "reach.check_objects=2",
             "--out",
             own.to_str().unwrap(),
         ]);
@@ -90,7 +98,7 @@ fn merged_sweep_equals_the_individual_compare_runs() {
         assert_eq!(own_summary["conditions"], task["conditions"], "seed {seed}");
         per_seed.push(own_summary);
     }
-    for cond in ["haptic2", "haptic3", "cued", "oracle"] {
+    for cond in ["haptic2", "haptic3", "cued", "cued_vision_reach", "oracle"] {
         for metric in ["good_rate", "probes_mean", "long_rate", "held_rate", "mu0_median"] {
             let vals: Vec<f64> = per_seed.iter().map(|s| s["conditions"][cond][metric].as_f64().unwrap()).collect();
             let mean = vals.iter().sum::<f64>() / 3.0;
@@ -108,7 +116,7 @@ fn merged_sweep_equals_the_individual_compare_runs() {
     assert!(p > 0.0 && p <= 1.0);
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     assert!(csv.starts_with("# mean:"), "the header says what the intervals are");
-    assert_eq!(csv.lines().count(), 2 + 4 * 4, "comment, header, a row per point and condition");
+    assert_eq!(csv.lines().count(), 2 + 4 * 5, "comment, header, a row per point and condition");
 
     // Run again: nothing to do, and the merge is the same bytes.
     let before: Vec<Vec<u8>> = MERGED.iter().map(|f| std::fs::read(dir.join(f)).unwrap()).collect();
@@ -163,6 +171,10 @@ fn plan_small(dir: &str) {
         "4",
         "--test",
         "2",
+        "--set",
+        "reach.train_objects=8",
+        "--set",
+        "reach.check_objects=2",
         "--out",
         dir,
     ]);

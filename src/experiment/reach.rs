@@ -21,9 +21,6 @@ use crate::render::PosedCamera;
 use crate::rng::PreshapeRng;
 use crate::rng::Stage;
 
-/// Held-out objects the trained classifier is measured on.
-pub const HELD_OUT_OBJECTS: u64 = 100;
-
 /// Every view of one trial, overhead first, and the poses the cameras really had.
 #[derive(Debug, Clone)]
 pub struct TrialViews {
@@ -146,7 +143,7 @@ pub fn train_reach(p: &Pipeline<'_>, progress: &dyn Progress) -> Result<(VisionR
     balance(&mut data);
     let classifier = GraspPointClassifier::fit(&data, params)?;
     let reach = VisionReach::new(classifier, rig, params);
-    let mut report = evaluate_reach(p, &reach, HELD_OUT_OBJECTS)?;
+    let mut report = evaluate_reach(p, &reach, params.check_objects as u64)?;
     report.train_objects = n;
     report.train_s = t0.elapsed().as_secs_f64();
     Ok((reach, report))

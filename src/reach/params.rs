@@ -33,6 +33,8 @@ pub struct ReachParams {
     pub stride_px: u32,
     /// Objects rendered (every view) to train the classifier.
     pub train_objects: u32,
+    /// Held-out objects the trained classifier is measured on (accuracy, reach error).
+    pub check_objects: u32,
     /// Negative training locations drawn per view, besides every positive one.
     pub negatives_per_view: u32,
     /// Ridge penalty of the logistic regression, per training example (on standardised features).
@@ -61,6 +63,7 @@ impl Default for ReachParams {
             patch_px: 8,
             stride_px: 2,
             train_objects: 200,
+            check_objects: 100,
             negatives_per_view: 24,
             ridge: 1e-3,
             max_iterations: 12,
@@ -100,6 +103,7 @@ impl Validate for ReachParams {
             ));
         }
         check_int_range("train_objects", self.train_objects as u64, 1, 100_000)?;
+        check_int_range("check_objects", self.check_objects as u64, 1, 100_000)?;
         check_int_range("negatives_per_view", self.negatives_per_view as u64, 1, 10_000)?;
         check_range("ridge", self.ridge, 0.0, 1e3)?;
         check_int_range("max_iterations", self.max_iterations as u64, 1, 100)?;
