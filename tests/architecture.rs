@@ -14,7 +14,7 @@ const LAYERS: &[&[&str]] = &[
     &["grading", "hand", "learn", "vision"],
     &["world"],
     &["haptics", "render"],
-    &["cue"],
+    &["cue", "reach"],
     &["scene"],
     &["experiment"],
 ];
