@@ -112,9 +112,11 @@ impl ReachTarget {
         Self { center: [x, y], contact_height: z }
     }
 
-    /// A reach to an estimated grasping point (world, m).
-    pub fn at_point(point: [f64; 3]) -> Self {
-        Self { center: [point[0], point[1]], contact_height: point[2] }
+    /// A reach to an estimated grasping point (world, m), allowing `top_margin` (m) for an
+    /// underestimated height: the assumed top is 2ẑ + margin, the fingertips close at ẑ +
+    /// margin/2 (half of it), so the palm, twice the contact height plus its clearance, clears it.
+    pub fn at_point(point: [f64; 3], top_margin: f64) -> Self {
+        Self { center: [point[0], point[1]], contact_height: point[2] + top_margin / 2.0 }
     }
 }
 

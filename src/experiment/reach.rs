@@ -279,9 +279,8 @@ pub fn vision_reach_record(
     let (decision, estimate) =
         decide_from_images(cue, reach, &trial.image, &views.oblique, &mut p.rng(trial.key, Stage::Cue));
     let reach_ms = t0.elapsed().as_secs_f64() * 1e3 - decision.vision_ms - decision.learn_ms;
-    let grasp = p
-        .grasp_at(trial, &ReachTarget::at_point(estimate.point), &decision.preshape)
-        .map_err(ExperimentError::Grasp)?;
+    let target = ReachTarget::at_point(estimate.point, p.scene.reach.top_margin_mm * 1e-3);
+    let grasp = p.grasp_at(trial, &target, &decision.preshape).map_err(ExperimentError::Grasp)?;
     let mut record = p.record(VISION_REACH, episode, trial, &decision, &grasp, 0.0);
     record.timing_ms.render += views.render_ms;
     record.timing_ms.vision += reach_ms.max(0.0);

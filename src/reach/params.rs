@@ -47,6 +47,10 @@ pub struct ReachParams {
     pub grid_top_m: f64,
     /// Cell size of the coarse triangulation grid (mm); the MAP cell is refined 4× finer.
     pub grid_step_mm: f64,
+    /// Allowance for an underestimated height (mm): reaching from vision, the arm takes the
+    /// object's top to be at 2ẑ plus this (and closes the fingertips half of it above ẑ), so
+    /// that the fingers' phalanges clear the top edge when ẑ is a few millimetres low.
+    pub top_margin_mm: f64,
 }
 
 impl Default for ReachParams {
@@ -70,6 +74,7 @@ impl Default for ReachParams {
             grid_half_width_m: 0.05,
             grid_top_m: 0.08,
             grid_step_mm: 3.0,
+            top_margin_mm: 6.0,
         }
     }
 }
@@ -110,6 +115,7 @@ impl Validate for ReachParams {
         check_range("grid_half_width_m", self.grid_half_width_m, 0.005, 1.0)?;
         check_range("grid_top_m", self.grid_top_m, 0.005, 1.0)?;
         check_range("grid_step_mm", self.grid_step_mm, 0.25, 50.0)?;
+        check_range("top_margin_mm", self.top_margin_mm, 0.0, 30.0)?;
         let cells = (2.0 * self.grid_half_width_m * 1e3 / self.grid_step_mm).powi(2) * self.grid_top_m * 1e3
             / self.grid_step_mm;
         if cells > 4e6 {
