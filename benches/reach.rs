@@ -1,7 +1,9 @@
 //! The reach cue's cost: Saxena features of one 128² view, one view's probability map, the
 //! triangulation of one object from all views, and fitting the classifier.
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
 use preshape::experiment::episode::{Phase, Pipeline};
 use preshape::experiment::reach::{camera_rig, train_reach, trial_views};
 use preshape::experiment::Silent;

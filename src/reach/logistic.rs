@@ -144,11 +144,8 @@ impl LogisticModel {
     }
 
     fn activation(&self, x: &[f32]) -> f64 {
-        let mut a = self.bias;
-        for k in 0..self.weights.len() {
-            a += self.weights[k] * (x[k] as f64 - self.mean[k]) / self.scale[k];
-        }
-        a
+        let terms = self.weights.iter().zip(&self.mean).zip(&self.scale).zip(x);
+        self.bias + terms.map(|(((w, m), s), &x)| w * (x as f64 - m) / s).sum::<f64>()
     }
 
     /// Fits by Newton's method with a ridge of `ridge` × total weight on the weights (not the
@@ -156,7 +153,7 @@ impl LogisticModel {
     pub fn fit(data: &Examples, ridge: f64, max_iterations: u32) -> Result<(Self, FitReport), ReachError> {
         let (n, d) = (data.len(), data.dim);
         let total: f64 = data.weights.iter().sum();
-        if n == 0 || !(total > 0.0) {
+        if n == 0 || total.is_nan() || total <= 0.0 {
             return Err(ReachError::Training("no training examples".into()));
         }
         let positive: f64 = data.targets.iter().zip(&data.weights).map(|(t, w)| t * w).sum();
@@ -288,7 +285,7 @@ fn cholesky_solve(mut h: Vec<f64>, g: &[f64], m: usize) -> Option<Vec<f64>> {
                 s -= h[i * m + k] * h[j * m + k];
             }
             if i == j {
-                if !(s > 0.0) {
+                if s.is_nan() || s <= 0.0 {
                     return None;
                 }
                 h[j * m + j] = s.sqrt();
@@ -330,9 +327,9 @@ mod tests {
         }
         let (model, report) = LogisticModel::fit(&data, 0.0, 25).unwrap();
         assert!(report.converged, "{report:?}");
-        for k in 0..4 {
+        for (k, t) in truth.iter().enumerate() {
             let w = model.weights[k] / model.scale[k];
-            assert!((w - truth[k]).abs() < 0.08, "w{k} = {w}");
+            assert!((w - t).abs() < 0.08, "w{k} = {w}");
         }
         let b = model.bias - (0..4).map(|k| model.weights[k] * model.mean[k] / model.scale[k]).sum::<f64>();
         assert!((b - bias).abs() < 0.08, "bias {b}");

@@ -101,7 +101,7 @@ impl Validate for ReachParams {
         check_range("pose_sigma_deg", self.pose_sigma_deg, 0.0, 10.0)?;
         check_int_range("patch_px", self.patch_px as u64, 2, 32)?;
         check_int_range("stride_px", self.stride_px as u64, 1, 8)?;
-        if self.patch_px % self.stride_px != 0 {
+        if !self.patch_px.is_multiple_of(self.stride_px) {
             return Err(ParamError::new(
                 "stride_px",
                 format!("must divide patch_px ({}), got {}", self.patch_px, self.stride_px),
