@@ -1,5 +1,6 @@
 //! The reach cue's cost: Saxena features of one 128² view, one view's probability map, the
-//! triangulation of one object from all views, and fitting the classifier.
+//! triangulation of one object from all views, and training the classifier (rendering 40
+//! objects in every view, features, the Newton fit; one held-out object), on all threads.
 
 use std::hint::black_box;
 
@@ -11,8 +12,12 @@ use preshape::reach::features::FeatureMaps;
 use preshape::scene;
 
 fn bench(c: &mut Criterion) {
-    let s =
-        scene::load_str(scene::DEFAULT_SCENE, scene::DEFAULT_SCENE_NAME, &["reach.train_objects=40".into()]).unwrap();
+    let s = scene::load_str(
+        scene::DEFAULT_SCENE,
+        scene::DEFAULT_SCENE_NAME,
+        &["reach.train_objects=40".into(), "reach.check_objects=1".into()],
+    )
+    .unwrap();
     let p = Pipeline::new(&s, 1).unwrap();
     let rig = camera_rig(&p);
     let trial = p.trial(Phase::ReachCheck.key(0), None);

@@ -5,12 +5,10 @@
 //! pixel-space box) assume a camera looking straight down; here every ray starts at the
 //! camera and the object's own bounding test ([`TracedObject::cast`]) culls it.
 
-use rayon::prelude::*;
-
 use super::posed_camera::PosedCamera;
 use super::target::TracedObject;
 use super::texture::TableTexture;
-use super::tracer::{to_image, TracedImage, Tracer, SHADOW_EPS};
+use super::tracer::{trace_rows, TracedImage, Tracer, SHADOW_EPS};
 
 /// Farthest object hit a camera ray looks for (m).
 const MAX_RAY: f32 = 20.0;
@@ -19,15 +17,9 @@ impl Tracer {
     /// Renders radiance and ray-hit coverage of `obj` on the textured table as seen by `camera`.
     /// Rays that miss both the object and the table (above the horizon) see the ambient sky.
     pub fn trace_posed(&self, camera: &PosedCamera, obj: &TracedObject, texture: &TableTexture) -> TracedImage {
-        let (w, h) = (camera.width, camera.height);
-        let mut radiance = vec![0.0f32; (w * h) as usize];
-        let mut coverage = vec![0.0f32; (w * h) as usize];
-        radiance
-            .par_chunks_mut(w as usize)
-            .zip(coverage.par_chunks_mut(w as usize))
-            .enumerate()
-            .for_each(|(row, (rad, cov))| self.trace_posed_row(camera, row, obj, texture, rad, cov));
-        TracedImage { radiance: to_image(w, h, radiance), coverage: to_image(w, h, coverage) }
+        trace_rows(camera.width, camera.height, |row, rad, cov| {
+            self.trace_posed_row(camera, row, obj, texture, rad, cov)
+        })
     }
 
     fn trace_posed_row(

@@ -69,14 +69,7 @@ impl Tracer {
     pub fn trace_target(&self, obj: &TracedObject, texture: &TableTexture) -> TracedImage {
         let (w, h) = (self.camera.width(), self.camera.height());
         let culls = Culls::new(&self.camera, &self.lighting, obj);
-        let mut radiance = vec![0.0f32; (w * h) as usize];
-        let mut coverage = vec![0.0f32; (w * h) as usize];
-        radiance
-            .par_chunks_mut(w as usize)
-            .zip(coverage.par_chunks_mut(w as usize))
-            .enumerate()
-            .for_each(|(row, (rad, cov))| self.trace_row(row, obj, &culls, Some(texture), rad, cov));
-        TracedImage { radiance: to_image(w, h, radiance), coverage: to_image(w, h, coverage) }
+        trace_rows(w, h, |row, rad, cov| self.trace_row(row, obj, &culls, Some(texture), rad, cov))
     }
 
     /// Only the ray-hit coverage of `object` (no shading, no shadow rays).
@@ -214,6 +207,18 @@ impl Culls {
         let (qx, qy) = (ax - u * sx, ay - u * sy);
         qx * qx + qy * qy <= self.radius2
     }
+}
+
+/// A `w`×`h` image whose rows `trace(row, radiance, coverage)` fills, rows in parallel.
+pub(super) fn trace_rows(w: u32, h: u32, trace: impl Fn(usize, &mut [f32], &mut [f32]) + Sync) -> TracedImage {
+    let mut radiance = vec![0.0f32; (w * h) as usize];
+    let mut coverage = vec![0.0f32; (w * h) as usize];
+    radiance
+        .par_chunks_mut(w as usize)
+        .zip(coverage.par_chunks_mut(w as usize))
+        .enumerate()
+        .for_each(|(row, (rad, cov))| trace(row, rad, cov));
+    TracedImage { radiance: to_image(w, h, radiance), coverage: to_image(w, h, coverage) }
 }
 
 pub(super) fn to_image(w: u32, h: u32, data: Vec<f32>) -> FloatImage {
