@@ -289,8 +289,10 @@ fn results_do_not_depend_on_the_thread_count() {
         ]);
     }
     let (ea, eb) = (without_timing(lines(&a.join("episodes.jsonl"))), without_timing(lines(&b.join("episodes.jsonl"))));
-    assert_eq!(ea.len(), 4 + 4 * 4);
+    assert_eq!(ea.len(), 4 + 4 * 5);
     assert_eq!(ea, eb);
+    let model = |d: &Path| std::fs::read(d.join("reach_model.json")).unwrap();
+    assert_eq!(model(&a), model(&b), "the grasp-point classifier does not depend on the thread count");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }

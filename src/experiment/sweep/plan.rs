@@ -45,10 +45,10 @@ impl Protocol {
         }
     }
 
-    /// The grasps one task runs (every test object is grasped under four conditions).
+    /// The grasps one task runs (every test object is grasped under every test condition).
     pub fn grasps(&self) -> u64 {
         match self {
-            Self::Compare { train, test } => train + 4 * test,
+            Self::Compare { train, test } => train + crate::experiment::compare::TEST_CONDITIONS.len() as u64 * test,
             Self::Learn { episodes } => *episodes,
         }
     }
