@@ -14,12 +14,15 @@ use super::progress::Progress;
 use super::record::{EpisodeRecord, ReachRecord};
 use crate::cue::visual::VisualContext;
 use crate::cue::{Cue, Decision, View, VisualCue};
+use crate::object::ObjectSpec;
 use crate::reach::classifier::{balance, view_accuracy, view_examples};
 use crate::reach::logistic::{Examples, FitReport};
 use crate::reach::{features::DIM, CameraRig, GraspPointClassifier, ReachEstimate, VisionReach};
 use crate::render::PosedCamera;
+use crate::render::Renderer;
 use crate::rng::PreshapeRng;
 use crate::rng::Stage;
+use rand::RngExt;
 
 /// Every view of one trial, overhead first, and the poses the cameras really had.
 #[derive(Debug, Clone)]
@@ -47,11 +50,35 @@ pub fn camera_rig(p: &Pipeline<'_>) -> CameraRig {
 /// Renders the trial's oblique views from the cameras' actual poses, drawn with the textures
 /// and noise from the episode's reach stream.
 pub fn trial_views(p: &Pipeline<'_>, rig: &CameraRig, trial: &Trial) -> TrialViews {
+    render_views(p, &p.renderer, rig, &trial.object, trial.key)
+}
+
+/// [`trial_views`] of `object` in episode `key` with `renderer`.
+fn render_views(p: &Pipeline<'_>, renderer: &Renderer, rig: &CameraRig, object: &ObjectSpec, key: u64) -> TrialViews {
     let t0 = Instant::now();
-    let mut rng = p.rng(trial.key, Stage::Reach);
+    let mut rng = p.rng(key, Stage::Reach);
     let actual = rig.actual(&mut rng);
-    let oblique = actual[1..].iter().map(|cam| p.renderer.render_posed(&trial.object, cam, &mut rng)).collect();
+    let oblique = actual[1..].iter().map(|cam| renderer.render_posed(object, cam, &mut rng)).collect();
     TrialViews { oblique, actual, render_ms: t0.elapsed().as_secs_f64() * 1e3 }
+}
+
+/// The renderer of one training object: with probability `reach.train_varied_fraction` its
+/// light and noise are drawn from the training ranges, else the scene's (always four uniform
+/// draws from `rng`).
+fn training_renderer(p: &Pipeline<'_>, rng: &mut PreshapeRng) -> Result<Renderer, ExperimentError> {
+    let reach = &p.scene.reach;
+    let (pick, u, v, w): (f64, f64, f64, f64) = (rng.random(), rng.random(), rng.random(), rng.random());
+    if pick >= reach.train_varied_fraction {
+        return Ok(p.renderer.clone());
+    }
+    let mut params = p.renderer.params().clone();
+    let [e0, e1] = reach.train_light_elevation_deg;
+    let [n0, n1] = reach.train_noise_sigma;
+    params.light_azimuth_deg = 360.0 * u - 180.0;
+    // Keep an area light above the horizon (its radius is validated against the scene's elevation).
+    params.light_elevation_deg = (e0 + (e1 - e0) * v).max(params.area_light_radius_deg + 5.0).min(90.0);
+    params.noise_sigma = n0 + (n1 - n0) * w;
+    Renderer::new(&params).map_err(|e| ExperimentError::params("reach", e))
 }
 
 /// What training produced and how well the classifier does on held-out objects.
@@ -86,14 +113,19 @@ pub struct ReachReport {
 }
 
 /// The examples one training object contributes from every view.
-fn object_examples(p: &Pipeline<'_>, rig: &CameraRig, index: u64) -> Examples {
+fn object_examples(p: &Pipeline<'_>, rig: &CameraRig, index: u64) -> Result<Examples, ExperimentError> {
     let params = &p.scene.reach;
-    let trial = p.trial(Phase::ReachTrain.key(index), None);
-    let views = trial_views(p, rig, &trial);
-    let mut rng = p.rng(trial.key, Stage::Learn);
-    let point = trial.object.grasp_point();
+    let key = Phase::ReachTrain.key(index);
+    let object = ObjectSpec::sample(&p.scene.objects, &mut p.rng(key, Stage::Object));
+    // The appearance draws come from the episode's cue stream (unused otherwise here), so
+    // that with no variation the views and examples are those of the scene's own renderer.
+    let renderer = training_renderer(p, &mut p.rng(key, Stage::Cue))?;
+    let mut rng = p.rng(key, Stage::Learn);
+    let overhead = renderer.render(&object, &mut p.rng(key, Stage::Render));
+    let views = render_views(p, &renderer, rig, &object, key);
+    let point = object.grasp_point();
     let mut out = Examples::new(DIM);
-    for (v, image) in views.images(&trial.image).into_iter().enumerate() {
+    for (v, image) in views.images(&overhead).into_iter().enumerate() {
         let cam = &views.actual[v];
         let Some(px) = cam.project(point) else { continue };
         let maps = crate::reach::features::FeatureMaps::new(image, params.patch_px as usize, params.stride_px as usize);
@@ -107,7 +139,7 @@ fn object_examples(p: &Pipeline<'_>, rig: &CameraRig, index: u64) -> Examples {
             &mut rng,
         ));
     }
-    out
+    Ok(out)
 }
 
 /// The label smoothing σ of a view (px): its pose error's image displacement (Eq. 2), at
@@ -132,7 +164,7 @@ pub fn train_reach(p: &Pipeline<'_>, progress: &dyn Progress) -> Result<(VisionR
     progress.start("reach training views", n, 0);
     ordered_par_map::<_, ExperimentError, _, _>(
         0..n,
-        |i| Ok(object_examples(p, &rig, i)),
+        |i| object_examples(p, &rig, i),
         |_, ex| {
             data.extend(&ex);
             progress.step();

@@ -33,6 +33,15 @@ pub struct ReachParams {
     pub stride_px: u32,
     /// Objects rendered (every view) to train the classifier.
     pub train_objects: u32,
+    /// Fraction of the training objects rendered under a light and noise of their own
+    /// (azimuth uniform on the circle, elevation and noise σ uniform in the ranges below; the
+    /// others under the scene's), so that the classifier learns the object's shape rather
+    /// than only where this scene's light casts its shadow.
+    pub train_varied_fraction: f64,
+    /// Light elevation range of the training views (deg) when appearance varies.
+    pub train_light_elevation_deg: [f64; 2],
+    /// Pixel-noise σ range of the training views when appearance varies.
+    pub train_noise_sigma: [f64; 2],
     /// Held-out objects the trained classifier is measured on (accuracy, reach error).
     pub check_objects: u32,
     /// Negative training locations drawn per view, besides every positive one.
@@ -68,6 +77,9 @@ impl Default for ReachParams {
             stride_px: 2,
             train_objects: 200,
             check_objects: 100,
+            train_varied_fraction: 0.0,
+            train_light_elevation_deg: [30.0, 80.0],
+            train_noise_sigma: [0.01, 0.06],
             negatives_per_view: 24,
             ridge: 1e-3,
             max_iterations: 12,
@@ -108,6 +120,13 @@ impl Validate for ReachParams {
             ));
         }
         check_int_range("train_objects", self.train_objects as u64, 1, 100_000)?;
+        check_range("train_varied_fraction", self.train_varied_fraction, 0.0, 1.0)?;
+        let [e0, e1] = self.train_light_elevation_deg;
+        check_range("train_light_elevation_deg", e0, 10.0, 90.0)?;
+        check_range("train_light_elevation_deg", e1, e0, 90.0)?;
+        let [n0, n1] = self.train_noise_sigma;
+        check_range("train_noise_sigma", n0, 0.0, 0.5)?;
+        check_range("train_noise_sigma", n1, n0, 0.5)?;
         check_int_range("check_objects", self.check_objects as u64, 1, 100_000)?;
         check_int_range("negatives_per_view", self.negatives_per_view as u64, 1, 10_000)?;
         check_range("ridge", self.ridge, 0.0, 1e3)?;
