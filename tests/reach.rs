@@ -147,3 +147,27 @@ fn train_reach_saves_a_classifier_that_compare_reuses_and_bad_files_are_refused(
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Trained at the scene's light, the classifier can take a shadow for the object once the
+/// light moves; trained on views under varied light (`reach.train_varied_fraction`), it
+/// places the point better under the moved light.
+#[test]
+fn training_under_varied_light_helps_under_a_changed_light() {
+    let base = ["reach.train_objects=150", "reach.check_objects=1"];
+    let fixed = scene_with(&base);
+    let varied = scene_with(&[base[0], base[1], "reach.train_varied_fraction=1"]);
+    let shifted =
+        scene_with(&["render.light_azimuth_deg=120", "render.light_elevation_deg=35", "render.noise_sigma=0.05"]);
+    let test = Pipeline::new(&shifted, 6).unwrap();
+    let p90 = |s: &ValidScene| {
+        let (reach, _) = train_reach(&Pipeline::new(s, 6).unwrap(), &Silent).unwrap();
+        let reach = preshape::reach::VisionReach::new(reach.classifier, camera_rig(&test), &test.scene.reach);
+        preshape::experiment::reach::evaluate_reach(&test, &reach, 60).unwrap().reach_error_mm_p90
+    };
+    let (without, with) = (p90(&fixed), p90(&varied));
+    // Measured: about 8 mm varied against about 89 mm fixed.
+    assert!(
+        with < 0.5 * without && with < 15.0,
+        "p90 reach error under the moved light: {with} mm varied, {without} mm fixed"
+    );
+}
