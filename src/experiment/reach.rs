@@ -98,9 +98,9 @@ pub struct ReachReport {
     pub accuracy_near: f64,
     /// Positive patches in the accuracy test.
     pub positives: usize,
-    /// Median / 90th percentile 3-D error of the MAP point (mm).
+    /// Median 3-D error of the estimate, the posterior mean around the MAP cell (mm).
     pub reach_error_mm_median: f64,
-    /// 90th percentile of the MAP point's error (mm).
+    /// 90th percentile of the estimate's error (mm).
     pub reach_error_mm_p90: f64,
     /// Median error of the MAP cell's centre (mm).
     pub map_cell_error_mm_median: f64,
@@ -129,7 +129,7 @@ fn object_examples(p: &Pipeline<'_>, rig: &CameraRig, index: u64) -> Result<Exam
         let cam = &views.actual[v];
         let Some(px) = cam.project(point) else { continue };
         let maps = crate::reach::features::FeatureMaps::new(image, params.patch_px as usize, params.stride_px as usize);
-        let sigma = label_sigma(p, &rig.nominal[v]);
+        let sigma = label_sigma(p, v, &rig.nominal[v]);
         out.extend(&view_examples(
             &maps,
             px,
@@ -143,10 +143,10 @@ fn object_examples(p: &Pipeline<'_>, rig: &CameraRig, index: u64) -> Result<Exam
 }
 
 /// The label smoothing σ of a view (px): its pose error's image displacement (Eq. 2), at
-/// least one pixel (the sensor's own blur and the patch grid's half step).
-fn label_sigma(p: &Pipeline<'_>, cam: &PosedCamera) -> f64 {
-    let overhead = p.renderer.camera().position();
-    if cam.position == overhead {
+/// least one pixel (the sensor's own blur and the patch grid's half step). View 0, the fixed
+/// overhead camera, has no pose error. The distance is the camera's from the workspace centre.
+fn label_sigma(p: &Pipeline<'_>, view: usize, cam: &PosedCamera) -> f64 {
+    if view == 0 {
         return 1.0;
     }
     let d = (0..3).map(|k| cam.position[k].powi(2)).sum::<f64>().sqrt();

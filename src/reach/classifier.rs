@@ -62,7 +62,12 @@ impl ProbabilityMap {
                 sw += w;
             }
         }
-        ([sx / sw, sy / sw], p as f64)
+        if sw > 0.0 {
+            ([sx / sw, sy / sw], p as f64)
+        } else {
+            // An all-zero neighbourhood (probabilities that underflowed): the location itself.
+            ([FeatureMaps::centre(bx as usize, self.stride), FeatureMaps::centre(by as usize, self.stride)], p as f64)
+        }
     }
 }
 
@@ -154,11 +159,7 @@ pub fn view_examples(
         let (gx, gy) = if k % 2 == 0 {
             ((u * gw as f64) as usize, (v * gh as f64) as usize)
         } else {
-            let (r, a) = (NEAR_RADIUS_PX * u.sqrt(), std::f64::consts::TAU * v);
-            let g = |c: f64, n: usize| {
-                (((c - (maps.stride as f64 - 1.0) / 2.0) / maps.stride as f64).round().max(0.0) as usize).min(n - 1)
-            };
-            (g(point_px[0] + r * a.cos(), gw), g(point_px[1] + r * a.sin(), gh))
+            near_location(maps, point_px, u, v)
         };
         let (gx, gy) = (gx.min(gw - 1), gy.min(gh - 1));
         let t = smoothed_label(loc(gx, gy), point_px, patch, sigma_px);

@@ -14,6 +14,9 @@
 //!
 //! The edge energies use the steerability of first derivatives: the energy of the derivative
 //! at angle θ is cos²θ·Σgx² + 2 sinθ cosθ·Σgx·gy + sin²θ·Σgy², so 6 orientations cost 3 sums.
+//! The derivatives are the L3E3 and E3L3 masks, so the 0° and 90° edge energies equal those
+//! two Laws energies: 15 of the 17 are distinct (the ridge of the fit keeps it well posed;
+//! the paper's edge filters, Nevatia–Babu masks, differ from its Laws masks).
 
 use image::GrayImage;
 

@@ -41,7 +41,7 @@ pub struct Triangulation {
     pub mean: [f64; 3],
 }
 
-/// Length of the ray p + t·d (t ∈ ℝ, unit d) inside the workspace box (slab method).
+/// Length of the ray p + t·d (t ≥ 0, unit d) inside the workspace box (slab method).
 fn chord(ws: &Workspace, origin: [f64; 3], dir: [f64; 3]) -> f64 {
     let lo = [-ws.half_width, -ws.half_width, 0.0];
     let hi = [ws.half_width, ws.half_width, ws.top];
@@ -57,7 +57,7 @@ fn chord(ws: &Workspace, origin: [f64; 3], dir: [f64; 3]) -> f64 {
         t0 = t0.max(a.min(b));
         t1 = t1.min(a.max(b));
     }
-    (t1 - t0).max(0.0)
+    (t1 - t0.max(0.0)).max(0.0)
 }
 
 /// Eq. 9's terms of one view at every location of its probability map, for cells of size
@@ -146,6 +146,11 @@ pub fn map_point(views: &[(&PosedCamera, &ProbabilityMap)], ws: &Workspace) -> T
         for dy in -reach..=reach {
             for dx in -reach..=reach {
                 let p = [coarse[0] + dx as f64 * fine, coarse[1] + dy as f64 * fine, coarse[2] + dz as f64 * fine];
+                let inside =
+                    p[0].abs() <= ws.half_width && p[1].abs() <= ws.half_width && (0.0..=ws.top).contains(&p[2]);
+                if !inside {
+                    continue;
+                }
                 let l = log_posterior(&views, p, true);
                 cells.push((p, l));
                 if l > refined.log_posterior {
@@ -184,7 +189,7 @@ pub fn least_squares_point(rays: &[(&PosedCamera, [f64; 2])]) -> Option<[f64; 3]
     }
     let det3 = |c: [[f64; 3]; 3]| dot(c[0], cross(c[1], c[2]));
     let det = det3(a);
-    if det.abs() < 1e-9 {
+    if det.is_nan() || det.abs() < 1e-9 {
         return None;
     }
     // Cramer's rule; the matrix is symmetric, so its rows are its columns.

@@ -95,7 +95,7 @@ impl PosedCamera {
     pub fn perturbed(&self, shift: [f64; 3], turn: [f64; 3]) -> Self {
         let p = self.position;
         let position = [p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]];
-        // Rows are camera axes: R' = Rot(turn)ᵀ-in-camera-frame applied on the left.
+        // Rows are camera axes: R' = Rot(turn) R (a turn given in the camera frame).
         let delta = rotation_from_vector(turn);
         Self { position, rotation: mat_mul(&delta, &self.rotation), ..self.clone() }
     }

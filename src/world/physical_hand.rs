@@ -255,7 +255,8 @@ fn palm_azimuth(placements: &[Placement]) -> f64 {
 
 impl Fingertips for GraspWorld {
     /// Opens the hand above `center`: the arm turns and moves the palm (its bases
-    /// `palm_clearance` above the object's top, +x toward the thumb) while each placed finger
+    /// `palm_clearance` above the top the plan implies, twice the fingertip height `z`; +x toward
+    /// the thumb) while each placed finger
     /// unfolds through its joint motors to its fingertip target at `radius` from the centre, at
     /// its azimuth and height `z`; the other fingers stay parked. All simulated (smooth-step
     /// profiles at `arm_turn_rate` and `joint_speed`), then the motors settle.
