@@ -5,7 +5,9 @@
 //! is off by δ ~ N(0, σ²I) pixels; the label we train on is the probability that the patch
 //! holds the displaced image: a product of two differences of the normal CDF. σ = 0 gives
 //! the exact indicator. (The paper smooths the classifier's output by the same integral; we
-//! fit it to the smoothed labels instead, so that its output already is Eq. 2's P(z | C).)
+//! fit it to the smoothed labels instead, so that its output plays the role of Eq. 2's
+//! P(z | C) — up to the constant shift of its log-odds that balancing the classes and
+//! subsampling the negatives introduce; the triangulation uses it as it is.)
 
 /// The exact label: does the `patch`-px square centred at `location` contain `point`?
 pub fn contains(location: [f64; 2], point: [f64; 2], patch: f64) -> bool {
