@@ -119,7 +119,8 @@ impl Validate for ReachParams {
                 format!("must divide patch_px ({}), got {}", self.patch_px, self.stride_px),
             ));
         }
-        check_int_range("train_objects", self.train_objects as u64, 1, 100_000)?;
+        // The fit holds every example in memory (about 1.3 MB per object at the defaults).
+        check_int_range("train_objects", self.train_objects as u64, 1, 2_000)?;
         check_range("train_varied_fraction", self.train_varied_fraction, 0.0, 1.0)?;
         let [e0, e1] = self.train_light_elevation_deg;
         check_range("train_light_elevation_deg", e0, 10.0, 90.0)?;
@@ -127,8 +128,8 @@ impl Validate for ReachParams {
         let [n0, n1] = self.train_noise_sigma;
         check_range("train_noise_sigma", n0, 0.0, 0.5)?;
         check_range("train_noise_sigma", n1, n0, 0.5)?;
-        check_int_range("check_objects", self.check_objects as u64, 1, 100_000)?;
-        check_int_range("negatives_per_view", self.negatives_per_view as u64, 1, 10_000)?;
+        check_int_range("check_objects", self.check_objects as u64, 1, 10_000)?;
+        check_int_range("negatives_per_view", self.negatives_per_view as u64, 1, 1_000)?;
         // Positive: the 0° and 90° edge energies equal the L3E3 and E3L3 Laws energies
         // (features.rs), so without a ridge the Hessian is singular.
         check_range("ridge", self.ridge, 1e-9, 1e3)?;
