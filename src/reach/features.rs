@@ -14,9 +14,8 @@
 //!
 //! The edge energies use the steerability of first derivatives: the energy of the derivative
 //! at angle θ is cos²θ·Σgx² + 2 sinθ cosθ·Σgx·gy + sin²θ·Σgy², so 6 orientations cost 3 sums.
-//! The derivatives are the L3E3 and E3L3 masks, so the 0° and 90° edge energies equal those
-//! two Laws energies: 15 of the 17 are distinct (the ridge of the fit keeps it well posed;
-//! the paper's edge filters, Nevatia–Babu masks, differ from its Laws masks).
+//! The derivatives are 5×5 Gaussian derivatives (σ = 1 px), an oriented edge family of the
+//! paper's 5×5 size (its masks are Nevatia–Babu templates), distinct from the 3×3 Laws masks.
 
 use image::GrayImage;
 
@@ -92,6 +91,12 @@ fn box_down(img: &[f64], w: usize, h: usize, factor: usize) -> (Vec<f64>, usize,
     (out, ws, hs)
 }
 
+/// Samples of the unit-sum Gaussian (σ = 1 px) at −2…2 px: the edge filters' smoothing.
+const EDGE_SMOOTH: [f64; 5] = [0.054_488_684_5, 0.244_201_342_0, 0.402_619_946_9, 0.244_201_342_0, 0.054_488_684_5];
+/// Samples of its derivative, scaled to respond 1 to a unit intensity ramp: the edge filters'
+/// derivative (x G(x) / Σ x² G(x) at x = −2…2).
+const EDGE_DERIVATIVE: [f64; 5] = [-0.117_901_044_4, -0.264_197_911_1, 0.0, 0.264_197_911_1, 0.117_901_044_4];
+
 /// The 14 squared-response planes of one scale's image (clamp-to-edge borders).
 fn planes(img: &[f64], w: usize, h: usize, median: f64) -> Vec<Integral> {
     const L3: [f64; 3] = [1.0 / 4.0, 2.0 / 4.0, 1.0 / 4.0];
@@ -122,8 +127,16 @@ fn planes(img: &[f64], w: usize, h: usize, median: f64) -> Vec<Integral> {
                     laws[ai * 3 + bi] = r;
                 }
             }
-            // Sobel-style derivatives: the L3E3 (d/dx) and E3L3 (d/dy) masks.
-            let (gx, gy) = (laws[1], laws[3]);
+            // The edge filters' derivatives: 5×5 Gaussian derivatives (σ = 1 px), wider than
+            // and distinct from the 3×3 Laws masks.
+            let (mut gx, mut gy) = (0.0, 0.0);
+            for (j, gj) in EDGE_SMOOTH.iter().enumerate() {
+                for (k, dk) in EDGE_DERIVATIVE.iter().enumerate() {
+                    let (dj, dkk) = (j as isize - 2, k as isize - 2);
+                    gx += gj * dk * at(x + dkk, y + dj);
+                    gy += gj * dk * at(x + dj, y + dkk);
+                }
+            }
             out[0][i] = gx * gx;
             out[1][i] = gx * gy;
             out[2][i] = gy * gy;
@@ -250,6 +263,8 @@ mod tests {
         maps.vector(7, 8, &mut v); // the location centred at x = 14.5, its patch spans the step
         let (across, along) = (v[0] as f64, v[3] as f64);
         assert!(across > -4.0 && along < (LOG_FLOOR * 1.01).ln(), "{across} {along}");
+        // The edge filter is not the L3E3 Laws mask (their energies differ on the same patch).
+        assert!((v[0] - v[7]).abs() > 0.05, "{} {}", v[0], v[7]);
         // 30° and 150° see cos² 30° = 3/4 of the energy.
         assert!(((v[1] - v[0]) as f64 - 0.75f64.ln()).abs() < 1e-4 && (v[1] - v[5]).abs() < 1e-5);
         let flat = GrayImage::from_pixel(32, 32, Luma([120]));

@@ -130,8 +130,8 @@ impl Validate for ReachParams {
         check_range("train_noise_sigma", n1, n0, 0.5)?;
         check_int_range("check_objects", self.check_objects as u64, 1, 10_000)?;
         check_int_range("negatives_per_view", self.negatives_per_view as u64, 1, 1_000)?;
-        // Positive: the 0° and 90° edge energies equal the L3E3 and E3L3 Laws energies
-        // (features.rs), so without a ridge the Hessian is singular.
+        // Positive: the 459 features are strongly correlated (neighbouring patches share
+        // pixels), and a ridge keeps the Newton system well conditioned.
         check_range("ridge", self.ridge, 1e-9, 1e3)?;
         check_int_range("max_iterations", self.max_iterations as u64, 1, 100)?;
         check_range("grid_half_width_m", self.grid_half_width_m, 0.005, 1.0)?;
