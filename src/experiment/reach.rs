@@ -186,6 +186,11 @@ pub fn reach_error_mm(estimate: &[f64; 3], truth: [f64; 3]) -> f64 {
     (0..3).map(|k| (estimate[k] - truth[k]).powi(2)).sum::<f64>().sqrt() * 1e3
 }
 
+/// The horizontal (x/y) part of that error (mm): what places the hand's approach axis.
+pub fn horizontal_error_mm(estimate: &[f64; 3], truth: [f64; 3]) -> f64 {
+    (estimate[0] - truth[0]).hypot(estimate[1] - truth[1]) * 1e3
+}
+
 /// The reach cue on a trial: its views, the estimate and the error against the truth.
 pub fn locate_trial(p: &Pipeline<'_>, reach: &VisionReach, trial: &Trial) -> (TrialViews, ReachEstimate) {
     let views = trial_views(p, &reach.rig, trial);
@@ -229,7 +234,7 @@ pub fn evaluate_reach(p: &Pipeline<'_>, reach: &VisionReach, objects: u64) -> Re
                 near,
                 error: reach_error_mm(e, point),
                 map_error: reach_error_mm(&estimate.map_cell, point),
-                xy_error: (e[0] - point[0]).hypot(e[1] - point[1]) * 1e3,
+                xy_error: horizontal_error_mm(e, point),
                 ls_error,
             })
         },
@@ -321,7 +326,7 @@ pub fn vision_reach_record(
     record.reach = Some(ReachRecord {
         point_mm: e.map(|v| v * 1e3),
         error_mm: reach_error_mm(&e, truth),
-        horizontal_error_mm: (e[0] - truth[0]).hypot(e[1] - truth[1]) * 1e3,
+        horizontal_error_mm: horizontal_error_mm(&e, truth),
         least_squares_mm: estimate.least_squares.map(|q| q.map(|v| v * 1e3)),
         detections: estimate.detections,
     });

@@ -335,6 +335,22 @@ mod tests {
         assert!((b - bias).abs() < 0.08, "bias {b}");
     }
 
+    /// The folded model used for dense evaluation is the standardised one, to f32 rounding.
+    #[test]
+    fn the_folded_model_equals_the_standardised_one() {
+        let model = LogisticModel {
+            mean: vec![0.3, -1.2, 4.0],
+            scale: vec![0.5, 2.0, 1.5],
+            weights: vec![1.1, -0.4, 0.8],
+            bias: -0.2,
+        };
+        let folded = model.folded();
+        for x in [[0.0f32, 0.0, 0.0], [1.0, -2.0, 3.5], [-0.7, 5.0, 4.1]] {
+            let (a, b) = (model.probability(&x), folded.probability(&x));
+            assert!((a - b).abs() < 1e-6, "{a} {b}");
+        }
+    }
+
     #[test]
     fn one_class_is_an_error() {
         let mut data = Examples::new(1);
