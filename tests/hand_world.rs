@@ -1,6 +1,6 @@
 //! The grasp world: simulated poses vs FK, guarded approaches, closing, determinism, lift.
 
-use preshape::hand::{Approach, Fingertips, HandModel, HandParams, Placement, SensedContact};
+use preshape::hand::{Approach, Fingertips, HandModel, HandParams, LiftHold, Placement, SensedContact};
 use preshape::object::{Category, CrossSection, ObjectSpec};
 use preshape::rng::{stream, Stage};
 use preshape::world::GraspWorld;
@@ -288,11 +288,12 @@ fn every_sampled_object_is_touched_by_two_and_three_finger_preshapes() {
 }
 
 /// A cube gripped by two fingers 3 mm beside its centre of mass, lifted with μ_sim = 0.8.
-fn offset_lift(patch_radius: f64) -> preshape::world::LiftOutcome {
+fn offset_lift(patch_radius: f64, hold: LiftHold) -> preshape::world::LiftOutcome {
     let p = HandParams {
         fingertip_friction: 0.8,
         sensor_noise: false,
         spin_patch_radius: patch_radius,
+        lift_hold: hold,
         ..HandParams::default()
     };
     antipodal_lift(&square(0.05, 0.0, [0.0, 0.003]), &p, 2.0)
@@ -302,15 +303,19 @@ fn offset_lift(patch_radius: f64) -> preshape::world::LiftOutcome {
 fn soft_fingertips_stop_the_swing_that_point_contacts_allow() {
     // The load's moment about the contact axis: m (g + a) · 3 mm ≈ 1.6 N · 3 mm = 4.9 mN·m at
     // the lift's peak. Two 3 mm patches resist 2 · (3π/16) · 0.8 · 3 mm · 2 N = 5.7 mN·m, so
-    // the cube stays put; point contacts resist nothing, and the cube swings until its centre
-    // of mass hangs under the axis (90°). Held either way, as the prediction says.
-    let soft = offset_lift(0.003);
-    let point = offset_lift(0.0);
-    assert!(soft.rotation < 5f64.to_radians(), "soft: {soft:?}");
-    assert!(point.rotation > 45f64.to_radians(), "point: {point:?}");
-    for l in [&soft, &point] {
-        assert!(l.held, "{l:?}");
-        let mu = preshape::experiment::episode::predicted_lift_friction(l).expect("feasible");
-        assert!(mu < 0.8, "{mu} {l:?}");
-    }
+    // the cube stays put: held rigidly, as the rigid balance predicts. Point contacts resist
+    // nothing, and the cube swings until its centre of mass hangs under the axis (90°): not
+    // held rigidly, and no friction could hold it so; held if swinging counts, as the swung
+    // balance predicts.
+    let soft = offset_lift(0.003, LiftHold::Rigid);
+    assert!(soft.rotation < 5f64.to_radians() && soft.held, "soft: {soft:?}");
+    let mu = preshape::experiment::episode::predicted_lift_friction(&soft).expect("feasible");
+    assert!(mu < 0.8, "{mu} {soft:?}");
+    let point = offset_lift(0.0, LiftHold::Rigid);
+    assert!(point.rotation > 45f64.to_radians() && !point.held, "point: {point:?}");
+    assert_eq!(preshape::experiment::episode::predicted_lift_friction(&point), None, "{point:?}");
+    let swinging = offset_lift(0.0, LiftHold::Swing);
+    assert!(swinging.rotation > 45f64.to_radians() && swinging.held, "swing: {swinging:?}");
+    let mu = preshape::experiment::episode::predicted_lift_friction(&swinging).expect("feasible");
+    assert!(mu < 0.8, "{mu} {swinging:?}");
 }

@@ -3,7 +3,7 @@
 //! squeezes and no load, and a property test of the returned forces.
 
 use preshape::hand::SensedContact;
-use preshape::haptics::lift_friction::{lift_friction, LiftContact, LiftFriction};
+use preshape::haptics::lift_friction::{lift_friction, rigid_lift_friction, LiftContact, LiftFriction};
 use preshape::haptics::mu0::{mu0, RESIDUAL_TOL};
 use preshape::haptics::wrench::{GraspWrench, LENGTH_FLOOR};
 use preshape::world::lift_profile::lift_peak_acceleration;
@@ -282,4 +282,32 @@ fn soft_antipodal_pair_swings_unless_spin_holds_it() {
             assert!(r.axis.is_some(), "d {d}: {r:?}");
         }
     }
+}
+
+/// The same pair held rigidly (the lift test's default, `LiftHold::Rigid`): the spins must carry
+/// the axial moment, μ = max(W / (2 f), d W / (2 ρ f)); with point contacts only a COM on the
+/// axis can be held so, and any offset makes it infeasible.
+#[test]
+fn held_rigidly_the_spins_must_carry_the_axial_moment() {
+    let (f, w, a, rho) = (2.0, 1.4, 0.025, 0.0018);
+    let soft = |p, n| LiftContact { spin_radius: rho, ..lc(p, n, f) };
+    let cs = [soft([-a, 0.0, 0.0], [1.0, 0.0, 0.0]), soft([a, 0.0, 0.0], [-1.0, 0.0, 0.0])];
+    for d in [0.0, 0.001, 0.005, 0.02] {
+        let r = rigid_lift_friction(&cs, [0.0, d, 0.0], up(w));
+        assert_mu(&r, (w / (2.0 * f)).max(d * w / (2.0 * rho * f)));
+        assert!(r.axis.is_none(), "d {d}: {r:?}");
+        let swung = lift_friction(&cs, [0.0, d, 0.0], up(w)).value.unwrap_or(f64::INFINITY);
+        assert!(r.value.unwrap_or(f64::INFINITY) >= swung - 1e-9, "d {d}");
+    }
+    let point = [lc([-a, 0.0, 0.0], [1.0, 0.0, 0.0], f), lc([a, 0.0, 0.0], [-1.0, 0.0, 0.0], f)];
+    assert_mu(&rigid_lift_friction(&point, [0.0, 0.0, 0.0], up(w)), w / (2.0 * f));
+    assert_eq!(rigid_lift_friction(&point, [0.0, 0.005, 0.0], up(w)).value, None);
+    // Three contacts are never collinear: the same balance either way.
+    let tri: Vec<LiftContact> = (0..3)
+        .map(|k| {
+            let t = k as f64 * std::f64::consts::TAU / 3.0;
+            soft([a * t.cos(), a * t.sin(), 0.0], [-t.cos(), -t.sin(), 0.0])
+        })
+        .collect();
+    assert_eq!(rigid_lift_friction(&tri, [0.001, 0.0, 0.0], up(w)), lift_friction(&tri, [0.001, 0.0, 0.0], up(w)));
 }

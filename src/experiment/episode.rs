@@ -8,8 +8,8 @@ use std::time::Instant;
 use image::GrayImage;
 
 use crate::cue::{Decision, GraspObservation, Preshape, View};
-use crate::hand::{HandError, HandModel};
-use crate::haptics::{lift_friction, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact};
+use crate::hand::{HandError, HandModel, LiftHold};
+use crate::haptics::{lift_friction, rigid_lift_friction, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact};
 use crate::learn::FingerClass;
 use crate::object::{GroundTruth, ObjectSpec};
 use crate::render::Renderer;
@@ -152,12 +152,18 @@ fn ms_since(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-/// `mu_lift` of a lift test: [`lift_friction()`] of its grip contacts (commanded normal forces)
-/// about the object's centre of mass, against its load; `None` when no friction suffices.
+/// `mu_lift` of a lift test: the least friction with which its grip contacts (commanded normal
+/// forces) hold the object against its load, about its centre of mass — rigidly
+/// ([`rigid_lift_friction()`]) or, under `LiftHold::Swing`, possibly after swinging
+/// ([`lift_friction()`]); `None` when no friction suffices.
 pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
     let contacts: Vec<LiftContact> =
         lift.grip.iter().map(|c| LiftContact { spin_radius: lift.spin_radius, ..LiftContact::from(c) }).collect();
-    lift_friction(&contacts, lift.center_of_mass, lift.load).value
+    let solve = match lift.hold {
+        LiftHold::Rigid => rigid_lift_friction,
+        LiftHold::Swing => lift_friction,
+    };
+    solve(&contacts, lift.center_of_mass, lift.load).value
 }
 
 impl<'a> Pipeline<'a> {

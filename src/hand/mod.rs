@@ -15,4 +15,4 @@ pub use contact::{FingerId, HandLink, LinkContact, SensedContact, THUMB};
 pub use fingertips::{Approach, Fingertips, MotionError, Placement};
 pub use kinematics::{FingerGeometry, FingerJoints};
 pub use model::{HandError, HandModel, NUM_FINGERS};
-pub use params::HandParams;
+pub use params::{HandParams, LiftHold};

@@ -125,10 +125,34 @@ pub struct HandParams {
     /// read 35 mm/s and up (5th percentile), a slip at the lift's acceleration peak that stops
     /// again after 1–2 mm shows only here, not in `max_slip`.
     pub max_sliding_speed: f64,
+    /// Lift test: what counts as holding the object, and so what `mu_lift` predicts
+    /// ([`LiftHold`]; `"rigid"` by default, `"swing"` the earlier, laxer rule).
+    pub lift_hold: LiftHold,
+    /// Lift test with `lift_hold = "rigid"`: the largest rotation of the object in the grip
+    /// (degrees) that still counts as held. 5° by measurement (piater2001 and default, seed 1,
+    /// μ_sim 0.15–0.8): objects held rigidly tilt 0–4° in the compliant grip at the lift's peak,
+    /// two-finger grasps whose spin friction cannot carry the axial moment swing 40–150°.
+    pub max_lift_rotation_deg: f64,
     /// Radius a (m) of a fingertip's contact patch, which resists spin about the contact normal
     /// up to (3π/16) μ a f_n (soft-finger friction, `world::spin_friction`; 0 = point contacts).
     /// 3 mm is a soft elastomer pad on the 8 mm fingertip at the 2 N grip (Hertz, E ≈ 0.35 MPa).
     pub spin_patch_radius: f64,
+}
+
+/// What the lift test counts as holding the object (`hand.lift_hold`), and so which balance
+/// `mu_lift` solves (docs/lift_friction.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LiftHold {
+    /// The object is carried where it is in the grip (the default, the usual meaning of a
+    /// stable grasp): it must also turn less than `max_lift_rotation_deg`, and `mu_lift` is the
+    /// least friction with which the contacts, spin moments included, hold it rigidly.
+    #[default]
+    Rigid,
+    /// A two-finger grasp may also hold by swinging about its contact axis until the centre of
+    /// mass hangs below it: the rotation is not checked, and `mu_lift` is the smaller μ of the
+    /// rigid and the swung balance.
+    Swing,
 }
 
 impl Default for HandParams {
@@ -173,6 +197,8 @@ impl Default for HandParams {
             grip_motor_damping: 0.002,
             max_slip: 0.002,
             max_sliding_speed: 0.02,
+            lift_hold: LiftHold::Rigid,
+            max_lift_rotation_deg: 5.0,
             spin_patch_radius: 0.003,
         }
     }
@@ -225,6 +251,7 @@ impl Validate for HandParams {
         check_range("grip_motor_damping", self.grip_motor_damping, 0.0, 10.0)?;
         check_range("max_slip", self.max_slip, 1e-5, 0.1)?;
         check_range("max_sliding_speed", self.max_sliding_speed, 1e-4, 10.0)?;
+        check_range("max_lift_rotation_deg", self.max_lift_rotation_deg, 0.1, 90.0)?;
         check_range("spin_patch_radius", self.spin_patch_radius, 0.0, 0.02)
     }
 }

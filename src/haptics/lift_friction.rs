@@ -143,6 +143,28 @@ impl LiftFriction {
 /// is not positive, a negative spin radius or any non-finite input give
 /// `value: None`; never panics.
 pub fn lift_friction(contacts: &[LiftContact], center_of_mass: [f64; 3], required_force: [f64; 3]) -> LiftFriction {
+    solve(contacts, center_of_mass, required_force, true)
+}
+
+/// [`lift_friction`] of an object held where it is: the full moment balance about the centre
+/// of mass, also for collinear contacts, whose axial moment only spin moments can then carry
+/// (`LiftHold::Rigid`, the lift test's default: an object that swings in the grip is not held).
+/// Never below [`lift_friction`]'s value.
+pub fn rigid_lift_friction(
+    contacts: &[LiftContact],
+    center_of_mass: [f64; 3],
+    required_force: [f64; 3],
+) -> LiftFriction {
+    solve(contacts, center_of_mass, required_force, false)
+}
+
+/// [`lift_friction`] (`may_swing`) or [`rigid_lift_friction`].
+fn solve(
+    contacts: &[LiftContact],
+    center_of_mass: [f64; 3],
+    required_force: [f64; 3],
+    may_swing: bool,
+) -> LiftFriction {
     let k = contacts.len();
     let none = || LiftFriction::none(k, center_of_mass);
     let finite = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
@@ -166,7 +188,7 @@ pub fn lift_friction(contacts: &[LiftContact], center_of_mass: [f64; 3], require
     let Some((swung, axis)) = balance_point(&ps, com, &force) else {
         return none();
     };
-    let Some(a) = axis else {
+    let Some(a) = axis.filter(|_| may_swing) else {
         return balance(&cs, com, &force, None).unwrap_or_else(none);
     };
     let hanging = balance(&cs, swung, &force, Some(a));
@@ -328,57 +350,5 @@ fn balance_point(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn antipodal(f: f64) -> Vec<LiftContact> {
-        vec![
-            LiftContact { position: [-0.02, 0.0, 0.0], normal: [1.0, 0.0, 0.0], normal_force: f, spin_radius: 0.0 },
-            LiftContact { position: [0.02, 0.0, 0.0], normal: [-1.0, 0.0, 0.0], normal_force: f, spin_radius: 0.0 },
-        ]
-    }
-
-    #[test]
-    fn degenerate_input_is_none_without_panic() {
-        let one = &antipodal(1.0)[..1];
-        assert_eq!(lift_friction(one, [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        assert_eq!(lift_friction(&[], [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        let mut cs = antipodal(1.0);
-        cs[1].normal_force = 0.0;
-        assert_eq!(lift_friction(&cs, [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        cs[1].normal_force = -1.0;
-        assert_eq!(lift_friction(&cs, [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        let mut cs = antipodal(1.0);
-        cs[0].position[2] = f64::NAN;
-        assert_eq!(lift_friction(&cs, [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        let mut cs = antipodal(1.0);
-        cs[0].normal = [0.0; 3];
-        assert_eq!(lift_friction(&cs, [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        cs[0].normal = [f64::INFINITY, 0.0, 0.0];
-        assert_eq!(lift_friction(&cs, [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        cs[0].normal = [1.0, 0.0, 0.0];
-        cs[0].normal_force = f64::NAN;
-        assert_eq!(lift_friction(&cs, [0.0; 3], [0.0, 0.0, 1.0]).value, None);
-        let cs = antipodal(1.0);
-        assert_eq!(lift_friction(&cs, [f64::NAN; 3], [0.0, 0.0, 1.0]).value, None);
-        assert_eq!(lift_friction(&cs, [0.0; 3], [0.0, f64::INFINITY, 1.0]).value, None);
-        // Two fingers on the same point are one contact.
-        let mut cs = antipodal(1.0);
-        cs[1].position = cs[0].position;
-        let r = lift_friction(&cs, [0.0; 3], [0.0, 0.0, 1.0]);
-        assert_eq!(r.value, None);
-        assert_eq!(r.tangential.len(), 2);
-    }
-
-    #[test]
-    fn two_contacts_on_one_face_are_infeasible() {
-        // Both normals +x: the net 2 N push cannot be cancelled by friction ⊥ x.
-        let cs = [
-            LiftContact { position: [-0.02, -0.01, 0.0], normal: [1.0, 0.0, 0.0], normal_force: 1.0, spin_radius: 0.0 },
-            LiftContact { position: [-0.02, 0.01, 0.0], normal: [1.0, 0.0, 0.0], normal_force: 1.0, spin_radius: 0.0 },
-        ];
-        let r = lift_friction(&cs, [0.0; 3], [0.0, 0.0, 0.5]);
-        assert_eq!(r.value, None);
-        assert!((r.residual - 2.0).abs() < 1e-9, "{r:?}");
-    }
-}
+#[path = "lift_friction_tests.rs"]
+mod tests;

@@ -16,7 +16,7 @@ pub mod wrench;
 pub use controller::run_grasp;
 pub use finger_set::FingerSet;
 pub use geometric_hand::{GeometricHand, GeometricHandParams};
-pub use lift_friction::{lift_friction, LiftContact, LiftFriction};
+pub use lift_friction::{lift_friction, rigid_lift_friction, LiftContact, LiftFriction};
 pub use mu0::{mu0, Mu0};
 pub use orientation::hand_orientation;
 pub use outcome::{GraspPlan, HapticOutcome, HapticStatus, ProbeRecord};

@@ -79,6 +79,7 @@ const UNITS: &[(&str, &str)] = &[
     ("hand.grip_motor_damping", "N·m·s/rad"),
     ("hand.max_slip", "m"),
     ("hand.max_sliding_speed", "m/s"),
+    ("hand.max_lift_rotation_deg", "degrees"),
     ("hand.spin_patch_radius", "m"),
     ("arm.open_radius", "m"),
     ("arm.grip_force", "N"),

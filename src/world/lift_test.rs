@@ -12,7 +12,7 @@ use super::sliding::{ContactPoses, SlidingMeter};
 use super::spin_friction::spin_radius;
 use super::PalmPose;
 use crate::hand::sensor::normalize;
-use crate::hand::{FingerId, SensedContact, NUM_FINGERS};
+use crate::hand::{FingerId, LiftHold, SensedContact, NUM_FINGERS};
 
 /// A gripping finger: its id, palm-frame anchor, palm-frame inward normal and force at the start.
 type Grip = (FingerId, [f64; 3], [f64; 3], f64);
@@ -20,8 +20,9 @@ type Grip = (FingerId, [f64; 3], [f64; 3], f64);
 /// Result of the lift test (docs/algorithms.md §4) and what predicting it needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LiftOutcome {
-    /// The object rose with the hand (by more than half the lift), slipped less than `max_slip`
-    /// and never slid faster than `max_sliding_speed`: held without sliding, what `mu_lift` predicts.
+    /// The object rose with the hand (by more than half the lift), slipped less than `max_slip`,
+    /// never slid faster than `max_sliding_speed` and, under `LiftHold::Rigid`, turned in the
+    /// grip by less than `max_lift_rotation_deg`: held, what `mu_lift` predicts.
     pub held: bool,
     /// How far the object rose (m).
     pub rise: f64,
@@ -49,6 +50,8 @@ pub struct LiftOutcome {
     /// The fingertips' spin radius ρ (m) in this world: each resists a moment about its
     /// normal up to μ ρ f_n (`spin_friction`; 0 for point contacts).
     pub spin_radius: f64,
+    /// What counted as holding (`hand.lift_hold`), so which balance predicts it.
+    pub hold: LiftHold,
 }
 
 impl GraspWorld {
@@ -113,6 +116,7 @@ impl GraspWorld {
             center_of_mass,
             load,
             spin_radius: spin_radius(p.spin_patch_radius),
+            hold: p.lift_hold,
         };
         if !outcome.grip.is_empty() {
             self.raise_and_hold(&grip, grip_force, &mut outcome);
@@ -207,7 +211,7 @@ impl GraspWorld {
         outcome.sliding_speed = sliding.fastest();
         // The palm only translates, so the object's own rotation is its rotation in the hand.
         outcome.rotation = pose1.rotation.angle_between(pose0.rotation) as f64;
-        outcome.held = self.is_held(outcome.rise, outcome.slip, outcome.sliding_speed);
+        outcome.held = self.is_held(outcome.rise, outcome.slip, outcome.sliding_speed, outcome.rotation);
     }
 
     /// How far the centre of mass `com` (world, at lift start) has risen and how far the grip
@@ -218,10 +222,12 @@ impl GraspWorld {
     }
 
     /// The lift's verdict: the object rose by more than half the lift, slipped less than
-    /// `max_slip` and never slid faster than `max_sliding_speed`.
-    fn is_held(&self, rise: f64, slip: f64, sliding_speed: f64) -> bool {
+    /// `max_slip`, never slid faster than `max_sliding_speed` and, when it must be held rigidly
+    /// (`LiftHold::Rigid`), turned in the grip by less than `max_lift_rotation_deg` (`rotation`, rad).
+    fn is_held(&self, rise: f64, slip: f64, sliding_speed: f64, rotation: f64) -> bool {
         let p = &self.params;
-        rise > 0.5 * p.lift_height && slip < p.max_slip && sliding_speed < p.max_sliding_speed
+        let still = p.lift_hold == LiftHold::Swing || rotation < p.max_lift_rotation_deg.to_radians();
+        rise > 0.5 * p.lift_height && slip < p.max_slip && sliding_speed < p.max_sliding_speed && still
     }
 
     /// Whether a hold with `remaining` steps left is sure to end held (`lift_exit`): the object
@@ -237,8 +243,10 @@ impl GraspWorld {
         remaining: usize,
     ) -> bool {
         let Some(drift) = rest.drift_at_rest() else { return false };
-        let (rise, slip) = self.rise_and_slip(pose0, &self.object_pose(), material, outcome.center_of_mass);
-        self.is_held(rise, slip + drift * remaining as f64 / REST_WINDOW as f64, sliding.fastest())
+        let pose = self.object_pose();
+        let (rise, slip) = self.rise_and_slip(pose0, &pose, material, outcome.center_of_mass);
+        let rotation = pose.rotation.angle_between(pose0.rotation) as f64;
+        self.is_held(rise, slip + drift * remaining as f64 / REST_WINDOW as f64, sliding.fastest(), rotation)
     }
 
     /// The largest slip in the grip at the object pose `pose`: the distance between each
