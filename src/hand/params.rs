@@ -267,5 +267,15 @@ mod tests {
         assert_eq!(p.validate().unwrap_err().key, "dt");
         let p = HandParams { touch_force: -1.0, ..HandParams::default() };
         assert_eq!(p.validate().unwrap_err().key, "touch_force");
+        let p = HandParams { max_lift_rotation_deg: 0.0, ..HandParams::default() };
+        assert_eq!(p.validate().unwrap_err().key, "max_lift_rotation_deg");
+    }
+
+    #[test]
+    fn the_lift_hold_rule_reads_as_a_lowercase_word() {
+        let p: HandParams = toml::from_str("lift_hold = \"swing\"").expect("parses");
+        assert_eq!(p.lift_hold, LiftHold::Swing);
+        assert_eq!(HandParams::default().lift_hold, LiftHold::Rigid);
+        assert!(toml::from_str::<HandParams>("lift_hold = \"wobble\"").is_err());
     }
 }

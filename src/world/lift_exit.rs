@@ -5,8 +5,8 @@
 //! longer change. A lift holds once, well into the hold, the object has been at rest in the
 //! grip for a whole window: after the raise the palm stands still and the grip commands are
 //! constant, so a grasp in static equilibrium stays in it, and the only change left is the
-//! solver's creep, bounded here by the drift seen over the window and extrapolated to the end
-//! of the hold. Both rules are checked against the full hold (`tests/lift_early_exit.rs`).
+//! solver's creep, bounded here by the drift and turn seen over the window and extrapolated
+//! to the end of the hold. Both rules are checked against the full hold (`tests/lift_early_exit.rs`).
 
 use std::collections::VecDeque;
 
@@ -38,10 +38,10 @@ impl RestDetector {
         }
     }
 
-    /// The object's drift in the grip over the last [`REST_WINDOW`] steps (m), when it was at
-    /// rest there (drift ≤ [`REST_SHIFT`], turn ≤ [`REST_TURN`]); `None` before a whole window
-    /// or while it still moves.
-    pub fn drift_at_rest(&self) -> Option<f64> {
+    /// The object's drift (m) and turn (rad) in the grip over the last [`REST_WINDOW`] steps,
+    /// when it was at rest there (drift ≤ [`REST_SHIFT`], turn ≤ [`REST_TURN`]); `None` before
+    /// a whole window or while it still moves.
+    pub fn drift_at_rest(&self) -> Option<(f64, f64)> {
         if self.history.len() <= REST_WINDOW {
             return None;
         }
@@ -49,7 +49,7 @@ impl RestDetector {
         // Every point of the object moves with the palm at rest: compare its centre and turn.
         let shift = ((pose1.translation - palm1) - (pose0.translation - palm0)).length() as f64;
         let turn = pose1.rotation.angle_between(pose0.rotation) as f64;
-        (shift <= REST_SHIFT && turn <= REST_TURN).then_some(shift)
+        (shift <= REST_SHIFT && turn <= REST_TURN).then_some((shift, turn))
     }
 }
 
@@ -66,7 +66,7 @@ mod tests {
             assert!(rest.drift_at_rest().is_none());
             rest.record(Pose::from_parts(palm + Vector::new(0.01, 0.0, 0.0), Rotation::IDENTITY), palm);
         }
-        assert!(rest.drift_at_rest().is_some_and(|d| d < 1e-6));
+        assert!(rest.drift_at_rest().is_some_and(|(d, t)| d < 1e-6 && t < 1e-6));
         // Sliding 10 mm/s relative to the palm (0.02 mm per 2 ms step) is not rest.
         let mut sliding = RestDetector::default();
         for k in 0..=REST_WINDOW {

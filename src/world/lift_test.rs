@@ -231,8 +231,9 @@ impl GraspWorld {
     }
 
     /// Whether a hold with `remaining` steps left is sure to end held (`lift_exit`): the object
-    /// has rested in the grip for a whole window, has risen, and its slip, with the window's
-    /// drift extrapolated to the end, stays under `max_slip`, its sliding under `max_sliding_speed`.
+    /// has rested in the grip for a whole window, has risen, and its slip and rotation, with the
+    /// window's drift and turn extrapolated to the end, stay under `max_slip` and
+    /// `max_lift_rotation_deg`, its sliding under `max_sliding_speed`.
     fn hold_is_decided(
         &self,
         rest: &RestDetector,
@@ -242,11 +243,12 @@ impl GraspWorld {
         outcome: &LiftOutcome,
         remaining: usize,
     ) -> bool {
-        let Some(drift) = rest.drift_at_rest() else { return false };
+        let Some((drift, turn)) = rest.drift_at_rest() else { return false };
         let pose = self.object_pose();
         let (rise, slip) = self.rise_and_slip(pose0, &pose, material, outcome.center_of_mass);
         let rotation = pose.rotation.angle_between(pose0.rotation) as f64;
-        self.is_held(rise, slip + drift * remaining as f64 / REST_WINDOW as f64, sliding.fastest(), rotation)
+        let windows = remaining as f64 / REST_WINDOW as f64;
+        self.is_held(rise, slip + drift * windows, sliding.fastest(), rotation + turn * windows)
     }
 
     /// The largest slip in the grip at the object pose `pose`: the distance between each
