@@ -266,14 +266,19 @@ proptest! {
     }
 }
 
+/// Soft contacts on ±`a` along x, facing each other, with normal force `f` and spin radius `rho`.
+fn soft_pair(f: f64, a: f64, rho: f64) -> [LiftContact; 2] {
+    let soft = |p, n| LiftContact { spin_radius: rho, ..lc(p, n, f) };
+    [soft([-a, 0.0, 0.0], [1.0, 0.0, 0.0]), soft([a, 0.0, 0.0], [-1.0, 0.0, 0.0])]
+}
+
 /// Soft contacts: an antipodal pair on ±x with the COM beside the axis (y = d). Held where
 /// it is, the axial moment d·W needs spins of d·W/2 each, σ = d W / (2 ρ f); swung under the
 /// axis it needs only the point-contact W / (2 f). The answer is the smaller: the swing.
 #[test]
 fn soft_antipodal_pair_swings_unless_spin_holds_it() {
-    let (f, w, a, rho) = (2.0, 1.4, 0.025, 0.0018);
-    let soft = |p, n| LiftContact { spin_radius: rho, ..lc(p, n, f) };
-    let cs = [soft([-a, 0.0, 0.0], [1.0, 0.0, 0.0]), soft([a, 0.0, 0.0], [-1.0, 0.0, 0.0])];
+    let (f, w, rho) = (2.0, 1.4, 0.0018);
+    let cs = soft_pair(f, 0.025, rho);
     for d in [0.0, 0.001, 0.005, 0.02] {
         let r = lift_friction(&cs, [0.0, d, 0.0], up(w));
         let rigid = (w / (2.0 * f)).max(d * w / (2.0 * rho * f));
@@ -291,7 +296,7 @@ fn soft_antipodal_pair_swings_unless_spin_holds_it() {
 fn held_rigidly_the_spins_must_carry_the_axial_moment() {
     let (f, w, a, rho) = (2.0, 1.4, 0.025, 0.0018);
     let soft = |p, n| LiftContact { spin_radius: rho, ..lc(p, n, f) };
-    let cs = [soft([-a, 0.0, 0.0], [1.0, 0.0, 0.0]), soft([a, 0.0, 0.0], [-1.0, 0.0, 0.0])];
+    let cs = soft_pair(f, a, rho);
     for d in [0.0, 0.001, 0.005, 0.02] {
         let r = rigid_lift_friction(&cs, [0.0, d, 0.0], up(w));
         assert_mu(&r, (w / (2.0 * f)).max(d * w / (2.0 * rho * f)));
