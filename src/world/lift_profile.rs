@@ -22,6 +22,30 @@ pub fn lift_peak_acceleration(height: f64, time: f64) -> f64 {
     10.0 / 3f64.sqrt() * height / (time * time)
 }
 
+/// The largest upward acceleration (m/s²) of a body of mass `mass` that follows the lift of
+/// `height` in `time` through a linear spring `stiffness` (N/m) and damper `damping` (N·s/m),
+/// starting at rest: m ẍ = k (z − x) + c (ż − ẋ), z the palm's [`lift_profile`]. The grip's
+/// compliance makes the object overshoot the palm's own peak ([`lift_peak_acceleration`]).
+/// Integrated semi-implicitly at 1/4000 of the lift time, over the lift and as long again.
+pub fn follower_peak_acceleration(height: f64, time: f64, mass: f64, stiffness: f64, damping: f64) -> f64 {
+    let n = 4000usize;
+    let dt = time / n as f64;
+    let palm = |t: f64| {
+        let s = (t / time).clamp(0.0, 1.0);
+        let v = if t < time { height / time * 30.0 * s * s * (1.0 - s) * (1.0 - s) } else { 0.0 };
+        (height * lift_profile(s), v)
+    };
+    let (mut x, mut v, mut peak) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..2 * n {
+        let (z, vz) = palm(k as f64 * dt);
+        let a = (stiffness * (z - x) + damping * (vz - v)) / mass;
+        peak = peak.max(a);
+        v += a * dt;
+        x += v * dt;
+    }
+    peak
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -40,5 +64,21 @@ mod tests {
         let peak = (1..n as i64).map(|k| (z(k + 1) - 2.0 * z(k) + z(k - 1)) / (dt * dt)).fold(0.0, f64::max);
         assert!((peak / a - 1.0).abs() < 1e-3, "{peak} vs {a}");
         assert!(z(1) / h < 1e-4 && (lift_profile(1.0) - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_stiff_grip_follows_the_palm_and_a_compliant_one_overshoots_it() {
+        let a = lift_peak_acceleration(0.05, 0.15);
+        // Critically damped at 1,000 rad/s: the object follows the palm to within 1 %.
+        let (m, w) = (0.075, 1000.0);
+        let stiff = follower_peak_acceleration(0.05, 0.15, m, m * w * w, 2.0 * m * w);
+        assert!((stiff / a - 1.0).abs() < 0.01, "{stiff} vs {a}");
+        // Two fingers of the default grip (2 × 1,000 N/m, 2 × 4 N·s/m) on a 75 g cube: it lags
+        // and then overshoots, by 17 % (the simulated lift overshoots more, to about 17 m/s²).
+        let grip = follower_peak_acceleration(0.05, 0.15, m, 2000.0, 8.0);
+        assert!((grip / a - 1.168).abs() < 0.005, "{grip} vs {a}");
+        // Linear: twice the height, twice the acceleration.
+        let twice = follower_peak_acceleration(0.1, 0.15, m, 2000.0, 8.0);
+        assert!((twice / grip - 2.0).abs() < 1e-9, "{twice} vs {grip}");
     }
 }

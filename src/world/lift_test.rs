@@ -6,7 +6,7 @@ use rapier3d::math::{Pose, Vector};
 
 use super::grasp_world::GraspWorld;
 use super::lift_exit::{RestDetector, REST_WINDOW};
-use super::lift_profile::{lift_peak_acceleration, lift_profile};
+use super::lift_profile::{follower_peak_acceleration, lift_profile};
 use super::physical_hand::{dist, v3, GRAVITY};
 use super::sliding::{ContactPoses, SlidingMeter};
 use super::spin_friction::spin_radius;
@@ -44,8 +44,10 @@ pub struct LiftOutcome {
     pub grip: Vec<SensedContact>,
     /// The object's centre of mass at lift start (world, m).
     pub center_of_mass: [f64; 3],
-    /// The net force the grip must exert on the object at the lift's peak acceleration (N,
-    /// world): m (g + a_peak) upward, a_peak = (10/√3) h / T² of the minimum-jerk profile.
+    /// The net force the grip must exert on the object at its peak acceleration (N, world):
+    /// m (g + a) upward, a the peak of an object following the minimum-jerk lift through the
+    /// grip's commanded tangential stiffness and damping, n K_t and n C_t for n gripping
+    /// fingers (`lift_profile::follower_peak_acceleration`; above the palm's (10/√3) h / T²).
     pub load: [f64; 3],
     /// The fingertips' spin radius ρ (m) in this world: each resists a moment about its
     /// normal up to μ ρ f_n (`spin_friction`; 0 for point contacts).
@@ -102,7 +104,11 @@ impl GraspWorld {
             .map(|c| SensedContact { force: grip_force, ..c })
             .collect();
         let (center_of_mass, mass) = self.object_mass_properties();
-        let peak = lift_peak_acceleration(p.lift_height, p.lift_time);
+        // The grip holds the object through each finger's commanded tangential stiffness and
+        // damping (`grip_step`); the vertical load is tangential at every gripping contact.
+        let n = contacts.len() as f64;
+        let (k, c) = (n * p.grip_tangential_stiffness, n * p.grip_tangential_damping);
+        let peak = follower_peak_acceleration(p.lift_height, p.lift_time, mass, k, c);
         let load = [0.0, 0.0, mass * (GRAVITY + peak)];
         let mut outcome = LiftOutcome {
             held: false,
