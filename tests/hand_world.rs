@@ -319,3 +319,17 @@ fn soft_fingertips_stop_the_swing_that_point_contacts_allow() {
     let mu = preshape::experiment::episode::predicted_lift_friction(&swinging).expect("feasible");
     assert!(mu < 0.8, "{mu} {swinging:?}");
 }
+
+#[test]
+fn a_stuck_fingertip_patch_does_not_creep() {
+    // The cube's centre of mass 2 mm beside the contact axis: the load's moment about it,
+    // m (g + a) · 2 mm ≈ 4 mN·m even at the lift's peak, is 70 % of what the two 3 mm patches
+    // resist (5.7 mN·m), so they never slide in rotation, and the cube turns only as far as
+    // the compliant grip tilts (0.49° measured). A patch that only cancelled the spin it read
+    // let gravity's moment turn the cube by moment·dt²/I every step: 1.32° over the full hold.
+    let p =
+        HandParams { fingertip_friction: 0.8, sensor_noise: false, lift_early_exit: false, ..HandParams::default() };
+    let lift = antipodal_lift(&square(0.05, 0.0, [0.0, 0.002]), &p, 2.0);
+    assert!(lift.held, "{lift:?}");
+    assert!(lift.rotation < 0.8f64.to_radians(), "turned {:.2}°: {lift:?}", lift.rotation.to_degrees());
+}

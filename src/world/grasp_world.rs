@@ -30,10 +30,9 @@
 //!
 //! Friction (docs/algorithms.md §4 lift test): the fingertips (and phalanges) have friction
 //! μ_sim = `HandParams::fingertip_friction` with `CoefficientCombineRule::Min`, the table
-//! 0.5 with `Min`, and the object `OBJECT_FRICTION` (higher than any allowed μ_sim) with
-//! the default rule, so the effective fingertip–object friction is exactly μ_sim and the
-//! table–object friction exactly 0.5. The Coulomb friction model is used (multibodies
-//! always use it).
+//! 0.5 with `Min`, and the object `OBJECT_FRICTION` (higher than any allowed μ_sim) with the
+//! default rule, so the effective fingertip–object friction is exactly μ_sim and the
+//! table–object friction exactly 0.5; Coulomb friction (multibodies always use it).
 
 use rapier3d::dynamics::{JointAxis, MotorModel, MultibodyJointHandle, RigidBodyHandle};
 use rapier3d::geometry::ColliderHandle;
@@ -67,6 +66,8 @@ pub struct GraspWorld {
     pub(super) object: RigidBodyHandle,
     pub(crate) object_collider: ColliderHandle,
     pub(super) tips: [ColliderHandle; NUM_FINGERS],
+    /// Each fingertip patch's twist about its normal since it last stuck (rad; `spin_friction`).
+    pub(super) spin_twist: [f64; NUM_FINGERS],
     /// Every other hand collider (palm, phalanges) with the link it belongs to.
     pub(super) link_colliders: Vec<(HandLink, ColliderHandle)>,
     /// The force (N) each of `link_colliders` exerts on the object after the last step, if touching.
@@ -135,6 +136,7 @@ impl GraspWorld {
             object: body,
             object_collider,
             tips: hand.tips,
+            spin_twist: [0.0; NUM_FINGERS],
             link_now: vec![None; hand.link_colliders.len()],
             link_event_of: vec![None; hand.link_colliders.len()],
             link_colliders: hand.link_colliders,

@@ -3,7 +3,7 @@
 //! before each step from last step's contact forces (docs/physics.md).
 
 use super::grasp_world::GraspWorld;
-use super::spin_friction::{apply_spin_friction, spin_radius};
+use super::spin_friction::{apply_spin_friction, relative_spin, spin_radius};
 use crate::hand::sensor::{add_noise, read_contact, read_link_contact};
 use crate::hand::{FingerId, LinkContact, SensedContact, NUM_FINGERS};
 
@@ -17,10 +17,17 @@ impl GraspWorld {
             return spun;
         }
         let (mu, dt) = (self.params.fingertip_friction, self.params.dt);
+        let contacts: [Option<SensedContact>; NUM_FINGERS] = std::array::from_fn(|i| self.exact_contact(i));
+        // Each patch's twist grows by the turn the last step integrated, read before any impulse.
+        for (i, c) in contacts.iter().enumerate() {
+            let spin = c.and_then(|c| relative_spin(&self.physics.bodies, self.object, self.tip_body(i), c.normal));
+            self.spin_twist[i] = spin.map_or(0.0, |w| self.spin_twist[i] + w * dt);
+        }
         for (i, s) in spun.iter_mut().enumerate() {
-            if let Some(c) = self.exact_contact(i) {
+            if let Some(c) = &contacts[i] {
                 let tip = self.tip_body(i);
-                *s = apply_spin_friction(&mut self.physics.bodies, self.object, tip, &c, mu, rho, dt);
+                let twist = &mut self.spin_twist[i];
+                *s = apply_spin_friction(&mut self.physics.bodies, self.object, tip, c, mu, rho, dt, twist);
             }
         }
         spun

@@ -35,10 +35,41 @@ pub fn spin_radius(patch_radius: f64) -> f64 {
     HERTZ_SPIN_FACTOR * patch_radius.max(0.0)
 }
 
+/// The fraction of a stuck patch's accumulated twist that one step's impulse turns back
+/// (`apply_spin_friction`). Under a steady moment the twist settles at (moment dt² / I) / β
+/// instead of growing; each of k contacts on one axis corrects the same twist, so k β < 2
+/// keeps the correction from overshooting (0.3: stable for up to six).
+pub const TWIST_CORRECTION: f64 = 0.3;
+
 /// Applies one step's spin friction at the fingertip `contact` between `object` and the
-/// fingertip link `tip`: a torque impulse on the object about the contact normal that opposes
-/// their relative spin, at most μ ρ f_n dt, and the reaction as a torque on the tip for this
-/// step. Returns whether a torque was put on `tip` (the caller resets it after the step).
+/// fingertip link `tip`: a torque impulse on the object about the contact normal that stops
+/// their relative spin and turns back a fraction [`TWIST_CORRECTION`] of the `twist` (rad) the
+/// stuck patch has accumulated, at most μ ρ f_n dt, and the reaction as a torque on the tip for
+/// this step. Returns whether a torque was put on `tip` (the caller resets it after the step).
+///
+/// `twist` is the patch's state: the relative turn about the normal since it last stuck, grown
+/// by the caller with [`relative_spin`] before any patch of this step acts (so each patch
+/// counts the turn the last step integrated, not what an earlier patch's impulse left), and
+/// restarted here at 0 when the impulse hits the capacity (the patch slides in rotation) or
+/// there is nothing to apply. Without it the
+/// patch would creep: the impulse cancels the spin that gravity's moment adds in one step, but
+/// rapier's step adds it again before integrating, so a held object would turn by moment·dt²/I
+/// every step however far the moment is below the capacity (several degrees over a lift test).
+/// The spin of `object` relative to `tip` about the unit `normal` (rad/s), `None` when a body
+/// is missing or the value is not finite.
+pub fn relative_spin(
+    bodies: &RigidBodySet,
+    object: RigidBodyHandle,
+    tip: RigidBodyHandle,
+    normal: [f64; 3],
+) -> Option<f64> {
+    let [x, y, z] = normal;
+    let norm = (x * x + y * y + z * z).sqrt();
+    let n = Vector::new((x / norm) as f32, (y / norm) as f32, (z / norm) as f32);
+    let spin = (bodies.get(object)?.angvel() - bodies.get(tip)?.angvel()).dot(n) as f64;
+    (norm > 0.0 && spin.is_finite()).then_some(spin)
+}
+
 pub fn apply_spin_friction(
     bodies: &mut RigidBodySet,
     object: RigidBodyHandle,
@@ -47,11 +78,13 @@ pub fn apply_spin_friction(
     friction: f64,
     spin_radius: f64,
     dt: f64,
+    twist: &mut f64,
 ) -> bool {
     let capacity = friction * spin_radius * contact.force * dt;
     let [x, y, z] = contact.normal;
     let norm = (x * x + y * y + z * z).sqrt();
     if !(capacity > 0.0 && norm > 0.0 && dt > 0.0) {
+        *twist = 0.0;
         return false;
     }
     let n = Vector::new((x / norm) as f32, (y / norm) as f32, (z / norm) as f32);
@@ -60,10 +93,16 @@ pub fn apply_spin_friction(
     let relative_spin = (body.angvel() - tip_spin).dot(n) as f64;
     let inverse_inertia = n.dot(body.mass_properties().effective_world_inv_inertia * n) as f64;
     if !(inverse_inertia > 0.0 && relative_spin.is_finite()) {
+        *twist = 0.0;
         return false;
     }
-    let impulse = (relative_spin / inverse_inertia).clamp(-capacity, capacity);
+    let wanted = (relative_spin + TWIST_CORRECTION * *twist / dt) / inverse_inertia;
+    let impulse = wanted.clamp(-capacity, capacity);
+    if impulse != wanted {
+        *twist = 0.0;
+    }
     body.apply_torque_impulse(-n * impulse as f32, true);
+
     match bodies.get_mut(tip) {
         Some(t) => {
             t.add_torque(n * (impulse / dt) as f32, true);
