@@ -27,7 +27,7 @@ impl GraspWorld {
             if let Some(c) = &contacts[i] {
                 let tip = self.tip_body(i);
                 let twist = &mut self.spin_twist[i];
-                *s = apply_spin_friction(&mut self.physics.bodies, self.object, tip, c, mu, rho, dt, twist);
+                *s = apply_spin_friction(&mut self.physics.bodies, self.object, tip, c, mu * rho, dt, twist);
             }
         }
         spun

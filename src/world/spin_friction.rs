@@ -41,20 +41,6 @@ pub fn spin_radius(patch_radius: f64) -> f64 {
 /// keeps the correction from overshooting (0.3: stable for up to six).
 pub const TWIST_CORRECTION: f64 = 0.3;
 
-/// Applies one step's spin friction at the fingertip `contact` between `object` and the
-/// fingertip link `tip`: a torque impulse on the object about the contact normal that stops
-/// their relative spin and turns back a fraction [`TWIST_CORRECTION`] of the `twist` (rad) the
-/// stuck patch has accumulated, at most μ ρ f_n dt, and the reaction as a torque on the tip for
-/// this step. Returns whether a torque was put on `tip` (the caller resets it after the step).
-///
-/// `twist` is the patch's state: the relative turn about the normal since it last stuck, grown
-/// by the caller with [`relative_spin`] before any patch of this step acts (so each patch
-/// counts the turn the last step integrated, not what an earlier patch's impulse left), and
-/// restarted here at 0 when the impulse hits the capacity (the patch slides in rotation) or
-/// there is nothing to apply. Without it the
-/// patch would creep: the impulse cancels the spin that gravity's moment adds in one step, but
-/// rapier's step adds it again before integrating, so a held object would turn by moment·dt²/I
-/// every step however far the moment is below the capacity (several degrees over a lift test).
 /// The spin of `object` relative to `tip` about the unit `normal` (rad/s), `None` when a body
 /// is missing or the value is not finite.
 pub fn relative_spin(
@@ -70,17 +56,30 @@ pub fn relative_spin(
     (norm > 0.0 && spin.is_finite()).then_some(spin)
 }
 
+/// Applies one step's spin friction at the fingertip `contact` between `object` and the
+/// fingertip link `tip`: a torque impulse on the object about the contact normal that stops
+/// their relative spin and turns back a fraction [`TWIST_CORRECTION`] of the `twist` (rad) the
+/// stuck patch has accumulated, at most μ ρ f_n dt (`moment_per_newton` = μ ρ, in m), and the
+/// reaction as a torque on the tip for this step. Returns whether a torque was put on `tip` (the caller resets it after the step).
+///
+/// `twist` is the patch's state: the relative turn about the normal since it last stuck, grown
+/// by the caller with [`relative_spin`] before any patch of this step acts (so each patch
+/// counts the turn the last step integrated, not what an earlier patch's impulse left), and
+/// restarted here at 0 when the impulse hits the capacity (the patch slides in rotation) or
+/// there is nothing to apply. Without it the patch would creep: the impulse cancels the spin
+/// that gravity's moment adds in one step, but rapier's step adds it again before integrating,
+/// so a held object would turn by moment·dt²/I every step however far the moment is below the
+/// capacity (several degrees over a lift test).
 pub fn apply_spin_friction(
     bodies: &mut RigidBodySet,
     object: RigidBodyHandle,
     tip: RigidBodyHandle,
     contact: &SensedContact,
-    friction: f64,
-    spin_radius: f64,
+    moment_per_newton: f64,
     dt: f64,
     twist: &mut f64,
 ) -> bool {
-    let capacity = friction * spin_radius * contact.force * dt;
+    let capacity = moment_per_newton * contact.force * dt;
     let [x, y, z] = contact.normal;
     let norm = (x * x + y * y + z * z).sqrt();
     if !(capacity > 0.0 && norm > 0.0 && dt > 0.0) {
