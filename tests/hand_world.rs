@@ -308,7 +308,7 @@ fn soft_fingertips_stop_the_swing_that_point_contacts_allow() {
     // held rigidly, and no friction could hold it so; held if swinging counts, as the swung
     // balance predicts.
     let soft = offset_lift(0.003, LiftHold::Rigid);
-    assert!(soft.rotation < 5f64.to_radians() && soft.held, "soft: {soft:?}");
+    assert!(soft.rotation < HandParams::default().max_lift_rotation_deg.to_radians() && soft.held, "soft: {soft:?}");
     let mu = preshape::experiment::episode::predicted_lift_friction(&soft).expect("feasible");
     assert!(mu < 0.8, "{mu} {soft:?}");
     let point = offset_lift(0.0, LiftHold::Rigid);

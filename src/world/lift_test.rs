@@ -5,7 +5,7 @@
 use rapier3d::math::{Pose, Vector};
 
 use super::grasp_world::GraspWorld;
-use super::lift_exit::{RestDetector, REST_WINDOW};
+use super::lift_exit::{RestDetector, REST_SHIFT, REST_TURN, REST_WINDOW};
 use super::lift_profile::{follower_peak_acceleration, lift_profile};
 use super::physical_hand::{dist, v3, GRAVITY};
 use super::sliding::{ContactPoses, SlidingMeter};
@@ -238,8 +238,10 @@ impl GraspWorld {
 
     /// Whether a hold with `remaining` steps left is sure to end held (`lift_exit`): the object
     /// has rested in the grip for a whole window, has risen, and its slip and rotation, with the
-    /// window's drift and turn extrapolated to the end, stay under `max_slip` and
-    /// `max_lift_rotation_deg`, its sliding under `max_sliding_speed`.
+    /// largest drift and turn that still count as rest (`REST_SHIFT`, `REST_TURN` per window)
+    /// extrapolated to the end, stay under `max_slip` and `max_lift_rotation_deg`, its sliding
+    /// under `max_sliding_speed`. (Extrapolating the window's own drift and turn ended one of
+    /// 1,000 checked holds at 3.07° that reached 3.64°: the creep need not stay at its rate.)
     fn hold_is_decided(
         &self,
         rest: &RestDetector,
@@ -249,12 +251,14 @@ impl GraspWorld {
         outcome: &LiftOutcome,
         remaining: usize,
     ) -> bool {
-        let Some((drift, turn)) = rest.drift_at_rest() else { return false };
+        if rest.drift_at_rest().is_none() {
+            return false;
+        }
         let pose = self.object_pose();
         let (rise, slip) = self.rise_and_slip(pose0, &pose, material, outcome.center_of_mass);
         let rotation = pose.rotation.angle_between(pose0.rotation) as f64;
         let windows = remaining as f64 / REST_WINDOW as f64;
-        self.is_held(rise, slip + drift * windows, sliding.fastest(), rotation + turn * windows)
+        self.is_held(rise, slip + REST_SHIFT * windows, sliding.fastest(), rotation + REST_TURN * windows)
     }
 
     /// The largest slip in the grip at the object pose `pose`: the distance between each
