@@ -5,8 +5,8 @@
 //! longer change. A lift holds once, well into the hold, the object has been at rest in the
 //! grip for a whole window: after the raise the palm stands still and the grip commands are
 //! constant, so a grasp in static equilibrium stays in it, and the only change left is the
-//! solver's creep, bounded here by the drift and turn seen over the window and extrapolated
-//! to the end of the hold. Both rules are checked against the full hold (`tests/lift_early_exit.rs`).
+//! solver's creep, bounded here by the largest drift and turn that still count as rest,
+//! extrapolated to the end of the hold. Both rules are checked against the full hold (`tests/lift_early_exit.rs`).
 
 use std::collections::VecDeque;
 
