@@ -113,6 +113,7 @@ fn at_caps() -> AtCaps {
                 final_azimuth,
                 mu0: Some(0.3),
                 probes: 4,
+                other_recognised: seq % 2 == 0,
             });
         }
         cls.next_seq = p.occurrence_cap as u64;

@@ -68,7 +68,7 @@ pub fn lowest_expected<F>(features: &[LearnedFeature<F>], meas: &[Measurement], 
 
 /// What a class's score is read from in one image (each `None` when not available or not
 /// needed by the rule).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Evidence {
     /// The local quality estimate of its best quality feature present ([`quality_score`]).
     pub quality: Option<f64>,
@@ -78,6 +78,17 @@ pub struct Evidence {
     pub lowest_expected: Option<f64>,
     /// The class's absent score ([`super::VisualLearner::absent_score`]).
     pub absent: f64,
+}
+
+impl Evidence {
+    /// Whether `rule` reads the class's own features here (else it scores the absent score).
+    pub fn recognised(&self, rule: ClassChoice) -> bool {
+        if rule.by_quality() {
+            self.quality.is_some()
+        } else {
+            self.best_expected.is_some()
+        }
+    }
 }
 
 /// A class's score in an image under `rule` (lower is better). A rule with nothing to read
@@ -119,11 +130,17 @@ pub fn effective_mu0(final_azimuth: Option<f64>, mu0: Option<f64>, poor: f64) ->
     }
 }
 
-/// Recomputes [`ClassState::absent_mu0`]: an instance is covered when some feature that could
+/// (sum, n) as (mean, n), the mean 0 for n = 0.
+fn mean_of((sum, n): (f64, u64)) -> (f64, u64) {
+    (if n > 0 { sum / n as f64 } else { 0.0 }, n)
+}
+
+/// Recomputes [`ClassState::absent_mu0`] and [`ClassState::absent_by_other`]: an instance is covered when some feature that could
 /// be chosen now (positive score, a component to predict from) responded above its α_f on it.
 pub fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
     let Some(first) = cls.instances.front().map(|i| i.seq) else {
         cls.absent_mu0 = (0.0, 0);
+        cls.absent_by_other = [(0.0, 0); 2];
         return;
     };
     let mut covered = vec![false; cls.instances.len()];
@@ -146,14 +163,18 @@ pub fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
             }
         });
     }
-    let (mut sum, mut n) = (0.0, 0u64);
+    let mut all = (0.0, 0u64);
+    let mut by_other = [(0.0, 0u64); 2];
     for (inst, c) in cls.instances.iter().zip(&covered) {
         if !c {
-            sum += p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
-            n += 1;
+            let cost = p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
+            all = (all.0 + cost, all.1 + 1);
+            let o = &mut by_other[inst.other_recognised as usize];
+            *o = (o.0 + cost, o.1 + 1);
         }
     }
-    cls.absent_mu0 = (if n > 0 { sum / n as f64 } else { 0.0 }, n);
+    cls.absent_mu0 = mean_of(all);
+    cls.absent_by_other = by_other.map(mean_of);
 }
 
 #[cfg(test)]
@@ -204,6 +225,51 @@ mod tests {
                 want,
                 "{scores:?} {strength:?} {coin} {coin_decides}"
             );
+        }
+    }
+
+    /// The absent score splits the uncovered grasps by what the other class saw when each was
+    /// chosen: a three-finger class that was poor on the cubes the two-finger class
+    /// recognises and good on the triangles it does not is scored 0 on an image the
+    /// two-finger class does not recognise, 1 on one it does, and 0.5 under `own_features`.
+    #[test]
+    fn the_absent_score_is_read_on_images_the_other_class_saw_alike() {
+        use crate::learn::state::Instance;
+        use crate::learn::{AbsentScore, VisualLearner};
+        let grasp = |seq: u64, mu0: f64, other_recognised: bool| Instance {
+            seq,
+            episode: seq,
+            azimuth: 0.0,
+            final_azimuth: Some(0.0),
+            mu0: Some(mu0),
+            probes: 1,
+            other_recognised,
+        };
+        for rule in [AbsentScore::ByOtherClass, AbsentScore::OwnFeatures] {
+            let p = LearnerParams { absent_score: rule, ..LearnerParams::default() };
+            let mut learner = VisualLearner::<()>::new(p.clone()).unwrap();
+            let three = &mut learner.classes[Three.index()];
+            // 6 poor grasps of recognised cubes, 6 good ones of unrecognised triangles, 2 good
+            // and 2 poor of recognised ones.
+            let mixed = [(0.1, true), (0.9, true), (0.2, true), (0.7, true)];
+            for (k, (mu0, seen)) in [(0.8, true); 6].into_iter().chain([(0.1, false); 6]).chain(mixed).enumerate() {
+                three.instances.push_back(grasp(k as u64, mu0, seen));
+            }
+            three.grasps = three.instances.len() as u64;
+            update_absent(three, &p);
+            assert_eq!(three.absent_mu0, (0.5, 16));
+            assert_eq!(three.absent_by_other, [(0.0, 6), (0.8, 10)]);
+            let (silent, seen) = (learner.absent_score(Three, false), learner.absent_score(Three, true));
+            match rule {
+                AbsentScore::ByOtherClass => assert_eq!((silent, seen), (0.0, 0.8)),
+                AbsentScore::OwnFeatures => assert_eq!((silent, seen), (0.5, 0.5)),
+            }
+            // No grasp in a bucket: the score falls back to every uncovered grasp.
+            let two = &mut learner.classes[Two.index()];
+            two.instances.push_back(grasp(0, 0.9, true));
+            two.grasps = 1;
+            update_absent(two, &p);
+            assert_eq!(learner.absent_score(Two, false), 1.0);
         }
     }
 

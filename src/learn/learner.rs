@@ -13,7 +13,7 @@ use super::class_choice::{
     choose, effective_mu0, lowest_expected, quality_score, rule_score, select, update_absent, Evidence,
 };
 use super::feature::LearnedFeature;
-use super::params::{AzimuthFold, ClassChoice, Generate, LearnerParams, Unrecognised};
+use super::params::{AbsentScore, AzimuthFold, ClassChoice, Generate, LearnerParams, Unrecognised};
 use super::pruning::{enforce_cap, prune};
 use super::space::{FeatureSpace, FingerClass};
 use super::state::{ClassState, GraspRecord, Instance, LearnReport, Measurement, Recommendation};
@@ -94,11 +94,17 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
 
     /// The score of a class none of whose features is present: the mean grasp cost
     /// ([`LearnerParams::grasp_cost`]) of its listed grasps on which none was present either
-    /// (Ê[cost | c, F_c silent]), or, while every listed grasp had one, the class mean (0
-    /// before any grasp: optimistic, so an untried class is tried).
-    pub fn absent_score(&self, class: FingerClass) -> f64 {
+    /// (Ê[cost | c, F_c silent]) and, with `absent_score = "by_other_class"`, on which the
+    /// other class's features were as `other_recognised` says when the grasp was chosen
+    /// (Ê[cost | c, F_c silent, F_c' speaks or not]; [`super::AbsentScore`]). Without such a
+    /// grasp: the mean over the grasps on which F_c was silent; while every listed grasp had a
+    /// feature of F_c, the class mean (0 before any grasp: optimistic, so an untried class is
+    /// tried).
+    pub fn absent_score(&self, class: FingerClass, other_recognised: bool) -> f64 {
         let s = &self.classes[class.index()];
+        let by_other = s.absent_by_other[other_recognised as usize];
         match s.absent_mu0 {
+            _ if self.params.absent_score == AbsentScore::ByOtherClass && by_other.1 > 0 => by_other.0,
             (m, n) if n > 0 => m,
             _ if s.grasps == 0 => 0.0,
             _ => s.cost_sum / s.grasps as f64,
@@ -121,9 +127,10 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// scores the lowest local poor-rate estimate among its features whose *quality* threshold
     /// the image passes, ties going to the more characteristic feature; the dissertation's
     /// Ê(μ0(f*_c)) is `expected_mu0_of_best`. A class with nothing to read is scored by its
-    /// listed grasps on which none of its features was present either
-    /// ([`VisualLearner::absent_score`], 0 before any grasp), so an untried class is tried
-    /// blind and a class is judged on the images its features do not recognise. Exact ties are
+    /// listed grasps on which none of its features was present either and the other class's
+    /// features spoke, or not, as they do in this image ([`VisualLearner::absent_score`], 0
+    /// before any grasp), so an untried class is tried blind and a class is judged on images
+    /// like this one. Exact ties are
     /// broken by a coin from `rng` (`class_choice::choose`). In addition, while learning is
     /// not frozen, the other class is taken with the decaying probability ε (`explore_*`), so a
     /// class that looks worse keeps a trickle of grasps that can prove it wrong. Two uniforms
@@ -136,7 +143,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let mut measurements: [Vec<Measurement>; 2] = [Vec::new(), Vec::new()];
         let mut unmeasured: [Vec<u64>; 2] = [Vec::new(), Vec::new()];
         let mut picks = [None, None];
-        let mut scores = [0.0; 2];
+        let mut evidence = [Evidence::default(); 2];
         // Tie-break between equal scores: the quality-KSD lower bound of the deciding feature
         // (−1 for a class scored without one).
         let mut strength = [-1.0; 2];
@@ -156,22 +163,30 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             if let Some((_, lcb)) = quality {
                 strength[ci] = lcb;
             }
-            let evidence = Evidence {
+            evidence[ci] = Evidence {
                 quality: quality.map(|q| q.0),
                 best_expected: picks[ci].map(|(i, _)| feats[i].expected_mu0),
                 lowest_expected: match (p.class_choice, picks[ci]) {
                     (ClassChoice::LowestExpectedMu0, Some(_)) => lowest_expected(feats, &meas, p),
                     _ => None,
                 },
-                absent: self.absent_score(c),
+                absent: 0.0,
             };
-            scores[ci] = rule_score(p.class_choice, &evidence, p.mu0_poor);
             measurements[ci] = meas;
+        }
+        // A class with nothing to read is judged by its grasps of images like this one: where
+        // the other class's features spoke, or did not, as they do here.
+        let recognised = evidence.map(|e| e.recognised(p.class_choice));
+        let mut scores = [0.0; 2];
+        for c in FingerClass::ALL {
+            let ci = c.index();
+            evidence[ci].absent = self.absent_score(c, recognised[1 - ci]);
+            scores[ci] = rule_score(p.class_choice, &evidence[ci], p.mu0_poor);
         }
         let coin: bool = rng.random();
         let u: f64 = rng.random();
-        // An image on which no usable feature of either class is present is unrecognised.
-        let unrecognised = picks.iter().all(|p| p.is_none());
+        // An image on which neither class's rule reads a feature of its own is unrecognised.
+        let unrecognised = !recognised[0] && !recognised[1];
         let coin_decides = unrecognised && p.unrecognised == Unrecognised::Coin && !self.frozen;
         let mut class = choose(scores, strength, coin, coin_decides);
         let explored = !self.frozen && u < p.explore_probability(self.episodes);
@@ -188,6 +203,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             azimuth: pick.map(|p| p.1),
             feature: pick.map(|p| feats[p.0].id),
             scores,
+            recognised,
             measurements,
             unmeasured,
             explored,
@@ -327,6 +343,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             final_azimuth: theta_h,
             mu0: grasp.mu0.filter(|m| m.is_finite()),
             probes: grasp.probes,
+            other_recognised: rec.recognised[1 - grasp.class.index()],
         });
         cls.mu0_sum += mu0;
         cls.cost_sum += p.grasp_cost(mu0);

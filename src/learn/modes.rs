@@ -1,6 +1,6 @@
 //! The learner's rules that have alternatives, each an enum naming the rule (`[learner]` keys
 //! `class_choice`, `expected_mu0`, `azimuth_fold`, `angle_label`, `correct_when`, `generate`,
-//! `unrecognised`). The first variant of each is the default; the dissertation's rule is named
+//! `unrecognised`, `absent_score`). The first variant of each is the default; the dissertation's rule is named
 //! in each doc comment, and `scenes/dissertation_literal.toml` selects all of them.
 //!
 //! These replace eight booleans whose effects depended on one another; the old keys are
@@ -99,7 +99,9 @@ pub enum Generate {
     Always,
 }
 
-/// How the class of an image is chosen when no usable feature of either class is present.
+/// How the class of an image is chosen when neither class's rule reads a feature of its own
+/// there (no quality feature above its threshold for the quality rules, no usable feature
+/// for the Ê rules).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Unrecognised {
@@ -109,6 +111,25 @@ pub enum Unrecognised {
     /// By a fair coin while learning (both classes keep being sampled where the features say
     /// nothing).
     Coin,
+}
+
+/// What a class none of whose features speaks in an image is scored by (its *absent score*, a
+/// rule of this implementation: the dissertation does not say how such a class is scored).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AbsentScore {
+    /// The mean cost of its listed grasps on which its features were silent too *and* the
+    /// other class was in the state it is in now: its features spoke when that grasp was
+    /// chosen, or not (the default). The images one class does not recognise are a
+    /// population of their own (on the novel scene, those no two-finger feature recognises
+    /// are mostly triangles), and the class must be judged on that population, not on its
+    /// grasps of every object: a three-finger class whose explored grasps of cubes were poor
+    /// would otherwise lose the triangles the two-finger class cannot handle.
+    #[default]
+    ByOtherClass,
+    /// The mean cost of its listed grasps on which its features were silent, whatever the
+    /// other class saw.
+    OwnFeatures,
 }
 
 /// The key that replaced an old `[learner]` key, with how to translate it; `None` for a key
@@ -138,6 +159,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("correct_when", &["angle_and_quality", "angle"]),
     ("generate", &["unless_poor", "always"]),
     ("unrecognised", &["by_score", "coin"]),
+    ("absent_score", &["by_other_class", "own_features"]),
 ];
 
 #[cfg(test)]

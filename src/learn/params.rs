@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-pub use super::modes::{AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, Unrecognised};
+pub use super::modes::{
+    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, Unrecognised,
+};
 use crate::params::{check_int_range, check_range, ParamError, Validate};
 
 /// Online learner settings (docs/algorithms.md §7 defaults).
@@ -70,6 +72,8 @@ pub struct LearnerParams {
     pub azimuth_fold: AzimuthFold,
     /// The class of an image no usable feature recognises (see [`Unrecognised`]).
     pub unrecognised: Unrecognised,
+    /// What a class none of whose features speaks is scored by (see [`AbsentScore`]).
+    pub absent_score: AbsentScore,
     /// Occurrences (nearest in response) averaged for a feature's local quality estimate in
     /// the quality-based class choices.
     pub quality_neighbours: usize,
@@ -116,6 +120,7 @@ impl Default for LearnerParams {
             generate: Generate::UnlessPoor,
             azimuth_fold: AzimuthFold::HandSymmetry,
             unrecognised: Unrecognised::ByScore,
+            absent_score: AbsentScore::ByOtherClass,
             quality_neighbours: 15,
             explore_start: 0.3,
             explore_end: 0.02,

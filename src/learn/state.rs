@@ -24,6 +24,11 @@ pub struct Instance {
     pub mu0: Option<f64>,
     /// Probes the haptic controller needed.
     pub probes: u32,
+    /// Whether the *other* class's features spoke in this image when the grasp was chosen
+    /// ([`Recommendation::recognised`]; read by `absent_score = "by_other_class"`). A snapshot:
+    /// the other class's features change later, and their responses in this image are not kept.
+    #[serde(default)]
+    pub other_recognised: bool,
 }
 
 /// A feature set F_c with its instance list.
@@ -43,6 +48,10 @@ pub struct ClassState<F> {
     /// under the current models, and their number (see [`super::VisualLearner::recommend`]).
     #[serde(default)]
     pub absent_mu0: (f64, u64),
+    /// The same over the listed instances on which the other class's features were silent
+    /// (index 0) or spoke (index 1) when the grasp was chosen ([`Instance::other_recognised`]).
+    #[serde(default)]
+    pub absent_by_other: [(f64, u64); 2],
     /// Sum of the class-choice cost ([`super::LearnerParams::grasp_cost`]) over every grasp of this class.
     #[serde(default)]
     pub cost_sum: f64,
@@ -57,6 +66,7 @@ impl<F> Default for ClassState<F> {
             mu0_sum: 0.0,
             grasps: 0,
             absent_mu0: (0.0, 0),
+            absent_by_other: [(0.0, 0); 2],
             cost_sum: 0.0,
         }
     }
@@ -87,6 +97,10 @@ pub struct Recommendation {
     /// Score per class (index by [`FingerClass::index`]): Ê(μ0(f*_c)) or, with no feature
     /// present, the class's mean μ0 (0 before any grasp).
     pub scores: [f64; 2],
+    /// Whether each class was scored from its own features in this image (what its rule
+    /// reads was present), rather than by its absent score.
+    #[serde(default)]
+    pub recognised: [bool; 2],
     /// Measurements of the features of each class in this image, in feature order: every
     /// feature of the recommended class, and of the other class those that could have changed
     /// the recommendation (see [`super::VisualLearner::recommend`]).
