@@ -393,3 +393,73 @@ fn every_rule_set_learns_within_its_caps_and_restores_exactly() {
         }
     }
 }
+
+/// A world of type A (its characteristic point; two fingers good, three poor) and type C (no
+/// characteristic point, clutter only; three fingers good, two good on three in four): the
+/// images the two-finger features do not recognise are C's. Returns (type, image, μ0 of the
+/// two classes, the final hand azimuth the controller converges to).
+fn world_with_unrecognisable(seed: u64, trial: u64) -> (usize, Image, [f64; 2], f64) {
+    let mut rng = stream(seed, trial, Stage::Object);
+    let t = rng.random_range(0..2usize);
+    let phi = wrap(rng.random::<f64>() * std::f64::consts::TAU);
+    let mut points = Vec::new();
+    if t == 0 {
+        points.push(Point { desc: characteristic(0), orientation: phi });
+    }
+    // Clutter has no component along A's characteristic direction.
+    while points.len() < 6 {
+        let mut d = unit(&mut rng);
+        d[0] = 0.0;
+        let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+        points.push(Point { desc: d.map(|x| x / n), orientation: wrap(rng.random::<f64>() * std::f64::consts::TAU) });
+    }
+    let mu0 = if t == 0 { [0.15, 0.6] } else { [if rng.random::<f64>() < 0.75 { 0.15 } else { 0.6 }, 0.15] };
+    (t, Image { points }, mu0, wrap(phi + OFFSETS[0]))
+}
+
+/// Where neither class's features recognise an image, a class is judged by its grasps of such
+/// images (`absent_score = "by_other_class"`): the three-finger class, poor on the A objects it
+/// was sent to by exploration, wins the C objects, which it always grasps well and two fingers
+/// grasp well three times in four. Tested after 400 learning episodes on six seeds, against
+/// the previous rule (`"own_features"`); the split helps, but does not always win.
+#[test]
+fn a_silent_class_is_judged_on_images_like_this_one() {
+    use preshape::learn::AbsentScore;
+    let run = |absent_score, seed: u64| {
+        let p = LearnerParams { absent_score, ..LearnerParams::default() };
+        let mut learner = VisualLearner::new(p).unwrap();
+        let mut right = [[0usize; 2]; 2];
+        for trial in 0..500 {
+            if trial == 400 {
+                learner.set_frozen(true);
+            }
+            let (t, image, mu0, theta_h) = world_with_unrecognisable(seed, trial);
+            let mut cue = stream(seed, trial, Stage::Cue);
+            let rec = learner.recommend(&Toy, &image, &mut cue);
+            let azimuth = rec.azimuth.unwrap_or_else(|| wrap(cue.random::<f64>() * std::f64::consts::TAU));
+            let m = mu0[rec.class.index()];
+            let g = GraspRecord { class: rec.class, azimuth, final_azimuth: Some(theta_h), mu0: Some(m), probes: 3 };
+            learner.learn(&Toy, &image, &rec, &g, &mut stream(seed, trial, Stage::Learn));
+            if trial >= 400 {
+                right[t][0] += (rec.class == [FingerClass::Two, FingerClass::Three][t]) as usize;
+                right[t][1] += 1;
+            }
+        }
+        right.map(|[k, n]| k as f64 / n as f64)
+    };
+    let (mut by_other, mut own) = (Vec::new(), Vec::new());
+    for seed in 1..=6 {
+        by_other.push(run(AbsentScore::ByOtherClass, seed));
+        own.push(run(AbsentScore::OwnFeatures, seed));
+    }
+    eprintln!("right class (A, C) per seed: by_other_class {by_other:?}, own_features {own:?}");
+    let mean_c = |r: &[[f64; 2]]| r.iter().map(|x| x[1]).sum::<f64>() / r.len() as f64;
+    assert!(by_other.iter().chain(&own).all(|r| r[0] >= 0.9), "A: {by_other:?} {own:?}");
+    // Scored over all its uncovered grasps, three fingers carry their explored grasps of A and
+    // lose the C objects on three seeds of six (0.35 of them on average); split by what the
+    // other class saw, they win every C on two seeds and most on two more (0.65). What is
+    // left: grasps taken before the two-finger class recognised anything count as "silent",
+    // and those include explored grasps of A (on seed 2 enough to lose every C).
+    assert!(mean_c(&by_other) >= mean_c(&own) + 0.25, "{own:?} against {by_other:?}");
+    assert!(by_other.iter().filter(|r| r[1] >= 0.9).count() >= 2, "{by_other:?}");
+}
