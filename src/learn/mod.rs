@@ -19,6 +19,7 @@ pub mod class_choice;
 pub mod codec;
 pub mod expected;
 pub mod feature;
+mod growth;
 pub mod ksd;
 pub mod learner;
 pub mod mixture;
