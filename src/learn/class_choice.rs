@@ -135,8 +135,10 @@ fn mean_of((sum, n): (f64, u64)) -> (f64, u64) {
     (if n > 0 { sum / n as f64 } else { 0.0 }, n)
 }
 
-/// Recomputes [`ClassState::absent_mu0`] and [`ClassState::absent_by_other`]: an instance is covered when some feature that could
-/// be chosen now (positive score, a component to predict from) responded above its α_f on it.
+/// Recomputes [`ClassState::absent_mu0`] and [`ClassState::absent_by_other`]: an instance is
+/// covered when some feature that could be chosen now (positive score, a component to predict
+/// from; for the quality rules, a quality mean) responded above its α on it. The uncovered
+/// ones are split by [`super::Instance::other_recognised`].
 pub fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
     let Some(first) = cls.instances.front().map(|i| i.seq) else {
         cls.absent_mu0 = (0.0, 0);
@@ -231,7 +233,7 @@ mod tests {
     /// The absent score splits the uncovered grasps by what the other class saw when each was
     /// chosen: a three-finger class that was poor on the cubes the two-finger class
     /// recognises and good on the triangles it does not is scored 0 on an image the
-    /// two-finger class does not recognise, 1 on one it does, and 0.5 under `own_features`.
+    /// two-finger class does not recognise, 0.8 on one it does, and 0.5 under `own_features`.
     #[test]
     fn the_absent_score_is_read_on_images_the_other_class_saw_alike() {
         use crate::learn::state::Instance;

@@ -94,8 +94,8 @@ pub struct Recommendation {
     pub azimuth: Option<f64>,
     /// Id of f*_c, when a feature is present.
     pub feature: Option<u64>,
-    /// Score per class (index by [`FingerClass::index`]): Ê(μ0(f*_c)) or, with no feature
-    /// present, the class's mean μ0 (0 before any grasp).
+    /// Score per class (index by [`FingerClass::index`]; lower is better): what the class-choice
+    /// rule reads, or the class's absent score when it reads nothing (0 before any grasp).
     pub scores: [f64; 2],
     /// Whether each class was scored from its own features in this image (what its rule
     /// reads was present), rather than by its absent score.

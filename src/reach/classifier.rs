@@ -130,7 +130,7 @@ impl GraspPointClassifier {
 }
 
 /// The labelled locations one training view contributes: every location whose smoothed label
-/// reaches [`NEGATIVE_BELOW`], and `negatives` others, half drawn near the point's image and
+/// reaches `NEGATIVE_BELOW`, and `negatives` others, half drawn near the point's image and
 /// half anywhere. Targets are the smoothed labels; weights are 1 (balanced later).
 pub fn view_examples(
     maps: &FeatureMaps,
