@@ -9,8 +9,9 @@
 //! ([`LearnedFeature::fold`]); KSD labels that also require a good μ0 and accept any
 //! concentrated mode ([`CorrectWhen`], [`AngleLabel`]); Ê(μ0)
 //! as a plain mean ([`expected::mean_mu0`]); the class chosen by quality thresholds with a
-//! local poor-rate estimate, a silent class scored by the grasps its features did not cover on images
-//! the other class recognised as it does this one ([`AbsentScore`]), and a decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
+//! local poor-rate estimate, a silent class scored by the grasps its features did not cover
+//! on images the other class recognised as it does this one ([`AbsentScore`]), and a
+//! decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
 //! ([`Generate`]); failed grasps and μ0 = ∞ as `mu0_poor`
 //! ([`VisualLearner::learn`]); a KSD-based pruning rule; and caps on the features per class
 //! (with trial slots for young features), the occurrences per feature and the primitives per
