@@ -9,7 +9,9 @@ use image::GrayImage;
 
 use crate::cue::{Decision, GraspObservation, Preshape, View};
 use crate::hand::{HandError, HandModel, LiftHold};
-use crate::haptics::{lift_friction, rigid_lift_friction, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact};
+use crate::haptics::{
+    lift_friction, pinch_turn, rigid_lift_friction, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact,
+};
 use crate::learn::FingerClass;
 use crate::object::{GroundTruth, ObjectSpec};
 use crate::render::Renderer;
@@ -159,11 +161,17 @@ fn ms_since(t: Instant) -> f64 {
 pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
     let contacts: Vec<LiftContact> =
         lift.grip.iter().map(|c| LiftContact { spin_radius: lift.spin_radius, ..LiftContact::from(c) }).collect();
-    let solve = match lift.hold {
-        LiftHold::Rigid => rigid_lift_friction,
-        LiftHold::Swing => lift_friction,
-    };
-    solve(&contacts, lift.center_of_mass, lift.load).value
+    match lift.hold {
+        LiftHold::Rigid => {
+            // A pinch that turns beyond the bound is not held where it is, whatever μ.
+            let turn = pinch_turn(&contacts, &lift.push, &lift.on_face, lift.tip_radius);
+            if turn.is_some_and(|t| t >= lift.max_rotation) {
+                return None;
+            }
+            rigid_lift_friction(&contacts, lift.center_of_mass, lift.load).value
+        }
+        LiftHold::Swing => lift_friction(&contacts, lift.center_of_mass, lift.load).value,
+    }
 }
 
 impl<'a> Pipeline<'a> {

@@ -54,6 +54,16 @@ pub struct LiftOutcome {
     pub spin_radius: f64,
     /// What counted as holding (`hand.lift_hold`), so which balance predicts it.
     pub hold: LiftHold,
+    /// Per `grip` contact: the unit direction its finger pushes along (world; the sensed
+    /// normal at the squeeze, which the grip keeps).
+    pub push: Vec<[f64; 3]>,
+    /// Per `grip` contact: whether the fingertip touches a flat face (`on_object_face`).
+    pub on_face: Vec<bool>,
+    /// The fingertip spheres' radius (m).
+    pub tip_radius: f64,
+    /// The largest turn in the grip that still counts as held under `LiftHold::Rigid` (rad,
+    /// `hand.max_lift_rotation_deg`).
+    pub max_rotation: f64,
 }
 
 impl GraspWorld {
@@ -97,12 +107,16 @@ impl GraspWorld {
     pub fn lift_test(&mut self, grip_force: f64) -> LiftOutcome {
         let p = self.params.clone();
         let grip = self.squeeze(grip_force);
-        // The state the prediction starts from: contacts after the squeeze, the commanded forces.
-        let contacts: Vec<SensedContact> = grip
+        // The state the prediction starts from: contacts after the squeeze, the commanded forces,
+        // and the directions the fingers push along.
+        let palm = self.palm_pose();
+        let (contacts, push): (Vec<SensedContact>, Vec<[f64; 3]>) = grip
             .iter()
-            .filter_map(|(i, ..)| self.exact_contact(*i))
-            .map(|c| SensedContact { force: grip_force, ..c })
-            .collect();
+            .filter_map(|(i, _, n, _)| {
+                self.exact_contact(*i).map(|c| (SensedContact { force: grip_force, ..c }, palm.dir_to_world(*n)))
+            })
+            .unzip();
+        let on_face = contacts.iter().map(|c| self.on_object_face(c.normal)).collect();
         let (center_of_mass, mass) = self.object_mass_properties();
         // The grip holds the object through each finger's commanded tangential stiffness and
         // damping (`grip_step`); the vertical load is tangential at every gripping contact.
@@ -123,6 +137,10 @@ impl GraspWorld {
             load,
             spin_radius: spin_radius(p.spin_patch_radius),
             hold: p.lift_hold,
+            push,
+            on_face,
+            tip_radius: self.model.tip_radius,
+            max_rotation: p.max_lift_rotation_deg.to_radians(),
         };
         if !outcome.grip.is_empty() {
             self.raise_and_hold(&grip, grip_force, &mut outcome);

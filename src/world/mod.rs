@@ -1,6 +1,7 @@
 //! The physical world: the rapier world with the table, one object (`crate::object`) and the
 //! hand, and the simulated motions, sensing and lift test.
 mod build;
+mod face_contact;
 pub mod grasp_world;
 pub mod lift_exit;
 pub mod lift_profile;

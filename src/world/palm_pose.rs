@@ -46,6 +46,12 @@ impl PalmPose {
         [c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]]
     }
 
+    /// A palm-frame direction in world coordinates.
+    pub fn dir_to_world(&self, v: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.azimuth.sin_cos();
+        [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
+    }
+
     /// The rapier pose.
     pub fn pose(&self) -> Pose {
         Pose::from_parts(
