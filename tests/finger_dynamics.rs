@@ -2,7 +2,7 @@
 //! ramped position target, and its motion matches MuJoCo's on the same URDF and motor law
 //! (`tools/crosscheck/finger_response.py`, whose output is stored below). This pins down the
 //! hand's multibody model: each finger hangs from a dynamic mount held to the palm by a joint;
-//! a finger rooted on a kinematic body instead answers about 1.5× too fast (README, "Speed").
+//! a finger rooted on a kinematic body instead answers about 1.5× too fast (README, "Physics speed").
 
 use preshape::hand::{HandModel, HandParams};
 use preshape::object::{Category, CrossSection, ObjectSpec};
