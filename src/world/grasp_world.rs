@@ -16,11 +16,10 @@
 //! ~170–180 µs, but with impulse joints the same tests fail — settled link poses 3.4 mm
 //! off FK, a sensed contact point 2.2 mm off the face (the chain sags), and the lift test
 //! drops an antipodally gripped cube. Reduced coordinates hold the joint angles exactly and
-//! solve the motors with the articulated inertia, so the honest choice is the multibody;
-//! speed has to come from the steps each primitive takes (40–60 per guarded approach and
-//! 37–90 per probe since every motion runs through the motors; README, "Physics speed").
-//! rapier's default multibody damping (0.1 N·m·s/rad per angular dof, which with bounded
-//! motors caps the joints at 5 rad/s) is removed; the motors damp instead.
+//! solve the motors with the articulated inertia, so the honest choice is the multibody
+//! (speed: README, "Physics speed"). rapier's default multibody damping (0.1 N·m·s/rad per
+//! angular dof, which with bounded motors caps the joints at 5 rad/s) is removed; the motors
+//! damp instead.
 //! The hand's links have `gravity_scale` 0: the hand's controller compensates gravity, as
 //! the real hand's does, so the 0.12 N touch force is not swamped by the fingers' weight.
 //!
