@@ -156,22 +156,33 @@ fn ms_since(t: Instant) -> f64 {
 
 /// `mu_lift` of a lift test: the least friction with which its grip contacts (commanded normal
 /// forces) hold the object against its load, about its centre of mass — rigidly
-/// ([`rigid_lift_friction()`]) or, under `LiftHold::Swing`, possibly after swinging
+/// ([`rigid_lift_friction()`], and `None` for a pinch that turns beyond the rotation bound,
+/// [`predicted_pinch_turn`]) or, under `LiftHold::Swing`, possibly after swinging
 /// ([`lift_friction()`]); `None` when no friction suffices.
 pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
-    let contacts: Vec<LiftContact> =
-        lift.grip.iter().map(|c| LiftContact { spin_radius: lift.spin_radius, ..LiftContact::from(c) }).collect();
+    let contacts = lift_contacts(lift);
     match lift.hold {
         LiftHold::Rigid => {
             // A pinch that turns beyond the bound is not held where it is, whatever μ.
-            let turn = pinch_turn(&contacts, &lift.push, &lift.on_face, lift.tip_radius);
-            if turn.is_some_and(|t| t >= lift.max_rotation) {
+            if predicted_pinch_turn(lift).is_some_and(|t| t >= lift.max_rotation) {
                 return None;
             }
             rigid_lift_friction(&contacts, lift.center_of_mass, lift.load).value
         }
         LiftHold::Swing => lift_friction(&contacts, lift.center_of_mass, lift.load).value,
     }
+}
+
+/// The turn (rad) at which a two-finger pinch across flat faces balances ([`pinch_turn()`]);
+/// `None` when the grip is not such a pinch.
+pub fn predicted_pinch_turn(lift: &LiftOutcome) -> Option<f64> {
+    pinch_turn(&lift_contacts(lift), &lift.push, &lift.on_face, lift.tip_radius)
+}
+
+/// The lift's gripping contacts as the predictions take them: the commanded forces and the
+/// world's spin radius.
+fn lift_contacts(lift: &LiftOutcome) -> Vec<LiftContact> {
+    lift.grip.iter().map(|c| LiftContact { spin_radius: lift.spin_radius, ..LiftContact::from(c) }).collect()
 }
 
 impl<'a> Pipeline<'a> {
@@ -291,6 +302,7 @@ impl<'a> Pipeline<'a> {
                 .map(|_| grasp.mu_lift.is_some_and(|m| m < self.scene.hand.fingertip_friction)),
             penetration_mm: grasp.lift.as_ref().map(|l| l.penetration * 1e3),
             lift_rotation_deg: grasp.lift.as_ref().map(|l| l.rotation.to_degrees()),
+            pinch_turn_deg: grasp.lift.as_ref().and_then(predicted_pinch_turn).map(f64::to_degrees),
             lift_slip_mm: grasp.lift.as_ref().map(|l| l.slip * 1e3),
             lift_sliding_mm_s: grasp.lift.as_ref().map(|l| l.sliding_speed * 1e3),
             link_contacts: grasp.link_contacts,

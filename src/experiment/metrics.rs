@@ -125,6 +125,7 @@ pub(crate) mod tests {
             lift_predicted: Some(mu0.is_some_and(|m| m < 0.5)),
             penetration_mm: None,
             lift_rotation_deg: None,
+            pinch_turn_deg: None,
             lift_slip_mm: None,
             lift_sliding_mm_s: None,
             link_contacts: 0,

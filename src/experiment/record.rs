@@ -57,6 +57,10 @@ pub struct EpisodeRecord {
     pub penetration_mm: Option<f64>,
     /// Rotation of the object relative to the hand during the lift and hold (deg).
     pub lift_rotation_deg: Option<f64>,
+    /// For a two-finger pinch across flat faces, the turn at which its pushes balance about
+    /// the vertex (deg; docs/lift_friction.md, "Pinches that turn"); `mu_lift` is null when it
+    /// reaches `hand.max_lift_rotation_deg`. `None` for other grasps and without a lift.
+    pub pinch_turn_deg: Option<f64>,
     /// Displacement of the grasped point relative to the hand during the lift and hold (mm).
     pub lift_slip_mm: Option<f64>,
     /// Fastest sliding of the object at a gripping contact during the lift and hold (mm/s,
