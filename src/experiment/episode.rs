@@ -164,7 +164,8 @@ pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
     match lift.hold {
         LiftHold::Rigid => {
             // A pinch that turns beyond the bound is not held where it is, whatever μ.
-            if predicted_pinch_turn(lift).is_some_and(|t| t >= lift.max_rotation) {
+            let turn = pinch_turn(&contacts, &lift.push, &lift.on_face, lift.tip_radius);
+            if turn.is_some_and(|t| t >= lift.max_rotation) {
                 return None;
             }
             rigid_lift_friction(&contacts, lift.center_of_mass, lift.load).value
