@@ -58,21 +58,19 @@ pub fn pinch_turn(contacts: &[LiftContact], push: &[[f64; 3]], on_face: &[bool],
         // Only the horizontal part of the push acts in the turn.
         f.push(c.normal_force * n);
     }
-    // P = p_i + λ_i t_i with t_i ⊥ u_i: solve p_1 + λ_1 t_1 = p_2 + λ_2 t_2.
+    // P = p_1 + λ t_1 on both lines across the pushes (t_i ⊥ u_i): λ = (d × t_2) / (t_1 × t_2).
+    let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
     let t: Vec<Vector2<f64>> = u.iter().map(|v| Vector2::new(-v.y, v.x)).collect();
-    let det = t[0].x * (-t[1].y) - (-t[1].x) * t[0].y;
-    let span = (p[1] - p[0]).norm();
+    let (d, det) = (p[1] - p[0], cross(t[0], t[1]));
+    let span = d.norm();
     if !(det.abs() > 1e-9 && span.is_finite() && span > 1e-9) {
         return None;
     }
-    let d = p[1] - p[0];
-    let lambda = (d.x * (-t[1].y) - (-t[1].x) * d.y) / det;
-    let vertex = p[0] + t[0] * lambda;
+    let vertex = p[0] + t[0] * (cross(d, t[1]) / det);
     let reach = (vertex - (p[0] + p[1]) * 0.5).norm();
     if reach.is_nan() || reach > PINCH_REACH * span {
         return None;
     }
-    let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
     let moment: f64 = (0..2).map(|i| f[i] * cross(p[i] - vertex, u[i])).sum();
     let restoring: f64 = f.iter().map(|fi| fi * tip_radius).sum();
     let ratio = (moment / restoring).abs();
