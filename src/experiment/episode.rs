@@ -10,7 +10,7 @@ use image::GrayImage;
 use crate::cue::{Decision, GraspObservation, Preshape, View};
 use crate::hand::{HandError, HandModel, LiftHold};
 use crate::haptics::{
-    lift_friction, pinch_turn, rigid_lift_friction, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact,
+    free_grip_lift_friction, lift_friction, pinch_turn, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact,
 };
 use crate::learn::FingerClass;
 use crate::object::{GroundTruth, ObjectSpec};
@@ -155,28 +155,37 @@ fn ms_since(t: Instant) -> f64 {
 }
 
 /// `mu_lift` of a lift test: the least friction with which its grip contacts (commanded normal
-/// forces) hold the object against its load, about its centre of mass — rigidly
-/// ([`rigid_lift_friction()`], and `None` for a pinch that turns beyond the rotation bound,
-/// [`predicted_pinch_turn`]) or, under `LiftHold::Swing`, possibly after swinging
-/// ([`lift_friction()`]); `None` when no friction suffices.
+/// forces) hold the object against its load, about its centre of mass — rigidly, with the
+/// normal-force changes of the grip's stiffened free motions ([`free_grip_lift_friction()`];
+/// with `hand.grip_free_stiffness = 0` the plain rigid balance, and `None` for a pinch that
+/// turns beyond the rotation bound, [`predicted_pinch_turn`]) or, under `LiftHold::Swing`,
+/// possibly after swinging ([`lift_friction()`]); `None` when no friction suffices.
 pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
     let contacts = lift_contacts(lift);
     match lift.hold {
         LiftHold::Rigid => {
-            // A pinch that turns beyond the bound is not held where it is, whatever μ.
-            let turn = pinch_turn(&contacts, &lift.push, &lift.on_face, lift.tip_radius);
-            if turn.is_some_and(|t| t >= lift.max_rotation) {
-                return None;
+            let stiffened = lift.free_stiffness > 0.0;
+            if !stiffened {
+                // A pinch that turns beyond the bound is not held where it is, whatever μ.
+                let turn = pinch_turn(&contacts, &lift.push, &lift.on_face, lift.tip_radius);
+                if turn.is_some_and(|t| t >= lift.max_rotation) {
+                    return None;
+                }
             }
-            rigid_lift_friction(&contacts, lift.center_of_mass, lift.load).value
+            free_grip_lift_friction(&contacts, &lift.push, lift.center_of_mass, lift.load, stiffened).value
         }
         LiftHold::Swing => lift_friction(&contacts, lift.center_of_mass, lift.load).value,
     }
 }
 
-/// The turn (rad) at which a two-finger pinch across flat faces balances ([`pinch_turn()`]);
-/// `None` when the grip is not such a pinch.
+/// The turn (rad) at which a two-finger pinch across flat faces balances ([`pinch_turn()`]) when
+/// the grip leaves its free motions free (`hand.grip_free_stiffness = 0`); `None` when the grip
+/// is not such a pinch or stiffens them.
 pub fn predicted_pinch_turn(lift: &LiftOutcome) -> Option<f64> {
+    if lift.free_stiffness > 0.0 {
+        // The stiffened grip holds the turn (`haptics::free_grip`): the model does not apply.
+        return None;
+    }
     pinch_turn(&lift_contacts(lift), &lift.push, &lift.on_face, lift.tip_radius)
 }
 

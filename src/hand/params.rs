@@ -106,6 +106,11 @@ pub struct HandParams {
     pub grip_tangential_stiffness: f64,
     /// Lift test: tangential damping of a gripping fingertip (N·s/m).
     pub grip_tangential_damping: f64,
+    /// Lift test: stiffness (N/m) with which the grip resists the motions its pushes leave free
+    /// (`world::grip_modes`: a two-finger squeeze shifting along itself, a pinch turning about
+    /// its vertex), acting along the pushes; 0 leaves them free. 200 N/m by measurement
+    /// (docs/lift_friction.md): a fingertip 1 mm along such a motion changes its push by 0.2 N.
+    pub grip_free_stiffness: f64,
     /// Lift test: the joint motors' own stiffness while they realise the grip torques (N·m/rad),
     /// re-anchored every step (see `physical_hand`), small so the normal force stays the grip force.
     pub grip_motor_stiffness: f64,
@@ -195,6 +200,7 @@ impl Default for HandParams {
             lift_early_exit: true,
             grip_tangential_stiffness: 1000.0,
             grip_tangential_damping: 4.0,
+            grip_free_stiffness: 200.0,
             grip_motor_stiffness: 1.0,
             grip_motor_damping: 0.002,
             max_slip: 0.002,
@@ -249,6 +255,7 @@ impl Validate for HandParams {
         check_range("hold_time", self.hold_time, 0.0, 5.0)?;
         check_range("grip_tangential_stiffness", self.grip_tangential_stiffness, 0.0, 1e5)?;
         check_range("grip_tangential_damping", self.grip_tangential_damping, 0.0, 100.0)?;
+        check_range("grip_free_stiffness", self.grip_free_stiffness, 0.0, 1e4)?;
         check_range("grip_motor_stiffness", self.grip_motor_stiffness, 1e-3, 1e3)?;
         check_range("grip_motor_damping", self.grip_motor_damping, 0.0, 10.0)?;
         check_range("max_slip", self.max_slip, 1e-5, 0.1)?;

@@ -87,6 +87,27 @@ pub(crate) fn least_max_norm(g: &DMatrix<f64>, rho: &DVector<f64>, blocks: &[usi
     Some(MaxNormFit { s, residual_sq, null_dim, exact })
 }
 
+/// Removes from the rows of `G s + ρ = 0` the span of `columns` (unknowns that may take any
+/// value): G and ρ are projected onto its orthogonal complement, so the least-squares set and
+/// the residual are those left once those unknowns have done what they can. `None` when the
+/// SVD of the columns fails.
+pub(crate) fn project_out(g: &mut DMatrix<f64>, rho: &mut DVector<f64>, columns: &[DVector<f64>]) -> Option<()> {
+    if columns.is_empty() {
+        return Some(());
+    }
+    let svd = DMatrix::from_columns(columns).svd(true, false);
+    let u = svd.u?;
+    let largest = svd.singular_values.iter().cloned().fold(0.0, f64::max);
+    for (j, &sigma) in svd.singular_values.iter().enumerate() {
+        if sigma > RANK_RTOL * largest && sigma > 0.0 {
+            let q = u.column(j).into_owned();
+            *g -= &q * (q.transpose() * &*g);
+            *rho -= &q * q.dot(rho);
+        }
+    }
+    Some(())
+}
+
 /// One-sided (Hestenes) Jacobi SVD: returns (W, V) with A·V = W, V orthogonal
 /// and the columns of W mutually orthogonal (their norms are the singular values).
 /// `None` if the sweeps do not converge or the input is not finite.

@@ -75,6 +75,7 @@ const UNITS: &[(&str, &str)] = &[
     ("hand.hold_time", "s"),
     ("hand.grip_tangential_stiffness", "N/m"),
     ("hand.grip_tangential_damping", "N·s/m"),
+    ("hand.grip_free_stiffness", "N/m"),
     ("hand.grip_motor_stiffness", "N·m/rad"),
     ("hand.grip_motor_damping", "N·m·s/rad"),
     ("hand.max_slip", "m"),

@@ -5,6 +5,7 @@
 use rapier3d::math::{Pose, Vector};
 
 use super::grasp_world::GraspWorld;
+use super::grip_modes::free_push_displacements;
 use super::lift_exit::{RestDetector, REST_SHIFT, REST_TURN, REST_WINDOW};
 use super::lift_profile::{follower_peak_acceleration, lift_profile};
 use super::physical_hand::{dist, v3, GRAVITY};
@@ -16,6 +17,13 @@ use crate::hand::{FingerId, LiftHold, SensedContact, NUM_FINGERS};
 
 /// A gripping finger: its id, palm-frame anchor, palm-frame inward normal and force at the start.
 type Grip = (FingerId, [f64; 3], [f64; 3], f64);
+
+/// The gripping fingers and the motions their pushes leave free (`grip_modes`; orthonormal
+/// vectors of the fingers' displacements along their pushes, in `fingers` order).
+struct Grips {
+    fingers: Vec<Grip>,
+    free: Vec<Vec<f64>>,
+}
 
 /// Result of the lift test (docs/algorithms.md §4) and what predicting it needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +72,9 @@ pub struct LiftOutcome {
     /// The largest turn in the grip that still counts as held under `LiftHold::Rigid` (rad,
     /// `hand.max_lift_rotation_deg`).
     pub max_rotation: f64,
+    /// The grip's stiffness along the motions its pushes leave free (N/m,
+    /// `hand.grip_free_stiffness`; 0: they stay free).
+    pub free_stiffness: f64,
 }
 
 impl GraspWorld {
@@ -111,6 +122,7 @@ impl GraspWorld {
         // and the directions the fingers push along.
         let palm = self.palm_pose();
         let (contacts, push): (Vec<SensedContact>, Vec<[f64; 3]>) = grip
+            .fingers
             .iter()
             .filter_map(|(i, _, n, _)| {
                 self.exact_contact(*i).map(|c| (SensedContact { force: grip_force, ..c }, palm.dir_to_world(*n)))
@@ -141,6 +153,7 @@ impl GraspWorld {
             on_face,
             tip_radius: self.model.tip_radius,
             max_rotation: p.max_lift_rotation_deg.to_radians(),
+            free_stiffness: p.grip_free_stiffness,
         };
         if !outcome.grip.is_empty() {
             self.raise_and_hold(&grip, grip_force, &mut outcome);
@@ -151,7 +164,7 @@ impl GraspWorld {
     /// The contacts to squeeze, re-sensed now (anchors at the current fingertip centres), and
     /// the squeeze: the grip force ramped up over `squeeze_time` (a step to full force would
     /// fling the object).
-    fn squeeze(&mut self, grip_force: f64) -> Vec<Grip> {
+    fn squeeze(&mut self, grip_force: f64) -> Grips {
         let active = self.grasp.map_or([false; NUM_FINGERS], |g| g.active);
         let palm = self.palm_pose();
         let mut grip = Vec::new();
@@ -161,7 +174,12 @@ impl GraspWorld {
                 grip.push((i, anchor, palm.dir_to_palm(normalize(c.normal)), exact.force));
             }
         }
-        if !grip.is_empty() {
+        // The motions these pushes leave free, from the contacts a tip radius along them.
+        let r = self.model.tip_radius;
+        let points: Vec<[f64; 3]> = grip.iter().map(|(_, a, n, _)| [0, 1, 2].map(|k| a[k] + r * n[k])).collect();
+        let pushes: Vec<[f64; 3]> = grip.iter().map(|g| g.2).collect();
+        let grip = Grips { free: free_push_displacements(&points, &pushes), fingers: grip };
+        if !grip.fingers.is_empty() {
             let squeeze_steps = self.steps_of(self.params.squeeze_time).max(1);
             for k in 1..=squeeze_steps {
                 self.grip_all(&grip, grip_force, k as f64 / squeeze_steps as f64);
@@ -172,10 +190,22 @@ impl GraspWorld {
     }
 
     /// One grip step of every finger of `grip`, its force a fraction `s` of the way from its
-    /// force at the start to `grip_force`.
-    fn grip_all(&mut self, grip: &[Grip], grip_force: f64, s: f64) {
-        for (i, anchor, normal, f0) in grip {
-            self.grip_step(*i, *anchor, *normal, f0 + (grip_force.max(0.0) - f0) * s);
+    /// force at the start to `grip_force`, less `grip_free_stiffness` times the fingertips'
+    /// displacement along their pushes within the free motions (`grip_modes`).
+    fn grip_all(&mut self, grip: &Grips, grip_force: f64, s: f64) {
+        let along: Vec<f64> = grip
+            .fingers
+            .iter()
+            .map(|(i, anchor, n, _)| {
+                let x = self.model.fingers[*i].fk(&self.joint_angles(*i));
+                (0..3).map(|k| (x[k] - anchor[k]) * n[k]).sum()
+            })
+            .collect();
+        let stiffness = self.params.grip_free_stiffness;
+        for (k, (i, anchor, normal, f0)) in grip.fingers.iter().enumerate() {
+            let free: f64 =
+                grip.free.iter().map(|b| b[k] * b.iter().zip(&along).map(|(x, y)| x * y).sum::<f64>()).sum();
+            self.grip_step(*i, *anchor, *normal, f0 + (grip_force.max(0.0) - f0) * s - stiffness * free);
         }
     }
 
@@ -186,17 +216,18 @@ impl GraspWorld {
 
     /// Raises the palm by `lift_height` on the minimum-jerk profile, holds it for `hold_time`,
     /// and fills in `outcome`'s measurements and verdict.
-    fn raise_and_hold(&mut self, grip: &[Grip], grip_force: f64, outcome: &mut LiftOutcome) {
+    fn raise_and_hold(&mut self, grip: &Grips, grip_force: f64, outcome: &mut LiftOutcome) {
         let p = self.params.clone();
         let (pose0, palm0) = (self.object_pose(), self.palm_pose());
         // The object's material points under the fingertips: how far each ends up from its
         // fingertip's contact is the slip of that contact in the grip.
         let material: Vec<(FingerId, Vector)> = grip
+            .fingers
             .iter()
             .zip(&outcome.grip)
             .map(|((i, ..), c)| (*i, pose0.inverse_transform_point(v3(c.position))))
             .collect();
-        let fingers: Vec<FingerId> = grip.iter().map(|g| g.0).collect();
+        let fingers: Vec<FingerId> = grip.fingers.iter().map(|g| g.0).collect();
         let mut sliding = SlidingMeter::default();
         sliding.record(&self.contact_poses(&fingers), p.dt);
         let lift_steps = self.steps_of(p.lift_time).max(1);
@@ -212,7 +243,7 @@ impl GraspWorld {
             self.grip_all(grip, grip_force, 1.0);
             self.step();
             sliding.record(&self.contact_poses(&fingers), p.dt);
-            for (i, ..) in grip {
+            for (i, ..) in &grip.fingers {
                 outcome.penetration = outcome.penetration.max(self.tip_penetration(self.tip_position(*i)));
                 if k > lift_steps {
                     held_force += self.exact_contact(*i).map_or(0.0, |c| c.force);

@@ -3,6 +3,7 @@
 mod build;
 mod face_contact;
 pub mod grasp_world;
+pub mod grip_modes;
 pub mod lift_exit;
 pub mod lift_profile;
 pub mod lift_test;
