@@ -134,11 +134,12 @@ pub struct HandParams {
     /// ([`LiftHold`]; `"rigid"` by default, `"swing"` the earlier, laxer rule).
     pub lift_hold: LiftHold,
     /// Lift test with `lift_hold = "rigid"`: the largest rotation of the object in the grip
-    /// (degrees) that still counts as held. 3.3° by measurement (piater2001 and default, seeds
+    /// (degrees) that still counts as held. 2.6° by measurement (piater2001 and default, seeds
     /// 1–2, μ_sim 0.15–0.8): 98 % of the lifts predicted to hold that neither slid nor slipped
-    /// turned less (3.26°; the compliant grip's tilt at the lift's peak); two-finger grasps whose
-    /// spin friction cannot carry the axial moment swing 40–150°. (5° by the same rule while the
-    /// fingertips' spin friction still let a stuck patch creep, `world::spin_friction`.)
+    /// turned less (2.59° of 2,285 lifts; the compliant grip's tilt at the lift's peak);
+    /// two-finger grasps whose spin friction cannot carry the axial moment swing 40–150°. (By
+    /// the same rule 5° while the fingertips' spin friction still let a stuck patch creep,
+    /// `world::spin_friction`, and 3.3° before the grip stiffened its free motions.)
     pub max_lift_rotation_deg: f64,
     /// Radius a (m) of a fingertip's contact patch, which resists spin about the contact normal
     /// up to (3π/16) μ a f_n (soft-finger friction, `world::spin_friction`; 0 = point contacts).
@@ -206,7 +207,7 @@ impl Default for HandParams {
             max_slip: 0.002,
             max_sliding_speed: 0.02,
             lift_hold: LiftHold::Rigid,
-            max_lift_rotation_deg: 3.3,
+            max_lift_rotation_deg: 2.6,
             spin_patch_radius: 0.003,
         }
     }

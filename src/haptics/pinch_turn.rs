@@ -17,7 +17,7 @@
 //! (Σ f_i a_i is the pushes' moment about P). U'' = Σ f_i ρ / cos θ* > 0 there, so the pinch
 //! settles turned by θ*; with |Σ f_i a_i| ≥ Σ f_i ρ it has no equilibrium and turns until the
 //! grasp breaks. A pinch held "where it is" therefore needs its contacts within 2ρ sin θ_max of
-//! balancing about P: about 0.9 mm for 8 mm spheres and the default 3.3° bound.
+//! balancing about P: about 0.7 mm for 8 mm spheres and the default 2.6° bound.
 //!
 //! Simplifications: the pushes are taken along the faces' normals (the sensed normal's noise
 //! changes the balance by a term of the order of its angle); the lift's vertical load and the
