@@ -41,7 +41,7 @@ pub fn free_grip_lift_friction(
     let mut cs = contacts.to_vec();
     let mut result =
         rigid_lift_friction_with(&cs, center_of_mass, required_force, &free_wrenches(&cs, &basis, center_of_mass));
-    for _ in 0..FREE_ITERATIONS {
+    for _ in 0..SETTLE_SOLVES {
         if result.value.is_none() || result.free_amounts.len() != basis.len() {
             break;
         }
@@ -56,7 +56,7 @@ pub fn free_grip_lift_friction(
         }
         result =
             rigid_lift_friction_with(&cs, center_of_mass, required_force, &free_wrenches(&cs, &basis, center_of_mass));
-        if largest < FREE_RTOL {
+        if largest < SETTLED_RTOL {
             break;
         }
     }
@@ -83,11 +83,11 @@ fn rigid_lift_friction_with(
     }
 }
 
-/// Re-solves of [`free_grip_lift_friction`] at most.
-const FREE_ITERATIONS: usize = 20;
+/// Re-solves of [`free_grip_lift_friction`] at most (unsettled after them, the last is kept).
+const SETTLE_SOLVES: usize = 20;
 
 /// The relative normal-force change below which those re-solves stop.
-const FREE_RTOL: f64 = 1e-9;
+const SETTLED_RTOL: f64 = 1e-9;
 
 /// The wrenches (force, moment about `center_of_mass`) of normal-force changes β_i = b_i at the
 /// `contacts`, one per vector b of `basis`.
