@@ -9,8 +9,10 @@ use image::GrayImage;
 
 use crate::cue::{Decision, GraspObservation, Preshape, View};
 use crate::hand::{HandError, HandModel, LiftHold};
+use crate::haptics::lift_swing::{contact_axis, transient_lift_friction, SwingDynamics};
 use crate::haptics::{
-    free_grip_lift_friction, lift_friction, pinch_turn, run_grasp, FingerSet, GraspPlan, HapticOutcome, LiftContact,
+    free_grip_balance, free_grip_lift_friction, lift_friction, pinch_turn, run_grasp, FingerSet, GraspPlan,
+    HapticOutcome, LiftContact,
 };
 use crate::learn::FingerClass;
 use crate::object::{GroundTruth, ObjectSpec};
@@ -158,8 +160,10 @@ fn ms_since(t: Instant) -> f64 {
 /// forces) hold the object against its load, about its centre of mass — rigidly, with the
 /// normal-force changes of the grip's stiffened free motions ([`free_grip_lift_friction()`];
 /// with `hand.grip_free_stiffness = 0` the plain rigid balance, and `None` for a pinch that
-/// turns beyond the rotation bound, [`predicted_pinch_turn`]) or, under `LiftHold::Swing`,
-/// possibly after swinging ([`lift_friction()`]); `None` when no friction suffices.
+/// turns beyond the rotation bound, [`predicted_pinch_turn`]); for two fingers the smaller of
+/// that and the least μ with which the turn about their contact axis while the load peaks stays
+/// under the bound ([`transient_lift_friction`]); or, under `LiftHold::Swing`, possibly after
+/// swinging ([`lift_friction()`]); `None` when no friction suffices.
 pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
     let contacts = lift_contacts(lift);
     match lift.hold {
@@ -172,7 +176,14 @@ pub fn predicted_lift_friction(lift: &LiftOutcome) -> Option<f64> {
                     return None;
                 }
             }
-            free_grip_lift_friction(&contacts, &lift.push, lift.center_of_mass, lift.load, stiffened).value
+            let rigid = free_grip_lift_friction(&contacts, &lift.push, lift.center_of_mass, lift.load, stiffened).value;
+            // Two fingers may also turn about their contact axis while the load peaks.
+            let Some(axis) = contact_axis(&contacts) else { return rigid };
+            let (com, load) = (lift.center_of_mass, lift.load);
+            let rest = free_grip_balance(&contacts, &lift.push, com, load, stiffened, Some(axis)).value;
+            let dynamics =
+                SwingDynamics { load: lift.lift_load, inertia: lift.inertia, max_rotation: lift.max_rotation };
+            transient_lift_friction(rigid, rest, &contacts, com, load, &dynamics)
         }
         LiftHold::Swing => lift_friction(&contacts, lift.center_of_mass, lift.load).value,
     }

@@ -30,17 +30,35 @@ pub fn free_grip_lift_friction(
     required_force: [f64; 3],
     stiffened: bool,
 ) -> LiftFriction {
+    free_grip_balance(contacts, push, center_of_mass, required_force, stiffened, None)
+}
+
+/// [`free_grip_lift_friction`] with the moment about `axis` (through the centre of mass's
+/// balance) left out when given.
+pub fn free_grip_balance(
+    contacts: &[LiftContact],
+    push: &[[f64; 3]],
+    center_of_mass: [f64; 3],
+    required_force: [f64; 3],
+    stiffened: bool,
+    axis: Option<[f64; 3]>,
+) -> LiftFriction {
     let points: Vec<[f64; 3]> = contacts.iter().map(|c| c.position).collect();
     let basis = if stiffened { free_push_displacements(&points, push) } else { Vec::new() };
-    if basis.is_empty() {
+    if basis.is_empty() && axis.is_none() {
         return rigid_lift_friction(contacts, center_of_mass, required_force);
     }
     // The balance's normal forces are those it is given; the free motions change them by
     // Σ_b β_b b_i. Re-solving with the changed forces until the change vanishes makes μ the ratio
     // of friction to the normal forces the grip settles on, not to the commanded ones.
     let mut cs = contacts.to_vec();
-    let mut result =
-        rigid_lift_friction_with(&cs, center_of_mass, required_force, &free_wrenches(&cs, &basis, center_of_mass));
+    let mut result = rigid_lift_friction_with(
+        &cs,
+        center_of_mass,
+        required_force,
+        &free_wrenches(&cs, &basis, center_of_mass),
+        axis,
+    );
     for _ in 0..SETTLE_SOLVES {
         if result.value.is_none() || result.free_amounts.len() != basis.len() {
             break;
@@ -54,8 +72,13 @@ pub fn free_grip_lift_friction(
         if cs.iter().any(|c| c.normal_force.is_nan() || c.normal_force <= 0.0) {
             return LiftFriction::none(cs.len(), center_of_mass);
         }
-        result =
-            rigid_lift_friction_with(&cs, center_of_mass, required_force, &free_wrenches(&cs, &basis, center_of_mass));
+        result = rigid_lift_friction_with(
+            &cs,
+            center_of_mass,
+            required_force,
+            &free_wrenches(&cs, &basis, center_of_mass),
+            axis,
+        );
         if largest < SETTLED_RTOL {
             break;
         }
@@ -71,13 +94,15 @@ fn rigid_lift_friction_with(
     center_of_mass: [f64; 3],
     required_force: [f64; 3],
     free: &[([f64; 3], [f64; 3])],
+    axis: Option<[f64; 3]>,
 ) -> LiftFriction {
     let k = contacts.len();
+    let axis = axis.map(Vector3::from);
     let free: Vec<(Vector3<f64>, Vector3<f64>)> =
         free.iter().map(|(f, m)| (Vector3::from(*f), Vector3::from(*m))).collect();
     match validated(contacts, center_of_mass, required_force) {
         Some((cs, com, force)) => {
-            balance(&cs, com, &force, None, &free).unwrap_or_else(|| LiftFriction::none(k, center_of_mass))
+            balance(&cs, com, &force, axis, &free).unwrap_or_else(|| LiftFriction::none(k, center_of_mass))
         }
         None => LiftFriction::none(k, center_of_mass),
     }

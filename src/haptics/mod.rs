@@ -6,6 +6,7 @@ pub mod free_grip;
 pub mod geometric_hand;
 mod lift_balance;
 pub mod lift_friction;
+pub mod lift_swing;
 pub mod max_norm;
 pub mod mu0;
 pub mod orientation;
@@ -18,7 +19,7 @@ pub mod wrench;
 
 pub use controller::run_grasp;
 pub use finger_set::FingerSet;
-pub use free_grip::free_grip_lift_friction;
+pub use free_grip::{free_grip_balance, free_grip_lift_friction};
 pub use geometric_hand::{GeometricHand, GeometricHandParams};
 pub use lift_friction::{lift_friction, rigid_lift_friction, LiftContact, LiftFriction};
 pub use mu0::{mu0, Mu0};

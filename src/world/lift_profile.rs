@@ -22,28 +22,78 @@ pub fn lift_peak_acceleration(height: f64, time: f64) -> f64 {
     10.0 / 3f64.sqrt() * height / (time * time)
 }
 
-/// The largest upward acceleration (m/s²) of a body of mass `mass` that follows the lift of
-/// `height` in `time` through a linear spring `stiffness` (N/m) and damper `damping` (N·s/m),
-/// starting at rest: m ẍ = k (z − x) + c (ż − ẋ), z the palm's [`lift_profile`]. The grip's
-/// compliance makes the object overshoot the palm's own peak ([`lift_peak_acceleration`]).
-/// Integrated semi-implicitly at 1/4000 of the lift time, over the lift and as long again.
-pub fn follower_peak_acceleration(height: f64, time: f64, mass: f64, stiffness: f64, damping: f64) -> f64 {
-    let n = 4000usize;
+/// The upward accelerations (m/s²) of a body of mass `mass` that follows the lift of `height`
+/// in `time` through a linear spring `stiffness` (N/m) and damper `damping` (N·s/m), starting at
+/// rest: m ẍ = k (z − x) + c (ż − ẋ), z the palm's [`lift_profile`]. Sampled every
+/// `time / steps` s over the lift and as long again (2 `steps` + 1 values from t = 0),
+/// integrated semi-implicitly at that step.
+pub fn follower_accelerations(
+    height: f64,
+    time: f64,
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+    steps: usize,
+) -> Vec<f64> {
+    let n = steps.max(1);
     let dt = time / n as f64;
     let palm = |t: f64| {
         let s = (t / time).clamp(0.0, 1.0);
         let v = if t < time { height / time * 30.0 * s * s * (1.0 - s) * (1.0 - s) } else { 0.0 };
         (height * lift_profile(s), v)
     };
-    let (mut x, mut v, mut peak) = (0.0f64, 0.0f64, 0.0f64);
-    for k in 0..2 * n {
-        let (z, vz) = palm(k as f64 * dt);
-        let a = (stiffness * (z - x) + damping * (vz - v)) / mass;
-        peak = peak.max(a);
-        v += a * dt;
-        x += v * dt;
+    let (mut x, mut v) = (0.0f64, 0.0f64);
+    (0..=2 * n)
+        .map(|k| {
+            let (z, vz) = palm(k as f64 * dt);
+            let a = (stiffness * (z - x) + damping * (vz - v)) / mass;
+            v += a * dt;
+            x += v * dt;
+            a
+        })
+        .collect()
+}
+
+/// The largest upward acceleration (m/s²) of the follower of [`follower_accelerations`]: the
+/// grip's compliance makes the object overshoot the palm's own peak
+/// ([`lift_peak_acceleration`]). Integrated at 1/4000 of the lift time.
+pub fn follower_peak_acceleration(height: f64, time: f64, mass: f64, stiffness: f64, damping: f64) -> f64 {
+    follower_accelerations(height, time, mass, stiffness, damping, 4000).into_iter().fold(0.0, f64::max)
+}
+
+/// The lift as the prediction models its load: an object of `mass` (kg) under `gravity`, following the palm's
+/// minimum-jerk lift of `height` (m) in `lift_time` (s) through the grip's tangential spring
+/// `stiffness` (N/m) and damper `damping` (N·s/m), then held for `hold_time` (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiftLoad {
+    /// Lift height (m).
+    pub height: f64,
+    /// Lift duration (s).
+    pub lift_time: f64,
+    /// Hold duration after the lift (s).
+    pub hold_time: f64,
+    /// Object mass (kg).
+    pub mass: f64,
+    /// The whole grip's tangential stiffness (N/m): fingers × `hand.grip_tangential_stiffness`.
+    pub stiffness: f64,
+    /// The whole grip's tangential damping (N·s/m).
+    pub damping: f64,
+    /// Gravitational acceleration (m/s²).
+    pub gravity: f64,
+}
+
+impl LiftLoad {
+    /// The object's largest upward acceleration ([`follower_peak_acceleration`]; m/s²).
+    pub fn peak_acceleration(&self) -> f64 {
+        follower_peak_acceleration(self.height, self.lift_time, self.mass, self.stiffness, self.damping)
     }
-    peak
+
+    /// The object's upward accelerations at `steps` samples per lift time, over the lift and as
+    /// long again ([`follower_accelerations`]), with the sample interval (s).
+    pub fn accelerations(&self, steps: usize) -> (f64, Vec<f64>) {
+        let a = follower_accelerations(self.height, self.lift_time, self.mass, self.stiffness, self.damping, steps);
+        (self.lift_time / steps.max(1) as f64, a)
+    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use rapier3d::math::{Pose, Vector};
 use super::grasp_world::GraspWorld;
 use super::grip_modes::free_push_displacements;
 use super::lift_exit::{RestDetector, REST_SHIFT, REST_TURN, REST_WINDOW};
-use super::lift_profile::{follower_peak_acceleration, lift_profile};
+use super::lift_profile::{lift_profile, LiftLoad};
 use super::physical_hand::{dist, v3, GRAVITY};
 use super::sliding::{ContactPoses, SlidingMeter};
 use super::spin_friction::spin_radius;
@@ -75,6 +75,10 @@ pub struct LiftOutcome {
     /// The grip's stiffness along the motions its pushes leave free (N/m,
     /// `hand.grip_free_stiffness`; 0: they stay free).
     pub free_stiffness: f64,
+    /// The lift's load over time as the prediction models it.
+    pub lift_load: LiftLoad,
+    /// The object's inertia about its centre of mass at lift start (kg·m², world).
+    pub inertia: [[f64; 3]; 3],
 }
 
 impl GraspWorld {
@@ -129,13 +133,20 @@ impl GraspWorld {
             })
             .unzip();
         let on_face = contacts.iter().map(|c| self.on_object_face(c.normal)).collect();
-        let (center_of_mass, mass) = self.object_mass_properties();
+        let (center_of_mass, mass, inertia) = self.object_mass_properties();
         // The grip holds the object through each finger's commanded tangential stiffness and
         // damping (`grip_step`); the vertical load is tangential at every gripping contact.
         let n = contacts.len() as f64;
-        let (k, c) = (n * p.grip_tangential_stiffness, n * p.grip_tangential_damping);
-        let peak = follower_peak_acceleration(p.lift_height, p.lift_time, mass, k, c);
-        let load = [0.0, 0.0, mass * (GRAVITY + peak)];
+        let lift_load = LiftLoad {
+            height: p.lift_height,
+            lift_time: p.lift_time,
+            hold_time: p.hold_time,
+            mass,
+            stiffness: n * p.grip_tangential_stiffness,
+            damping: n * p.grip_tangential_damping,
+            gravity: GRAVITY,
+        };
+        let load = [0.0, 0.0, mass * (GRAVITY + lift_load.peak_acceleration())];
         let mut outcome = LiftOutcome {
             held: false,
             rise: 0.0,
@@ -154,6 +165,8 @@ impl GraspWorld {
             tip_radius: self.model.tip_radius,
             max_rotation: p.max_lift_rotation_deg.to_radians(),
             free_stiffness: p.grip_free_stiffness,
+            lift_load,
+            inertia,
         };
         if !outcome.grip.is_empty() {
             self.raise_and_hold(&grip, grip_force, &mut outcome);
@@ -342,11 +355,16 @@ impl GraspWorld {
             .collect()
     }
 
-    /// The object's centre of mass (world, m) and mass (kg).
-    fn object_mass_properties(&self) -> ([f64; 3], f64) {
-        self.physics.bodies.get(self.object_body()).map_or(([f64::NAN; 3], f64::NAN), |b| {
+    /// The object's centre of mass (world, m), mass (kg) and inertia about it (world).
+    fn object_mass_properties(&self) -> ([f64; 3], f64, [[f64; 3]; 3]) {
+        self.physics.bodies.get(self.object_body()).map_or(([f64::NAN; 3], f64::NAN, [[f64::NAN; 3]; 3]), |b| {
             let c = b.center_of_mass();
-            ([c.x as f64, c.y as f64, c.z as f64], b.mass() as f64)
+            let local = b.mass_properties().local_mprops.reconstruct_inertia_matrix();
+            let r = rapier3d::math::Matrix::from_quat(*b.rotation());
+            let world = r * local * r.transpose();
+            let cols = [world.x_axis, world.y_axis, world.z_axis];
+            let inertia = [0, 1, 2].map(|row| [0, 1, 2].map(|col| cols[col][row] as f64));
+            ([c.x as f64, c.y as f64, c.z as f64], b.mass() as f64, inertia)
         })
     }
 }
