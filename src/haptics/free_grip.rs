@@ -17,6 +17,7 @@ use rapier3d::na::Vector3;
 
 use super::lift_balance::{balance, validated};
 use super::lift_friction::{rigid_lift_friction, LiftContact, LiftFriction};
+use crate::geometry::{cross, normalize};
 use crate::world::grip_modes::free_push_displacements;
 
 /// [`rigid_lift_friction`] of `contacts` pushed along the unit directions `push` (world, same
@@ -51,14 +52,12 @@ pub fn free_grip_balance(
     // The balance's normal forces are those it is given; the free motions change them by
     // Σ_b β_b b_i. Re-solving with the changed forces until the change vanishes makes μ the ratio
     // of friction to the normal forces the grip settles on, not to the commanded ones.
+    let solve = |cs: &[LiftContact]| {
+        let free = free_wrenches(cs, &basis, center_of_mass);
+        rigid_lift_friction_with(cs, center_of_mass, required_force, &free, axis)
+    };
     let mut cs = contacts.to_vec();
-    let mut result = rigid_lift_friction_with(
-        &cs,
-        center_of_mass,
-        required_force,
-        &free_wrenches(&cs, &basis, center_of_mass),
-        axis,
-    );
+    let mut result = solve(&cs);
     for _ in 0..SETTLE_SOLVES {
         if result.value.is_none() || result.free_amounts.len() != basis.len() {
             break;
@@ -72,13 +71,7 @@ pub fn free_grip_balance(
         if cs.iter().any(|c| c.normal_force.is_nan() || c.normal_force <= 0.0) {
             return LiftFriction::none(cs.len(), center_of_mass);
         }
-        result = rigid_lift_friction_with(
-            &cs,
-            center_of_mass,
-            required_force,
-            &free_wrenches(&cs, &basis, center_of_mass),
-            axis,
-        );
+        result = solve(&cs);
         if largest < SETTLED_RTOL {
             break;
         }
@@ -122,10 +115,8 @@ fn free_wrenches(contacts: &[LiftContact], basis: &[Vec<f64>], center_of_mass: [
         .map(|b| {
             let (mut force, mut moment) = ([0.0; 3], [0.0; 3]);
             for (c, &beta) in contacts.iter().zip(b) {
-                let norm = c.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
-                let n = c.normal.map(|x| x / norm);
-                let r = [0, 1, 2].map(|k| c.position[k] - center_of_mass[k]);
-                let m = [r[1] * n[2] - r[2] * n[1], r[2] * n[0] - r[0] * n[2], r[0] * n[1] - r[1] * n[0]];
+                let n = normalize(c.normal);
+                let m = cross([0, 1, 2].map(|k| c.position[k] - center_of_mass[k]), n);
                 for k in 0..3 {
                     force[k] += beta * n[k];
                     moment[k] += beta * m[k];

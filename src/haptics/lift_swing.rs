@@ -29,6 +29,7 @@
 use rapier3d::na::{Matrix3, Vector3};
 
 use super::lift_friction::LiftContact;
+use crate::geometry::norm;
 use crate::world::lift_profile::LiftLoad;
 
 /// Samples of the follower's acceleration per lift time.
@@ -107,22 +108,18 @@ impl Swing {
     }
 }
 
-/// The swing of an object held by collinear `contacts` (axis through the first two distinct
-/// points) with its centre of mass at `center_of_mass`, under the peak load `required_force`
-/// (N, world; what the contacts must exert) and `dynamics`. `None` for fewer than two distinct
-/// contacts or non-finite input.
+/// The swing of an object held by two `contacts` about the line through them
+/// ([`contact_axis`]) with its centre of mass at `center_of_mass`, under the peak load
+/// `required_force` (N, world; what the contacts must exert) and `dynamics`. `None` for other
+/// than two distinct contacts or non-finite input.
 pub fn swing(
     contacts: &[LiftContact],
     center_of_mass: [f64; 3],
     required_force: [f64; 3],
     dynamics: &SwingDynamics,
 ) -> Option<Swing> {
-    let p0 = Vector3::from(contacts.first()?.position);
-    let far = contacts.iter().map(|c| Vector3::from(c.position) - p0).max_by(|a, b| a.norm().total_cmp(&b.norm()))?;
-    if far.norm().is_nan() || far.norm() <= 1e-12 {
-        return None;
-    }
-    let axis = far.normalize();
+    let axis = Vector3::from(contact_axis(contacts)?);
+    let p0 = Vector3::from(contacts[0].position);
     let com = Vector3::from(center_of_mass);
     let arm = com - p0;
     let peak_moment = axis.dot(&arm.cross(&-Vector3::from(required_force)));
@@ -174,8 +171,8 @@ pub fn transient_lift_friction(
 pub fn contact_axis(contacts: &[LiftContact]) -> Option<[f64; 3]> {
     let [a, b] = contacts else { return None };
     let d = [0, 1, 2].map(|k| b.position[k] - a.position[k]);
-    let norm = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-    (norm.is_finite() && norm > 1e-12).then(|| d.map(|x| x / norm))
+    let length = norm(d);
+    (length.is_finite() && length > 1e-12).then(|| d.map(|x| x / length))
 }
 
 #[cfg(test)]

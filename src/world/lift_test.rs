@@ -206,18 +206,24 @@ impl GraspWorld {
     /// force at the start to `grip_force`, less `grip_free_stiffness` times the fingertips'
     /// displacement along their pushes within the free motions (`grip_modes`).
     fn grip_all(&mut self, grip: &Grips, grip_force: f64, s: f64) {
-        let along: Vec<f64> = grip
-            .fingers
-            .iter()
-            .map(|(i, anchor, n, _)| {
-                let x = self.model.fingers[*i].fk(&self.joint_angles(*i));
-                (0..3).map(|k| (x[k] - anchor[k]) * n[k]).sum()
-            })
-            .collect();
+        // Each free motion's share of the fingertips' displacements along their pushes (none to
+        // compute where no motion is free, as in a three-finger grip).
+        let shares: Vec<f64> = if grip.free.is_empty() {
+            Vec::new()
+        } else {
+            let along: Vec<f64> = grip
+                .fingers
+                .iter()
+                .map(|(i, anchor, n, _)| {
+                    let x = self.model.fingers[*i].fk(&self.joint_angles(*i));
+                    (0..3).map(|k| (x[k] - anchor[k]) * n[k]).sum()
+                })
+                .collect();
+            grip.free.iter().map(|b| b.iter().zip(&along).map(|(x, y)| x * y).sum()).collect()
+        };
         let stiffness = self.params.grip_free_stiffness;
         for (k, (i, anchor, normal, f0)) in grip.fingers.iter().enumerate() {
-            let free: f64 =
-                grip.free.iter().map(|b| b[k] * b.iter().zip(&along).map(|(x, y)| x * y).sum::<f64>()).sum();
+            let free: f64 = grip.free.iter().zip(&shares).map(|(b, share)| b[k] * share).sum();
             self.grip_step(*i, *anchor, *normal, f0 + (grip_force.max(0.0) - f0) * s - stiffness * free);
         }
     }
