@@ -38,7 +38,11 @@ fn bench(c: &mut Criterion) {
         w.approach(i).unwrap();
     }
     assert!((0..3).all(|i| w.exact_contact(i).is_some()), "all three fingertips in contact");
+    // A step of the haptic search (`hand.search_solver_iterations` substeps), and the same
+    // contact with the lift test's `hand.solver_iterations`.
     c.bench_function("world_step_hand_in_contact", |b| b.iter(|| w.step()));
+    w.physics.integration_parameters.num_solver_iterations = w.params().solver_iterations;
+    c.bench_function("world_step_hand_in_contact_lift_substeps", |b| b.iter(|| w.step()));
 
     let mut w = world();
     let (mut n, mut steps) = (0u64, 0u64);

@@ -69,7 +69,8 @@ struct Args {
     /// length unit of 0.01 m) during the press (default 0.005, i.e. 0.05 mm).
     #[arg(long)]
     allowed_error: Option<f32>,
-    /// Diagnosis: solver iterations during the press (the scene's `hand.solver_iterations`).
+    /// Diagnosis: solver iterations (substeps) during the press; by default the scene's
+    /// `hand.search_solver_iterations`, since pressing is part of the haptic search.
     #[arg(long)]
     press_iterations: Option<usize>,
     /// Scene override KEY=VALUE on the embedded default scene (repeatable).
@@ -210,7 +211,7 @@ fn time_steps(scene: &Scene, set: FingerSet, args: &Args, n: usize) -> Result<Va
         "steps": n,
         "repeats": per_step.len(),
         "dt": scene.hand.dt,
-        "solver_iterations": scene.hand.solver_iterations,
+        "solver_iterations": w.physics.integration_parameters.num_solver_iterations,
         "contact_model": contact_model,
         "us_per_step": per_step.clone(),
         "us_per_step_median": median(per_step),
@@ -275,7 +276,8 @@ fn press(scene: &Scene, set: FingerSet, args: &Args) -> Result<Value> {
         "urdf": "robots/stanford_jpl_hand.urdf",
         "fingers_pressing": active,
         "dt": p.dt,
-        "solver_iterations": p.solver_iterations,
+        "solver_iterations": p.search_solver_iterations,
+        "lift_solver_iterations": p.solver_iterations,
         "contact_model": contact_model,
         "gravity": [0.0, 0.0, -9.81],
         "hand_gravity_compensated": true,

@@ -55,8 +55,16 @@ pub struct HandParams {
     pub motor_max_torque: f64,
     /// Simulation time step (s).
     pub dt: f64,
-    /// Constraint-solver iterations per step (rapier's substeps of its soft TGS solver).
+    /// Constraint-solver iterations per step (rapier's substeps of its soft TGS solver) while
+    /// the grip carries the object: the lift test's squeeze, raise and hold.
     pub solver_iterations: usize,
+    /// Solver iterations (substeps) per step during the haptic search: the pre-shape, the
+    /// guarded approaches and the probes, where the fingertips press with 0.1 N and carry
+    /// nothing. Each substep recomputes every finger's multibody, so one substep halves the
+    /// dominant cost. By measurement (README, "Physics speed") one substep leaves the search's
+    /// figures (good rate, μ0, probes, penetration, object shift) within the seeds' spread,
+    /// while the lift needs two: with one its two-finger held rate halves.
+    pub search_solver_iterations: usize,
     /// rapier's PGS iterations inside each solver iteration (`num_internal_pgs_iterations`).
     /// With rapier's default of 1 (and 2 solver iterations), friction at a loaded, sticking
     /// contact creeps: three-finger grasps that the static prediction says hold slid a median
@@ -186,6 +194,7 @@ impl Default for HandParams {
             motor_max_torque: 0.5,
             dt: 0.002,
             solver_iterations: 2,
+            search_solver_iterations: 1,
             internal_pgs_iterations: 4,
             contact_frequency: 1000.0,
             contact_damping_ratio: 1.0,
@@ -243,6 +252,7 @@ impl Validate for HandParams {
         check_range("motor_max_torque", self.motor_max_torque, 1e-3, 100.0)?;
         check_range("dt", self.dt, 1e-4, 0.005)?;
         check_range("solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
+        check_range("search_solver_iterations", self.search_solver_iterations as f64, 1.0, 64.0)?;
         check_range("internal_pgs_iterations", self.internal_pgs_iterations as f64, 1.0, 64.0)?;
         check_range("contact_frequency", self.contact_frequency, 1.0, 1e5)?;
         check_range("contact_damping_ratio", self.contact_damping_ratio, 0.0, 100.0)?;

@@ -62,6 +62,7 @@ const UNITS: &[(&str, &str)] = &[
     ("hand.motor_max_torque", "N·m"),
     ("hand.dt", "s"),
     ("hand.solver_iterations", "count"),
+    ("hand.search_solver_iterations", "count"),
     ("hand.internal_pgs_iterations", "count"),
     ("hand.contact_frequency", "Hz"),
     ("hand.contact_damping_ratio", "1"),

@@ -30,7 +30,8 @@ pub(super) fn physics_world(params: &HandParams) -> PhysicsWorld {
     let ip = &mut physics.integration_parameters;
     ip.dt = params.dt as f32;
     ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
-    ip.num_solver_iterations = params.solver_iterations;
+                           // The search's substeps; the lift test switches to `solver_iterations` while it grips.
+    ip.num_solver_iterations = params.search_solver_iterations;
     ip.num_internal_pgs_iterations = params.internal_pgs_iterations;
     ip.contact_recycling = false; // sensors read fresh manifolds every step
                                   // Stiff contacts (see `HandParams::contact_frequency` and the module doc).

@@ -121,6 +121,8 @@ impl GraspWorld {
     /// contacts have no torsional friction) still rose with the hand and did not slip in it.
     pub fn lift_test(&mut self, grip_force: f64) -> LiftOutcome {
         let p = self.params.clone();
+        // The grip carries the object: the lift's substeps, not the search's (`HandParams`).
+        self.physics.integration_parameters.num_solver_iterations = p.solver_iterations;
         let grip = self.squeeze(grip_force);
         // The state the prediction starts from: contacts after the squeeze, the commanded forces,
         // and the directions the fingers push along.
@@ -171,6 +173,7 @@ impl GraspWorld {
         if !outcome.grip.is_empty() {
             self.raise_and_hold(&grip, grip_force, &mut outcome);
         }
+        self.physics.integration_parameters.num_solver_iterations = p.search_solver_iterations;
         outcome
     }
 

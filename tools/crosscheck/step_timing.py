@@ -95,7 +95,7 @@ def main() -> int:
         rr = f"{r['us_per_step_median']:.1f} ({min(r['us_per_step']):.1f}-{max(r['us_per_step']):.1f})"
         mr = f"{m['us_per_step_median']:.1f} ({min(m['us_per_step']):.1f}-{max(m['us_per_step']):.1f})"
         print(f"{k:>7} {rr:>24} {mr:>24} {ratio:>15.1f} {ratio_min:>16.1f}")
-    print(f"rapier: {rows[0][1]['solver_iterations']} solver iterations; MuJoCo: Newton, "
+    print(f"rapier: {rows[0][1]['solver_iterations']} solver iteration(s) (substeps; the search's setting); MuJoCo: Newton, "
           f"{', '.join(str(m['solver_iterations_last_step'][-1]) for _, _, m, _, _ in rows)} iterations and "
           f"{', '.join(str(m['constraint_rows'][-1]) for _, _, m, _, _ in rows)} constraint rows in the last step "
           f"({', '.join(str(k) for k, *_ in rows)} fingers)")
