@@ -26,9 +26,15 @@ fn cube() -> ObjectSpec {
 }
 
 /// Finger 0's parked joints and its flex1 joint's displacement at the end of each of `samples`
-/// intervals of the ramp, simulated with step `dt`.
+/// intervals of the ramp, simulated with step `dt` (and the search's substeps, free space
+/// being part of the search).
 fn flex1_response(dt: f64, samples: usize) -> ([f64; 3], Vec<f64>) {
-    let p = HandParams { dt, sensor_noise: false, ..HandParams::default() };
+    flex1_response_substeps(dt, samples, HandParams::default().search_solver_iterations)
+}
+
+/// [`flex1_response`] with `substeps` solver iterations per step.
+fn flex1_response_substeps(dt: f64, samples: usize, substeps: usize) -> ([f64; 3], Vec<f64>) {
+    let p = HandParams { dt, sensor_noise: false, search_solver_iterations: substeps, ..HandParams::default() };
     let mut w = GraspWorld::new(&cube(), &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
     let q0 = w.joint_angles(0);
     let per = (INTERVAL / dt).round() as usize;
@@ -69,13 +75,17 @@ fn a_finger_answers_its_motor_as_in_mujoco() {
 
 #[test]
 fn the_experiments_step_lags_the_continuous_answer_by_a_bounded_amount() {
-    // At the experiments' 2 ms step the implicit motor lags: 0.0572 rad after 16 ms against
-    // 0.0669 at 0.1 ms (−15 %), and the lag shrinks with the step (the answer converges).
+    // At the experiments' 2 ms step the implicit motor lags: with the search's one substep
+    // 0.0540 rad after 16 ms against 0.0668 at 0.1 ms (−19 %), with two substeps (the lift's)
+    // 0.0572 (−15 %); the lag shrinks with the step (the answer converges).
+    let (_, two) = flex1_response_substeps(0.002, 8, 2);
     let (_, coarse) = flex1_response(0.002, 8);
+    assert!(coarse[7] < two[7], "a second substep should reduce the lag: {} vs {}", coarse[7], two[7]);
     let (_, mid) = flex1_response(0.0005, 8);
     let (_, fine) = flex1_response(1e-4, 8);
     let (c, m, f) = (coarse[7], mid[7], fine[7]);
     assert!(c < m && m < f, "{c} {m} {f}");
     assert!((c / f - 1.0).abs() < 0.2, "2 ms lags the converged answer by more than 20 %: {c} vs {f}");
     assert!((m / f - 1.0).abs() < 0.06, "{m} vs {f}");
+    assert!((two[7] / f - 1.0).abs() < 0.16, "two substeps at 2 ms lag by more than 16 %: {} vs {f}", two[7]);
 }

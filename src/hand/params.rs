@@ -36,6 +36,11 @@ pub struct HandParams {
     /// `approach_speed` (m). The plan uses the object's shape only for this speed profile; the
     /// touch itself is detected by the fingertip sensor.
     pub slowdown_distance: f64,
+    /// Mean fingertip speed (m/s) of the pre-shape's unfolding: each placed fingertip's
+    /// straight line from its parked height to its pre-shape point outside the object, a
+    /// free-space motion of about 50 mm that ends before any contact (a smooth step, so the
+    /// peak is 1.5× this). Faster than `move_speed`, which also paces motions beside the object.
+    pub preshape_speed: f64,
     /// Largest joint speed of a pre-shape motion (rad/s).
     pub joint_speed: f64,
     /// Largest turning rate of the arm while it orients the palm for a pre-shape (rad/s).
@@ -184,6 +189,7 @@ impl Default for HandParams {
             approach_speed: 0.05,
             move_speed: 0.2,
             slowdown_distance: 0.002,
+            preshape_speed: 0.5,
             joint_speed: 15.0,
             arm_turn_rate: 20.0,
             settle_time: 0.01,
@@ -242,6 +248,7 @@ impl Validate for HandParams {
         check_range("approach_speed", self.approach_speed, 0.001, 0.5)?;
         check_range("move_speed", self.move_speed, 0.001, 2.0)?;
         check_range("slowdown_distance", self.slowdown_distance, 0.0, 0.05)?;
+        check_range("preshape_speed", self.preshape_speed, 0.001, 2.0)?;
         check_range("joint_speed", self.joint_speed, 0.1, 50.0)?;
         check_range("arm_turn_rate", self.arm_turn_rate, 0.1, 100.0)?;
         check_range("settle_time", self.settle_time, 0.0, 1.0)?;

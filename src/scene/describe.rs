@@ -52,6 +52,7 @@ const UNITS: &[(&str, &str)] = &[
     ("hand.approach_speed", "m/s"),
     ("hand.move_speed", "m/s"),
     ("hand.slowdown_distance", "m"),
+    ("hand.preshape_speed", "m/s"),
     ("hand.joint_speed", "rad/s"),
     ("hand.arm_turn_rate", "rad/s"),
     ("hand.settle_time", "s"),

@@ -259,7 +259,7 @@ impl Fingertips for GraspWorld {
     /// the thumb) while each placed finger
     /// unfolds through its joint motors to its fingertip target at `radius` from the centre, at
     /// its azimuth and height `z`; the other fingers stay parked. All simulated (smooth-step
-    /// profiles at `arm_turn_rate` and `joint_speed`), then the motors settle.
+    /// profiles at `arm_turn_rate`, `joint_speed` and `preshape_speed`), then the motors settle.
     fn preshape(&mut self, center: [f64; 2], z: f64, radius: f64, placements: &[Placement]) -> Result<(), MotionError> {
         let mut active = [false; NUM_FINGERS];
         for p in placements {
@@ -324,7 +324,7 @@ impl Fingertips for GraspWorld {
             .map(|i| (i, self.model.fingers[i].fk(&swung[i]), self.model.fingers[i].fk(&goal[i])))
             .collect();
         let longest = paths.iter().map(|(_, a, b)| dist(*a, *b)).fold(0.0, f64::max);
-        for s in smooth_steps(longest / self.params.move_speed, self.params.dt) {
+        for s in smooth_steps(longest / self.params.preshape_speed, self.params.dt) {
             for &(i, a, b) in &paths {
                 let q = self.model.fingers[i].ik(add(a, [b[0] - a[0], b[1] - a[1], b[2] - a[2]], s), self.target(i)[0]);
                 self.command(i, q.unwrap_or_else(|_| [0, 1, 2].map(|j| swung[i][j] + (goal[i][j] - swung[i][j]) * s)));
