@@ -29,9 +29,9 @@ pub(super) fn physics_world(params: &HandParams) -> PhysicsWorld {
     physics.gravity = Vector::new(0.0, 0.0, -9.81);
     let ip = &mut physics.integration_parameters;
     ip.dt = params.dt as f32;
-    ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
-                           // The search's substeps; the lift test switches to `solver_iterations` while it grips.
+    // The search's substeps; the lift test switches to `solver_iterations` while it grips.
     ip.num_solver_iterations = params.search_solver_iterations;
+    ip.length_unit = 0.01; // centimetre-sized scene: slops and prediction distances scale with it
     ip.num_internal_pgs_iterations = params.internal_pgs_iterations;
     ip.contact_recycling = false; // sensors read fresh manifolds every step
                                   // Stiff contacts (see `HandParams::contact_frequency` and the module doc).
