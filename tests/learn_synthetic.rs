@@ -10,8 +10,8 @@
 
 use preshape::learn::von_mises::{circular_distance, folded_distance, wrap};
 use preshape::learn::{
-    AzimuthFold, ClassChoice, FeatureSpace, FingerClass, GraspRecord, LearnerParams, Recommendation, Unrecognised,
-    VisualLearner,
+    AzimuthFold, ClassChoice, FeatureSpace, FingerClass, GraspRecord, LearnerParams, QualityNeighbourhood,
+    Recommendation, Unrecognised, VisualLearner,
 };
 use preshape::rng::{standard_normal, stream, PreshapeRng, Stage};
 use rand::RngExt;
@@ -301,8 +301,8 @@ fn recommendations_measure_what_can_matter() {
     assert!(left_out > 0, "no feature was left out: the test tests nothing");
 }
 
-/// The default rules, each other class-choice rule, the coin for unrecognised images, and the
-/// dissertation's rules throughout.
+/// The default rules, each other class-choice rule, the coin for unrecognised images, the
+/// all-features quality neighbourhood, and the dissertation's rules throughout.
 fn rule_sets() -> Vec<(&'static str, LearnerParams)> {
     let d = LearnerParams::default;
     let rule = |class_choice| LearnerParams { class_choice, ..d() };
@@ -312,6 +312,7 @@ fn rule_sets() -> Vec<(&'static str, LearnerParams)> {
         ("lowest_expected_mu0", rule(ClassChoice::LowestExpectedMu0)),
         ("expected_mu0_of_best", rule(ClassChoice::ExpectedMu0OfBest)),
         ("coin", LearnerParams { unrecognised: Unrecognised::Coin, ..d() }),
+        ("all_features", LearnerParams { quality_neighbourhood: QualityNeighbourhood::AllFeatures, ..d() }),
         ("dissertation_literal", LearnerParams::dissertation_literal()),
     ]
 }

@@ -14,7 +14,10 @@ use super::class_choice::{
     choose, effective_mu0, lowest_expected, quality_score, rule_score, select, update_absent, Evidence,
 };
 use super::feature::LearnedFeature;
-use super::params::{AbsentScore, AzimuthFold, ClassChoice, Generate, LearnerParams, Unrecognised};
+use super::neighbourhood::{neighbourhood_cost, Reading};
+use super::params::{
+    AbsentScore, AzimuthFold, ClassChoice, Generate, LearnerParams, QualityNeighbourhood, Unrecognised,
+};
 use super::pruning::prune;
 use super::space::{FeatureSpace, FingerClass};
 use super::state::{ClassState, GraspRecord, LearnReport, Measurement, Recommendation};
@@ -143,37 +146,13 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let p = &self.params;
         let mut measurements: [Vec<Measurement>; 2] = [Vec::new(), Vec::new()];
         let mut unmeasured: [Vec<u64>; 2] = [Vec::new(), Vec::new()];
-        let mut picks = [None, None];
         let mut evidence = [Evidence::default(); 2];
         // Tie-break between equal scores: the quality-KSD lower bound of the deciding feature
         // (−1 for a class scored without one).
         let mut strength = [-1.0; 2];
         for c in FingerClass::ALL {
             let ci = c.index();
-            let feats = &self.classes[ci].features;
-            let mut meas = Vec::with_capacity(feats.len());
-            for f in feats {
-                // Only what a response above the feature's decision floor can change is read.
-                match self.decision_floor(f).and_then(|floor| measure(space, f, image, floor, p.min_component_points)) {
-                    Some(m) => meas.push(m),
-                    None => unmeasured[ci].push(f.id),
-                }
-            }
-            picks[ci] = select(feats, &meas, p);
-            let quality = if p.class_choice.by_quality() { quality_score(feats, &meas, p) } else { None };
-            if let Some((_, lcb)) = quality {
-                strength[ci] = lcb;
-            }
-            evidence[ci] = Evidence {
-                quality: quality.map(|q| q.0),
-                best_expected: picks[ci].map(|(i, _)| feats[i].expected_mu0),
-                lowest_expected: match (p.class_choice, picks[ci]) {
-                    (ClassChoice::LowestExpectedMu0, Some(_)) => lowest_expected(feats, &meas, p),
-                    _ => None,
-                },
-                absent: 0.0,
-            };
-            measurements[ci] = meas;
+            (measurements[ci], unmeasured[ci], evidence[ci], strength[ci]) = self.read_class(space, image, c);
         }
         // A class with nothing to read is judged by its grasps of images like this one: where
         // the other class's features spoke, or did not, as they do here.
@@ -209,6 +188,53 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             unmeasured,
             explored,
         }
+    }
+
+    /// Steps 1–2 for one class: its features measured above their decision floors (the
+    /// measurements, and the ids left unmeasured), what its rule reads ([`Evidence`], the
+    /// absent score still 0) and the quality-KSD lower bound of its deciding feature (−1 for
+    /// none). With `quality_neighbourhood = "all_features"` the quality estimate is that of the
+    /// grasps nearest the image in every readable feature ([`neighbourhood_cost`]); which
+    /// features are present and which decides the tie-break stay the per-feature rule's.
+    fn read_class<S>(&self, space: &S, image: &S::Image, c: FingerClass) -> (Vec<Measurement>, Vec<u64>, Evidence, f64)
+    where
+        S: FeatureSpace<Feature = F>,
+    {
+        let p = &self.params;
+        let cls = &self.classes[c.index()];
+        let feats = &cls.features;
+        let mut meas = Vec::with_capacity(feats.len());
+        let mut unmeasured = Vec::new();
+        let mut readings = Vec::new();
+        for (i, f) in feats.iter().enumerate() {
+            // Only what a response above the feature's decision floor can change is read.
+            let Some(floor) = self.decision_floor(f) else {
+                unmeasured.push(f.id);
+                continue;
+            };
+            let m = measure(space, f, image, floor, p.min_component_points);
+            let value = m.map_or(floor, |m| m.response.max(floor));
+            readings.push(Reading { feature: i, floor, value });
+            match m {
+                Some(m) => meas.push(m),
+                None => unmeasured.push(f.id),
+            }
+        }
+        let pick = select(feats, &meas, p);
+        let mut quality = if p.class_choice.by_quality() { quality_score(feats, &meas, p) } else { None };
+        if let (Some(q), QualityNeighbourhood::AllFeatures) = (quality.as_mut(), p.quality_neighbourhood) {
+            q.0 = neighbourhood_cost(cls, &readings, p).unwrap_or(q.0);
+        }
+        let evidence = Evidence {
+            quality: quality.map(|q| q.0),
+            best_expected: pick.map(|(i, _)| feats[i].expected_mu0),
+            lowest_expected: match (p.class_choice, pick) {
+                (ClassChoice::LowestExpectedMu0, Some(_)) => lowest_expected(feats, &meas, p),
+                _ => None,
+            },
+            absent: 0.0,
+        };
+        (meas, unmeasured, evidence, quality.map_or(-1.0, |q| q.1))
     }
 
     /// The response above which a measurement of `f` can change a recommendation, None when

@@ -9,7 +9,8 @@
 //! ([`LearnedFeature::fold`]); KSD labels that also require a good μ0 and accept any
 //! concentrated mode ([`CorrectWhen`], [`AngleLabel`]); Ê(μ0)
 //! as a plain mean ([`expected::mean_mu0`]); the class chosen by quality thresholds with a
-//! local poor-rate estimate, a silent class scored by the grasps its features did not cover
+//! local poor-rate estimate (per feature, or over the grasps nearest the image in all the
+//! class's readable features: [`QualityNeighbourhood`]), a silent class scored by the grasps its features did not cover
 //! on images the other class recognised as it does this one ([`AbsentScore`]), and a
 //! decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
 //! ([`Generate`]); failed grasps and μ0 = ∞ as `mu0_poor`
@@ -26,6 +27,7 @@ pub mod learner;
 pub mod mixture;
 pub mod mode_model;
 pub mod modes;
+pub mod neighbourhood;
 pub mod params;
 pub mod pruning;
 pub mod space;
@@ -36,7 +38,10 @@ pub mod von_mises;
 pub use feature::{LearnedFeature, Occurrence};
 pub use learner::VisualLearner;
 pub use mixture::{CircularData, Component, FitOptions, Mixture};
-pub use modes::{AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, Unrecognised};
+pub use modes::{
+    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, QualityNeighbourhood,
+    Unrecognised,
+};
 pub use params::LearnerParams;
 pub use space::{FeatureSpace, FingerClass};
 pub use state::{ClassState, GraspRecord, Instance, LearnReport, Measurement, Recommendation};

@@ -1,6 +1,6 @@
 //! The learner's rules that have alternatives, each an enum naming the rule (`[learner]` keys
 //! `class_choice`, `expected_mu0`, `azimuth_fold`, `angle_label`, `correct_when`, `generate`,
-//! `unrecognised`, `absent_score`). The first variant of each is the default; the dissertation's rule is named
+//! `unrecognised`, `absent_score`, `quality_neighbourhood`). The first variant of each is the default; the dissertation's rule is named
 //! in each doc comment, and `scenes/dissertation_literal.toml` selects all of them.
 //!
 //! These replace eight booleans whose effects depended on one another; the old keys are
@@ -132,6 +132,25 @@ pub enum AbsentScore {
     OwnFeatures,
 }
 
+/// Which grasps a quality rule's local estimate averages (`class_choice` = `local_poor_rate`
+/// or `local_mean_mu0`; a rule of this implementation, as those class choices are).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QualityNeighbourhood {
+    /// Each quality feature present on its own, by the occurrences nearest in its response,
+    /// the lowest estimate winning (the default).
+    #[default]
+    PerFeature,
+    /// The class's grasps nearest the image in the responses of all its features the rule
+    /// reads at once (`learn::neighbourhood`): a feature that fires alike on two kinds of
+    /// object no longer mixes their grasps when another feature tells them apart. An
+    /// experiment, not the default: on `scenes/novel.toml` it did not beat the per-feature
+    /// estimate over five seeds, and on the synthetic world of `tests/learn_synthetic.rs`
+    /// its distance, which weighs every readable feature alike, is swamped by features that
+    /// respond to clutter (README, "Novel objects").
+    AllFeatures,
+}
+
 /// The key that replaced an old `[learner]` key, with how to translate it; `None` for a key
 /// that was never a learner key.
 pub fn replaced_key(old: &str) -> Option<&'static str> {
@@ -160,6 +179,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("generate", &["unless_poor", "always"]),
     ("unrecognised", &["by_score", "coin"]),
     ("absent_score", &["by_other_class", "own_features"]),
+    ("quality_neighbourhood", &["per_feature", "all_features"]),
 ];
 
 #[cfg(test)]

@@ -3,7 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 pub use super::modes::{
-    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, Unrecognised,
+    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, QualityNeighbourhood,
+    Unrecognised,
 };
 use crate::params::{check_int_range, check_range, ParamError, Validate};
 
@@ -74,9 +75,11 @@ pub struct LearnerParams {
     pub unrecognised: Unrecognised,
     /// What a class none of whose features speaks is scored by (see [`AbsentScore`]).
     pub absent_score: AbsentScore,
-    /// Occurrences (nearest in response) averaged for a feature's local quality estimate in
-    /// the quality-based class choices.
+    /// Grasps (nearest in response) averaged for the local quality estimate of the
+    /// quality-based class choices.
     pub quality_neighbours: usize,
+    /// Which grasps that estimate looks among (see [`QualityNeighbourhood`]).
+    pub quality_neighbourhood: QualityNeighbourhood,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -122,6 +125,7 @@ impl Default for LearnerParams {
             unrecognised: Unrecognised::ByScore,
             absent_score: AbsentScore::ByOtherClass,
             quality_neighbours: 15,
+            quality_neighbourhood: QualityNeighbourhood::PerFeature,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
@@ -160,6 +164,12 @@ impl LearnerParams {
             return Err(ParamError::new(
                 "expected_mu0",
                 "\"error_weighted\" has no effect unless class_choice is \"lowest_expected_mu0\" or \"expected_mu0_of_best\"",
+            ));
+        }
+        if self.quality_neighbourhood == QualityNeighbourhood::AllFeatures && !self.class_choice.by_quality() {
+            return Err(ParamError::new(
+                "quality_neighbourhood",
+                "\"all_features\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
             ));
         }
         if self.correct_when == CorrectWhen::Angle && self.generate == Generate::UnlessPoor {
@@ -260,6 +270,12 @@ mod tests {
         assert!(bad.validate().unwrap_err().problem.contains("correct_when"));
         let bad = LearnerParams { expected_mu0: ExpectedMu0::ErrorWeighted, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "expected_mu0");
+        let bad = LearnerParams {
+            quality_neighbourhood: QualityNeighbourhood::AllFeatures,
+            class_choice: ClassChoice::ExpectedMu0OfBest,
+            ..p.clone()
+        };
+        assert_eq!(bad.validate().unwrap_err().key, "quality_neighbourhood");
         let bad = LearnerParams { correct_when: CorrectWhen::Angle, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "generate");
         let ok = LearnerParams { correct_when: CorrectWhen::Angle, generate: Generate::Always, ..p };
