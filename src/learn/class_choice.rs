@@ -238,15 +238,7 @@ mod tests {
     fn the_absent_score_is_read_on_images_the_other_class_saw_alike() {
         use crate::learn::state::Instance;
         use crate::learn::{AbsentScore, VisualLearner};
-        let grasp = |seq: u64, mu0: f64, other_recognised: bool| Instance {
-            seq,
-            episode: seq,
-            azimuth: 0.0,
-            final_azimuth: Some(0.0),
-            mu0: Some(mu0),
-            probes: 1,
-            other_recognised,
-        };
+        let grasp = Instance::converged;
         for rule in [AbsentScore::ByOtherClass, AbsentScore::OwnFeatures] {
             let p = LearnerParams { absent_score: rule, ..LearnerParams::default() };
             let mut learner = VisualLearner::<()>::new(p.clone()).unwrap();

@@ -33,7 +33,9 @@ pub struct Reading {
 /// The mean grasp cost ([`LearnerParams::grasp_cost`]) of the `quality_neighbours` listed
 /// grasps of `cls` nearest the current image, with the distance
 ///
-///     d(i)² = (1/m_i) Σ_f (max(r_f(i), floor_f) − max(r_f, floor_f))²
+/// ```text
+/// d(i)² = (1/m_i) Σ_f (max(r_f(i), floor_f) − max(r_f, floor_f))²
+/// ```
 ///
 /// over the m_i readable features f that have a recorded response r_f(i) for grasp i
 /// (features created after it, or whose record dropped it, have none). Responses are clamped
@@ -99,15 +101,7 @@ mod tests {
         for seq in 0..20u64 {
             let triangle = seq % 2 == 1;
             let mu0 = if triangle { 0.8 } else { 0.1 };
-            cls.instances.push_back(Instance {
-                seq,
-                episode: seq,
-                azimuth: 0.0,
-                final_azimuth: Some(0.0),
-                mu0: Some(mu0),
-                probes: 1,
-                other_recognised: false,
-            });
+            cls.instances.push_back(Instance::converged(seq, mu0, false));
             a.record(seq, (0.9 + 0.001 * seq as f64, 0.0), None, (Some(0.0), mu0));
             b.record(seq, (if triangle { 0.2 } else { 0.9 }, 0.0), None, (Some(0.0), mu0));
         }
@@ -139,15 +133,7 @@ mod tests {
         let mut late = LearnedFeature::new(0, (), 5);
         for seq in 0..10u64 {
             let mu0 = if seq < 5 { 0.9 } else { 0.1 };
-            cls.instances.push_back(Instance {
-                seq,
-                episode: seq,
-                azimuth: 0.0,
-                final_azimuth: Some(0.0),
-                mu0: Some(mu0),
-                probes: 1,
-                other_recognised: false,
-            });
+            cls.instances.push_back(Instance::converged(seq, mu0, false));
             // The feature was created at grasp 5: the poor grasps before it have no response.
             if seq >= 5 {
                 late.record(seq, (0.7, 0.0), None, (Some(0.0), mu0));

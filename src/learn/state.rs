@@ -31,6 +31,14 @@ pub struct Instance {
     pub other_recognised: bool,
 }
 
+#[cfg(test)]
+impl Instance {
+    /// A grasp of episode `seq` that converged at azimuth 0 with `mu0` in one probe (tests).
+    pub(crate) fn converged(seq: u64, mu0: f64, other_recognised: bool) -> Self {
+        Self { seq, episode: seq, azimuth: 0.0, final_azimuth: Some(0.0), mu0: Some(mu0), probes: 1, other_recognised }
+    }
+}
+
 /// A feature set F_c with its instance list.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClassState<F> {
