@@ -422,7 +422,8 @@ fn world_with_unrecognisable(seed: u64, trial: u64) -> (usize, Image, [f64; 2], 
 /// images (`absent_score = "by_other_class"`): the three-finger class, poor on the A objects it
 /// was sent to by exploration, wins the C objects, which it always grasps well and two fingers
 /// grasp well three times in four. Tested after 400 learning episodes on six seeds, against
-/// the previous rule (`"own_features"`); the split helps, but does not always win.
+/// the previous rule (`"own_features"`); the split helps, but does not always win, and
+/// `"nearest_by_other"` (the other class's readings instead of one bit) helps more.
 #[test]
 fn a_silent_class_is_judged_on_images_like_this_one() {
     use preshape::learn::AbsentScore;
@@ -448,14 +449,17 @@ fn a_silent_class_is_judged_on_images_like_this_one() {
         }
         right.map(|[k, n]| k as f64 / n as f64)
     };
-    let (mut by_other, mut own) = (Vec::new(), Vec::new());
+    let (mut by_other, mut own, mut nearest) = (Vec::new(), Vec::new(), Vec::new());
     for seed in 1..=6 {
         by_other.push(run(AbsentScore::ByOtherClass, seed));
         own.push(run(AbsentScore::OwnFeatures, seed));
+        nearest.push(run(AbsentScore::NearestByOther, seed));
     }
-    eprintln!("right class (A, C) per seed: by_other_class {by_other:?}, own_features {own:?}");
+    eprintln!(
+        "right class (A, C) per seed: by_other_class {by_other:?}, own_features {own:?}, nearest_by_other {nearest:?}"
+    );
     let mean_c = |r: &[[f64; 2]]| r.iter().map(|x| x[1]).sum::<f64>() / r.len() as f64;
-    assert!(by_other.iter().chain(&own).all(|r| r[0] >= 0.9), "A: {by_other:?} {own:?}");
+    assert!(by_other.iter().chain(&own).chain(&nearest).all(|r| r[0] >= 0.9), "A: {by_other:?} {own:?} {nearest:?}");
     // Scored over all its uncovered grasps, three fingers carry their explored grasps of A and
     // lose the C objects on three seeds of six (0.35 of them on average); split by what the
     // other class saw, they win every C on two seeds and most on two more (0.65). What is
@@ -463,4 +467,8 @@ fn a_silent_class_is_judged_on_images_like_this_one() {
     // and those include explored grasps of A (on seed 2 enough to lose every C).
     assert!(mean_c(&by_other) >= mean_c(&own) + 0.25, "{own:?} against {by_other:?}");
     assert!(by_other.iter().filter(|r| r[1] >= 0.9).count() >= 2, "{by_other:?}");
+    // Judged by the grasps nearest in what the two-finger features read (`nearest_by_other`),
+    // the early explored grasps of A no longer sit beside the C images: three fingers win
+    // 0.875 of the C objects on average (0.49 on the worst seed), against 0.65.
+    assert!(mean_c(&nearest) >= mean_c(&by_other) + 0.15, "{by_other:?} against {nearest:?}");
 }

@@ -140,6 +140,7 @@ fn mean_of((sum, n): (f64, u64)) -> (f64, u64) {
 /// from; for the quality rules, a quality mean) responded above its α on it. The uncovered
 /// ones are split by [`super::Instance::other_recognised`].
 pub fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
+    cls.uncovered.clear();
     let Some(first) = cls.instances.front().map(|i| i.seq) else {
         cls.absent_mu0 = (0.0, 0);
         cls.absent_by_other = [(0.0, 0); 2];
@@ -169,6 +170,7 @@ pub fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
     let mut by_other = [(0.0, 0u64); 2];
     for (inst, c) in cls.instances.iter().zip(&covered) {
         if !c {
+            cls.uncovered.push(inst.seq);
             let cost = p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
             all = (all.0 + cost, all.1 + 1);
             let o = &mut by_other[inst.other_recognised as usize];
@@ -256,7 +258,8 @@ mod tests {
             let (silent, seen) = (learner.absent_score(Three, false), learner.absent_score(Three, true));
             match rule {
                 AbsentScore::ByOtherClass => assert_eq!((silent, seen), (0.0, 0.8)),
-                AbsentScore::OwnFeatures => assert_eq!((silent, seen), (0.5, 0.5)),
+                // (`nearest_by_other` falls back to this when the other class reads nothing.)
+                AbsentScore::OwnFeatures | AbsentScore::NearestByOther => assert_eq!((silent, seen), (0.5, 0.5)),
             }
             // No grasp in a bucket: the score falls back to every uncovered grasp.
             let two = &mut learner.classes[Two.index()];

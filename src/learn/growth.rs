@@ -36,6 +36,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             probes: grasp.probes,
             other_recognised: rec.recognised[1 - grasp.class.index()],
         });
+        cls.other_readings.push_back((seq, rec.readings[1 - grasp.class.index()].clone()));
         cls.mu0_sum += mu0;
         cls.cost_sum += p.grasp_cost(mu0);
         cls.grasps += 1;
@@ -52,6 +53,11 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         }
         while cls.instances.len() > p.instance_cap {
             cls.instances.pop_front();
+        }
+        if let Some(oldest) = cls.instances.front().map(|i| i.seq) {
+            while cls.other_readings.front().is_some_and(|r| r.0 < oldest) {
+                cls.other_readings.pop_front();
+            }
         }
         // Occurrences of dropped instances go, and each feature keeps at most its latest
         // `occurrence_cap` (the occurrence cap's replacement rule: oldest first).

@@ -14,7 +14,7 @@ use super::class_choice::{
     choose, effective_mu0, lowest_expected, quality_score, rule_score, select, update_absent, Evidence,
 };
 use super::feature::LearnedFeature;
-use super::neighbourhood::{neighbourhood_cost, Reading};
+use super::neighbourhood::{nearest_by_other, neighbourhood_cost, Reading};
 use super::params::{
     AbsentScore, AzimuthFold, ClassChoice, Generate, LearnerParams, QualityNeighbourhood, Unrecognised,
 };
@@ -53,6 +53,20 @@ fn measure<S: FeatureSpace>(
     let (response, orientation) =
         space.evaluate_above(&f.feature, image, floor).filter(|(r, o)| r.is_finite() && o.is_finite())?;
     Some(Measurement { id: f.id, response, orientation, prediction: f.predict(orientation, min_points) })
+}
+
+/// What [`VisualLearner::recommend`] reads of one class in an image (steps 1–2).
+struct ClassReading {
+    /// Its features measured above their decision floors.
+    meas: Vec<Measurement>,
+    /// The ids of its features not measured (no floor, or at or below it).
+    unmeasured: Vec<u64>,
+    /// What its rule reads (the absent score still 0).
+    evidence: Evidence,
+    /// The quality-KSD lower bound of its deciding feature (−1 for none).
+    strength: f64,
+    /// Its readable features as (id, decision floor, response clamped at the floor).
+    readings: Vec<(u64, f64, f64)>,
 }
 
 impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
@@ -103,7 +117,8 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// (Ê[cost | c, F_c silent, F_c' speaks or not]; [`super::AbsentScore`]). Without such a
     /// grasp: the mean over the grasps on which F_c was silent; while every listed grasp had a
     /// feature of F_c, the class mean (0 before any grasp: optimistic, so an untried class is
-    /// tried).
+    /// tried). `"nearest_by_other"` is computed in `recommend` (it needs the image's
+    /// readings) and falls back to this with the `"own_features"` rule.
     pub fn absent_score(&self, class: FingerClass, other_recognised: bool) -> f64 {
         let s = &self.classes[class.index()];
         let by_other = s.absent_by_other[other_recognised as usize];
@@ -150,9 +165,12 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         // Tie-break between equal scores: the quality-KSD lower bound of the deciding feature
         // (−1 for a class scored without one).
         let mut strength = [-1.0; 2];
+        let mut readings: [Vec<(u64, f64, f64)>; 2] = [Vec::new(), Vec::new()];
         for c in FingerClass::ALL {
             let ci = c.index();
-            (measurements[ci], unmeasured[ci], evidence[ci], strength[ci]) = self.read_class(space, image, c);
+            let r = self.read_class(space, image, c);
+            (measurements[ci], unmeasured[ci], evidence[ci], strength[ci], readings[ci]) =
+                (r.meas, r.unmeasured, r.evidence, r.strength, r.readings);
         }
         // A class with nothing to read is judged by its grasps of images like this one: where
         // the other class's features spoke, or did not, as they do here.
@@ -160,7 +178,11 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let mut scores = [0.0; 2];
         for c in FingerClass::ALL {
             let ci = c.index();
-            evidence[ci].absent = self.absent_score(c, recognised[1 - ci]);
+            evidence[ci].absent = match p.absent_score {
+                AbsentScore::NearestByOther => nearest_by_other(&self.classes[ci], &readings[1 - ci], p),
+                _ => None,
+            }
+            .unwrap_or_else(|| self.absent_score(c, recognised[1 - ci]));
             scores[ci] = rule_score(p.class_choice, &evidence[ci], p.mu0_poor);
         }
         let coin: bool = rng.random();
@@ -187,6 +209,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             measurements,
             unmeasured,
             explored,
+            readings: readings.map(|r| r.into_iter().map(|(id, _, value)| (id, value)).collect()),
         }
     }
 
@@ -196,7 +219,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// none). With `quality_neighbourhood = "all_features"` the quality estimate is that of the
     /// grasps nearest the image in every readable feature ([`neighbourhood_cost`]); which
     /// features are present and which decides the tie-break stay the per-feature rule's.
-    fn read_class<S>(&self, space: &S, image: &S::Image, c: FingerClass) -> (Vec<Measurement>, Vec<u64>, Evidence, f64)
+    fn read_class<S>(&self, space: &S, image: &S::Image, c: FingerClass) -> ClassReading
     where
         S: FeatureSpace<Feature = F>,
     {
@@ -234,7 +257,8 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             },
             absent: 0.0,
         };
-        (meas, unmeasured, evidence, quality.map_or(-1.0, |q| q.1))
+        let readings = readings.iter().map(|r| (feats[r.feature].id, r.floor, r.value)).collect();
+        ClassReading { meas, unmeasured, evidence, strength: quality.map_or(-1.0, |q| q.1), readings }
     }
 
     /// The response above which a measurement of `f` can change a recommendation, None when

@@ -130,6 +130,15 @@ pub enum AbsentScore {
     /// The mean cost of its listed grasps on which its features were silent, whatever the
     /// other class saw.
     OwnFeatures,
+    /// The mean cost of the `quality_neighbours` grasps among those on which its features
+    /// were silent whose images were nearest this one *as the other class's readable
+    /// features saw them* (`learn::neighbourhood::nearest_by_other`): `by_other_class` with
+    /// the one bit "the other class recognised it" replaced by the other class's readings.
+    /// Where the other class reads nothing now, or no silent grasp shares half its readings,
+    /// the `own_features` score. An experiment, not the default: better on the synthetic
+    /// world of `tests/learn_synthetic.rs`, level or worse on `scenes/novel.toml` (README,
+    /// "Novel objects").
+    NearestByOther,
 }
 
 /// Which grasps a quality rule's local estimate averages (`class_choice` = `local_poor_rate`
@@ -178,7 +187,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("correct_when", &["angle_and_quality", "angle"]),
     ("generate", &["unless_poor", "always"]),
     ("unrecognised", &["by_score", "coin"]),
-    ("absent_score", &["by_other_class", "own_features"]),
+    ("absent_score", &["by_other_class", "own_features", "nearest_by_other"]),
     ("quality_neighbourhood", &["per_feature", "all_features"]),
 ];
 

@@ -83,6 +83,53 @@ pub fn neighbourhood_cost<F>(cls: &ClassState<F>, readings: &[Reading], p: &Lear
     Some(near[..k].iter().map(|x| x.2).sum::<f64>() / k as f64)
 }
 
+/// The absent score of `cls` under `absent_score = "nearest_by_other"`: the mean grasp cost
+/// of the `quality_neighbours` grasps among `cls.uncovered` (its features silent there too)
+/// nearest the current image in the *other* class's readings `other_now` (that class's
+/// readable features now, with their current floors), against what those features read when
+/// each grasp was chosen ([`ClassState::other_readings`]). The distance is
+/// [`neighbourhood_cost`]'s, both sides clamped at the current floor (a stored reading was
+/// clamped at the floor of its day; where that floor was higher, the two compare as equal
+/// down to it: a documented approximation). None when the other class reads nothing now or
+/// no uncovered grasp shares half of its readings.
+pub fn nearest_by_other<F>(cls: &ClassState<F>, other_now: &[(u64, f64, f64)], p: &LearnerParams) -> Option<f64> {
+    if other_now.is_empty() {
+        return None;
+    }
+    let first = cls.instances.front()?.seq;
+    let need = (other_now.len() as u32).div_ceil(2).max(1);
+    let mut near: Vec<(f64, u64, f64)> = Vec::with_capacity(cls.uncovered.len());
+    let mut readings = cls.other_readings.iter().peekable();
+    for &seq in &cls.uncovered {
+        // Both lists are in seq order.
+        while readings.peek().is_some_and(|r| r.0 < seq) {
+            readings.next();
+        }
+        let Some((_, stored)) = readings.peek().filter(|r| r.0 == seq) else { continue };
+        let (mut squares, mut shared) = (0.0, 0u32);
+        for &(id, floor, value) in other_now {
+            if let Some(&(_, then)) = stored.iter().find(|r| r.0 == id) {
+                let d = then.max(floor) - value;
+                squares += d * d;
+                shared += 1;
+            }
+        }
+        let Some(inst) = seq.checked_sub(first).and_then(|k| cls.instances.get(k as usize)) else { continue };
+        if shared >= need {
+            let cost = p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
+            near.push((squares / shared as f64, seq, cost));
+        }
+    }
+    if near.is_empty() {
+        return None;
+    }
+    let k = p.quality_neighbours.max(1).min(near.len());
+    if k < near.len() {
+        near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
+    }
+    Some(near[..k].iter().map(|x| x.2).sum::<f64>() / k as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -142,5 +189,37 @@ mod tests {
         cls.features = vec![late];
         let r = [Reading { feature: 0, floor: f64::NEG_INFINITY, value: 0.7 }];
         assert_eq!(neighbourhood_cost(&cls, &r, &p), Some(0.0));
+    }
+
+    /// A silent three-finger class, poor on 10 "cubes" and good on 10 "triangles", all
+    /// chosen while the two-finger class recognised the image (so `by_other_class` scores
+    /// both 0.5). The two-finger features read 0.9 / 0.9 on cubes and 0.9 / 0.3 on
+    /// triangles: by those readings the triangle image's neighbours are the triangles (cost
+    /// 0), the cube image's the cubes (1). Covered grasps and unknown feature ids do not count.
+    #[test]
+    fn a_silent_class_is_judged_by_what_the_other_class_read() {
+        let p = LearnerParams { quality_neighbours: 10, ..LearnerParams::default() };
+        let mut cls = ClassState::<()>::default();
+        for seq in 0..22u64 {
+            let triangle = seq % 2 == 1;
+            cls.instances.push_back(Instance::converged(seq, if triangle { 0.1 } else { 0.8 }, true));
+            cls.other_readings.push_back((seq, vec![(7, 0.9), (8, if triangle { 0.3 } else { 0.9 }), (99, 0.5)]));
+            // Grasps 20 and 21 were covered by a three-finger feature: not silent.
+            if seq < 20 {
+                cls.uncovered.push(seq);
+            }
+        }
+        // The covered ones would flip the estimate if they counted.
+        cls.instances[20].mu0 = Some(0.1);
+        cls.instances[21].mu0 = Some(0.8);
+        let triangle_now = [(7, 0.5, 0.9), (8, 0.2, 0.3)];
+        let cube_now = [(7, 0.5, 0.9), (8, 0.2, 0.9)];
+        assert_eq!(nearest_by_other(&cls, &triangle_now, &p), Some(0.0));
+        assert_eq!(nearest_by_other(&cls, &cube_now, &p), Some(1.0));
+        // Feature 8 read at its floor 0.5 now: the triangles' stored 0.3 reads as 0.5 too.
+        assert_eq!(nearest_by_other(&cls, &[(7, 0.5, 0.9), (8, 0.5, 0.5)], &p), Some(0.0));
+        // Readings the grasps do not share leave no neighbour; no readings, no estimate.
+        assert_eq!(nearest_by_other(&cls, &[(40, 0.0, 0.9), (41, 0.0, 0.9)], &p), None);
+        assert_eq!(nearest_by_other(&cls, &[], &p), None);
     }
 }

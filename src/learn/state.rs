@@ -63,6 +63,15 @@ pub struct ClassState<F> {
     /// Sum of the class-choice cost ([`super::LearnerParams::grasp_cost`]) over every grasp of this class.
     #[serde(default)]
     pub cost_sum: f64,
+    /// For each listed grasp (oldest first, with its `seq`): what the *other* class's
+    /// readable features read in its image when it was chosen ([`Recommendation::readings`];
+    /// read by `absent_score = "nearest_by_other"`).
+    #[serde(default)]
+    pub other_readings: VecDeque<(u64, Vec<(u64, f64)>)>,
+    /// The seqs of the listed grasps on which no feature of F_c that could be chosen now was
+    /// present (the grasps the absent score averages; recomputed with it).
+    #[serde(default)]
+    pub uncovered: Vec<u64>,
 }
 
 impl<F> Default for ClassState<F> {
@@ -76,6 +85,8 @@ impl<F> Default for ClassState<F> {
             absent_mu0: (0.0, 0),
             absent_by_other: [(0.0, 0); 2],
             cost_sum: 0.0,
+            other_readings: VecDeque::new(),
+            uncovered: Vec::new(),
         }
     }
 }
@@ -118,6 +129,10 @@ pub struct Recommendation {
     pub unmeasured: [Vec<u64>; 2],
     /// The class was switched by ε-exploration (not the argmin).
     pub explored: bool,
+    /// Per class, its readable features (those with a decision floor) as (id, response
+    /// clamped at the floor): what the image looked like to that class's rule.
+    #[serde(default)]
+    pub readings: [Vec<(u64, f64)>; 2],
 }
 
 /// The executed grasp and its outcome, as the learner needs it.
