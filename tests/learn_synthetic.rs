@@ -10,7 +10,7 @@
 
 use preshape::learn::von_mises::{circular_distance, folded_distance, wrap};
 use preshape::learn::{
-    AzimuthFold, ClassChoice, FeatureSpace, FingerClass, GraspRecord, LearnerParams, QualityNeighbourhood,
+    AbsentScore, AzimuthFold, ClassChoice, FeatureSpace, FingerClass, GraspRecord, LearnerParams, QualityNeighbourhood,
     Recommendation, Unrecognised, VisualLearner,
 };
 use preshape::rng::{standard_normal, stream, PreshapeRng, Stage};
@@ -302,7 +302,7 @@ fn recommendations_measure_what_can_matter() {
 }
 
 /// The default rules, each other class-choice rule, the coin for unrecognised images, the
-/// all-features quality neighbourhood, and the dissertation's rules throughout.
+/// all-features quality neighbourhood, the nearest-by-other absent score, and the dissertation's rules throughout.
 fn rule_sets() -> Vec<(&'static str, LearnerParams)> {
     let d = LearnerParams::default;
     let rule = |class_choice| LearnerParams { class_choice, ..d() };
@@ -313,6 +313,7 @@ fn rule_sets() -> Vec<(&'static str, LearnerParams)> {
         ("expected_mu0_of_best", rule(ClassChoice::ExpectedMu0OfBest)),
         ("coin", LearnerParams { unrecognised: Unrecognised::Coin, ..d() }),
         ("all_features", LearnerParams { quality_neighbourhood: QualityNeighbourhood::AllFeatures, ..d() }),
+        ("nearest_by_other", LearnerParams { absent_score: AbsentScore::NearestByOther, ..d() }),
         ("dissertation_literal", LearnerParams::dissertation_literal()),
     ]
 }
@@ -426,7 +427,6 @@ fn world_with_unrecognisable(seed: u64, trial: u64) -> (usize, Image, [f64; 2], 
 /// `"nearest_by_other"` (the other class's readings instead of one bit) helps more.
 #[test]
 fn a_silent_class_is_judged_on_images_like_this_one() {
-    use preshape::learn::AbsentScore;
     let run = |absent_score, seed: u64| {
         let p = LearnerParams { absent_score, ..LearnerParams::default() };
         let mut learner = VisualLearner::new(p).unwrap();

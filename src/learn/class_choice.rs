@@ -2,7 +2,7 @@
 //! [`ClassChoice`] names, and the decision between the two classes.
 
 use super::feature::LearnedFeature;
-use super::params::{ClassChoice, LearnerParams};
+use super::params::{AbsentScore, ClassChoice, LearnerParams};
 use super::space::FingerClass;
 use super::state::{ClassState, Measurement};
 
@@ -170,7 +170,9 @@ pub fn update_absent<F>(cls: &mut ClassState<F>, p: &LearnerParams) {
     let mut by_other = [(0.0, 0u64); 2];
     for (inst, c) in cls.instances.iter().zip(&covered) {
         if !c {
-            cls.uncovered.push(inst.seq);
+            if p.absent_score == AbsentScore::NearestByOther {
+                cls.uncovered.push(inst.seq);
+            }
             let cost = p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
             all = (all.0 + cost, all.1 + 1);
             let o = &mut by_other[inst.other_recognised as usize];

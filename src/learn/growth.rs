@@ -6,6 +6,7 @@ use rand::RngExt;
 
 use super::feature::LearnedFeature;
 use super::learner::VisualLearner;
+use super::params::AbsentScore;
 use super::pruning::enforce_cap;
 use super::space::{FeatureSpace, FingerClass};
 use super::state::{GraspRecord, Instance, LearnReport, Measurement, Recommendation};
@@ -36,7 +37,10 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             probes: grasp.probes,
             other_recognised: rec.recognised[1 - grasp.class.index()],
         });
-        cls.other_readings.push_back((seq, rec.readings[1 - grasp.class.index()].clone()));
+        // Kept only for the rule that reads them (they are most of a checkpoint otherwise).
+        if p.absent_score == AbsentScore::NearestByOther {
+            cls.other_readings.push_back((seq, rec.readings[1 - grasp.class.index()].clone()));
+        }
         cls.mu0_sum += mu0;
         cls.cost_sum += p.grasp_cost(mu0);
         cls.grasps += 1;

@@ -69,7 +69,8 @@ pub struct ClassState<F> {
     #[serde(default)]
     pub other_readings: VecDeque<(u64, Vec<(u64, f64)>)>,
     /// The seqs of the listed grasps on which no feature of F_c that could be chosen now was
-    /// present (the grasps the absent score averages; recomputed with it).
+    /// present (the grasps the absent score averages; recomputed with it). Like
+    /// `other_readings`, kept only under `absent_score = "nearest_by_other"`.
     #[serde(default)]
     pub uncovered: Vec<u64>,
 }
