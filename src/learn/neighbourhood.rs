@@ -61,23 +61,28 @@ pub fn neighbourhood_cost<F>(cls: &ClassState<F>, readings: &[Reading], p: &Lear
         }
     }
     let need = (readings.len() as u32).div_ceil(2).max(1);
-    let mut near: Vec<(f64, usize, f64)> = cls
+    let near = cls
         .instances
         .iter()
         .enumerate()
         .filter(|&(k, _)| shared[k] >= need)
         .map(|(k, inst)| {
             let cost = p.grasp_cost(effective_mu0(inst.final_azimuth, inst.mu0, p.mu0_poor));
-            (squares[k] / shared[k] as f64, k, cost)
+            (squares[k] / shared[k] as f64, inst.seq, cost)
         })
         .collect();
+    mean_cost_of_nearest(near, p.quality_neighbours)
+}
+
+/// The mean cost of the `k` nearest of `near` = (squared distance, seq, cost), None when
+/// empty. Equal distances go to the newer grasp (a total order: the estimate does not depend
+/// on the selection algorithm).
+fn mean_cost_of_nearest(mut near: Vec<(f64, u64, f64)>, k: usize) -> Option<f64> {
     if near.is_empty() {
         return None;
     }
-    let k = p.quality_neighbours.max(1).min(near.len());
+    let k = k.max(1).min(near.len());
     if k < near.len() {
-        // Equal distances go to the newer grasp (a total order: the estimate does not depend
-        // on the selection algorithm).
         near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
     }
     Some(near[..k].iter().map(|x| x.2).sum::<f64>() / k as f64)
@@ -120,14 +125,7 @@ pub fn nearest_by_other<F>(cls: &ClassState<F>, other_now: &[(u64, f64, f64)], p
             near.push((squares / shared as f64, seq, cost));
         }
     }
-    if near.is_empty() {
-        return None;
-    }
-    let k = p.quality_neighbours.max(1).min(near.len());
-    if k < near.len() {
-        near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
-    }
-    Some(near[..k].iter().map(|x| x.2).sum::<f64>() / k as f64)
+    mean_cost_of_nearest(near, p.quality_neighbours)
 }
 
 #[cfg(test)]
