@@ -4,7 +4,7 @@
 //! The per-feature estimate ([`super::class_choice::quality_score`]) asks each quality feature
 //! separately how the grasps went whose response *of that feature* was nearest today's, and
 //! keeps the lowest answer. A feature that fires alike on two kinds of object (an edgel pair of
-//! a cube's corner also matches a triangle's) then answers with the mix of both, and the
+//! a cube's corner can also match a triangle's) then answers with the mix of both, and the
 //! minimum over a couple of dozen such answers is biased low: on `scenes/novel.toml` the
 //! two-finger class kept scoring mostly 0.0–0.27 on triangles it then grasped poorly (26 times),
 //! and three fingers never learned them (README, "Novel objects"). Here a grasp's distance to
