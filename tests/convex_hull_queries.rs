@@ -21,15 +21,14 @@ const SECTION: [[f64; 2]; 7] = [
     [-0.026162737738092075, -0.02218096093585942],
     [-0.012183978970276009, -0.03305360886717452],
 ];
-const HEIGHT: f32 = 0.044393582599069996;
+const HEIGHT: f64 = 0.044393582599069996;
 
 /// The prism of a cross-section, built as `ObjectSpec::local_shape` builds it.
 fn prism(section: &[[f64; 2]]) -> SharedShape {
+    let h = HEIGHT as f32;
     let pts: Vec<Vector> = section
         .iter()
-        .flat_map(|v| {
-            [Vector::new(v[0] as f32, v[1] as f32, -HEIGHT / 2.0), Vector::new(v[0] as f32, v[1] as f32, HEIGHT / 2.0)]
-        })
+        .flat_map(|v| [Vector::new(v[0] as f32, v[1] as f32, -h / 2.0), Vector::new(v[0] as f32, v[1] as f32, h / 2.0)])
         .collect();
     SharedShape::convex_hull(&pts).expect("a convex prism")
 }
