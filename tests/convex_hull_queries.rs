@@ -2,7 +2,9 @@
 //! point well outside is inside. rapier's ball-against-convex contacts rest on the same
 //! projection, so a fingertip sphere near such a prism can get a deep, spurious contact: the
 //! README's "A known physics problem on polygons" (fingertips reported up to 20 mm inside,
-//! objects shoved by more than 5 mm in 8–12 % of polygon grasps). Not fixed yet.
+//! objects shoved by more than 5 mm in 8–12 % of polygon grasps). Not fixed yet. GJK on the
+//! prism's (correct) support function gives the same wrong answer, and with the prism and the
+//! points scaled by 10 none is misjudged: an f32 tolerance at centimetre sizes in metres.
 //!
 //! `cargo test --release --test convex_hull_queries -- --ignored` runs the failing case.
 
