@@ -65,8 +65,8 @@ struct ClassReading {
     evidence: Evidence,
     /// The quality-KSD lower bound of its deciding feature (−1 for none).
     strength: f64,
-    /// Its readable features as (id, decision floor, response clamped at the floor).
-    readings: Vec<(u64, f64, f64)>,
+    /// Its readable features: id, decision floor, response clamped at the floor.
+    readings: Vec<Reading>,
 }
 
 impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
@@ -165,7 +165,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         // Tie-break between equal scores: the quality-KSD lower bound of the deciding feature
         // (−1 for a class scored without one).
         let mut strength = [-1.0; 2];
-        let mut readings: [Vec<(u64, f64, f64)>; 2] = [Vec::new(), Vec::new()];
+        let mut readings: [Vec<Reading>; 2] = [Vec::new(), Vec::new()];
         for c in FingerClass::ALL {
             let ci = c.index();
             let r = self.read_class(space, image, c);
@@ -209,7 +209,12 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             measurements,
             unmeasured,
             explored,
-            readings: readings.map(|r| r.into_iter().map(|(id, _, value)| (id, value)).collect()),
+            // Stored with the grasp only for the rule that reads them again.
+            readings: if p.absent_score == AbsentScore::NearestByOther {
+                readings.map(|r| r.into_iter().map(|r| (r.id, r.value)).collect())
+            } else {
+                Default::default()
+            },
         }
     }
 
@@ -229,7 +234,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         let mut meas = Vec::with_capacity(feats.len());
         let mut unmeasured = Vec::new();
         let mut readings = Vec::new();
-        for (i, f) in feats.iter().enumerate() {
+        for f in feats {
             // Only what a response above the feature's decision floor can change is read.
             let Some(floor) = self.decision_floor(f) else {
                 unmeasured.push(f.id);
@@ -237,7 +242,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             };
             let m = measure(space, f, image, floor, p.min_component_points);
             let value = m.map_or(floor, |m| m.response.max(floor));
-            readings.push(Reading { feature: i, floor, value });
+            readings.push(Reading { id: f.id, floor, value });
             match m {
                 Some(m) => meas.push(m),
                 None => unmeasured.push(f.id),
@@ -257,7 +262,6 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             },
             absent: 0.0,
         };
-        let readings = readings.iter().map(|r| (feats[r.feature].id, r.floor, r.value)).collect();
         ClassReading { meas, unmeasured, evidence, strength: quality.map_or(-1.0, |q| q.1), readings }
     }
 

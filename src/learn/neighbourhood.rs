@@ -17,13 +17,13 @@ use super::class_choice::effective_mu0;
 use super::params::LearnerParams;
 use super::state::ClassState;
 
-/// One feature the class rule can read in the current image: its index in F_c, its decision
-/// floor and its response clamped at that floor (a response at or below the floor is not
-/// measured further, and reads as "absent").
+/// One feature the class rule can read in the current image: its id, its decision floor and
+/// its response clamped at that floor (a response at or below the floor is not measured
+/// further, and reads as "absent").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reading {
-    /// Index of the feature in the class's feature set.
-    pub feature: usize,
+    /// Id of the feature.
+    pub id: u64,
     /// The floor below which the rule reads the feature as absent (may be −∞).
     pub floor: f64,
     /// max(response, floor); the floor itself when the feature was not measured above it.
@@ -50,7 +50,7 @@ pub fn neighbourhood_cost<F>(cls: &ClassState<F>, readings: &[Reading], p: &Lear
     let mut squares = vec![0.0f64; n];
     let mut shared = vec![0u32; n];
     for r in readings {
-        let Some(f) = cls.features.get(r.feature) else { continue };
+        let Some(f) = cls.features.iter().find(|f| f.id == r.id) else { continue };
         for o in &f.occurrences {
             let Some(k) = o.seq.checked_sub(first).map(|k| k as usize).filter(|&k| k < n) else {
                 continue;
@@ -97,7 +97,7 @@ fn mean_cost_of_nearest(mut near: Vec<(f64, u64, f64)>, k: usize) -> Option<f64>
 /// clamped at the floor of its day; where that floor was higher, the two compare as equal
 /// down to it: a documented approximation). None when the other class reads nothing now or
 /// no uncovered grasp shares half of its readings.
-pub fn nearest_by_other<F>(cls: &ClassState<F>, other_now: &[(u64, f64, f64)], p: &LearnerParams) -> Option<f64> {
+pub fn nearest_by_other<F>(cls: &ClassState<F>, other_now: &[Reading], p: &LearnerParams) -> Option<f64> {
     if other_now.is_empty() {
         return None;
     }
@@ -112,9 +112,9 @@ pub fn nearest_by_other<F>(cls: &ClassState<F>, other_now: &[(u64, f64, f64)], p
         }
         let Some((_, stored)) = readings.peek().filter(|r| r.0 == seq) else { continue };
         let (mut squares, mut shared) = (0.0, 0u32);
-        for &(id, floor, value) in other_now {
-            if let Some(&(_, then)) = stored.iter().find(|r| r.0 == id) {
-                let d = then.max(floor) - value;
+        for now in other_now {
+            if let Some(&(_, then)) = stored.iter().find(|r| r.0 == now.id) {
+                let d = then.max(now.floor) - now.value;
                 squares += d * d;
                 shared += 1;
             }
@@ -152,15 +152,12 @@ mod tests {
         }
         cls.features = vec![a, b];
         let read = |va: f64, vb: f64, floor_b: f64| {
-            [
-                Reading { feature: 0, floor: 0.5, value: va },
-                Reading { feature: 1, floor: floor_b, value: vb.max(floor_b) },
-            ]
+            [Reading { id: 0, floor: 0.5, value: va }, Reading { id: 1, floor: floor_b, value: vb.max(floor_b) }]
         };
         assert_eq!(neighbourhood_cost(&cls, &read(0.91, 0.2, 0.0), &p), Some(1.0));
         assert_eq!(neighbourhood_cost(&cls, &read(0.91, 0.9, 0.0), &p), Some(0.0));
         // A alone, as the per-feature rule reads it: its 10 nearest responses mix both.
-        let alone = [Reading { feature: 0, floor: 0.5, value: 0.91 }];
+        let alone = [Reading { id: 0, floor: 0.5, value: 0.91 }];
         assert_eq!(neighbourhood_cost(&cls, &alone, &p), Some(0.5));
         // B read only above a floor of 0.5: a triangle's 0.2 and any response below 0.5 read
         // alike, so the estimate is the same whether B was measured in full or not.
@@ -185,7 +182,7 @@ mod tests {
             }
         }
         cls.features = vec![late];
-        let r = [Reading { feature: 0, floor: f64::NEG_INFINITY, value: 0.7 }];
+        let r = [Reading { id: 0, floor: f64::NEG_INFINITY, value: 0.7 }];
         assert_eq!(neighbourhood_cost(&cls, &r, &p), Some(0.0));
     }
 
@@ -210,14 +207,15 @@ mod tests {
         // The covered ones would flip the estimate if they counted.
         cls.instances[20].mu0 = Some(0.1);
         cls.instances[21].mu0 = Some(0.8);
-        let triangle_now = [(7, 0.5, 0.9), (8, 0.2, 0.3)];
-        let cube_now = [(7, 0.5, 0.9), (8, 0.2, 0.9)];
+        let read = |id, floor, value| Reading { id, floor, value };
+        let triangle_now = [read(7, 0.5, 0.9), read(8, 0.2, 0.3)];
+        let cube_now = [read(7, 0.5, 0.9), read(8, 0.2, 0.9)];
         assert_eq!(nearest_by_other(&cls, &triangle_now, &p), Some(0.0));
         assert_eq!(nearest_by_other(&cls, &cube_now, &p), Some(1.0));
         // Feature 8 read at its floor 0.5 now: the triangles' stored 0.3 reads as 0.5 too.
-        assert_eq!(nearest_by_other(&cls, &[(7, 0.5, 0.9), (8, 0.5, 0.5)], &p), Some(0.0));
+        assert_eq!(nearest_by_other(&cls, &[read(7, 0.5, 0.9), read(8, 0.5, 0.5)], &p), Some(0.0));
         // Readings the grasps do not share leave no neighbour; no readings, no estimate.
-        assert_eq!(nearest_by_other(&cls, &[(40, 0.0, 0.9), (41, 0.0, 0.9)], &p), None);
+        assert_eq!(nearest_by_other(&cls, &[read(40, 0.0, 0.9), read(41, 0.0, 0.9)], &p), None);
         assert_eq!(nearest_by_other(&cls, &[], &p), None);
     }
 }

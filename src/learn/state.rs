@@ -131,7 +131,8 @@ pub struct Recommendation {
     /// The class was switched by ε-exploration (not the argmin).
     pub explored: bool,
     /// Per class, its readable features (those with a decision floor) as (id, response
-    /// clamped at the floor): what the image looked like to that class's rule.
+    /// clamped at the floor): what the image looked like to that class's rule. Filled only
+    /// under `absent_score = "nearest_by_other"`, the rule that stores and reads them.
     #[serde(default)]
     pub readings: [Vec<(u64, f64)>; 2],
 }
