@@ -1,16 +1,20 @@
-//! A known problem, kept as a reproduction: parry's point query on some convex prisms says a
-//! point well outside is inside. rapier's ball-against-convex contacts rest on the same
-//! projection, so a fingertip sphere near such a prism can get a deep, spurious contact: the
-//! README's "A known physics problem on polygons" (fingertips reported up to 20 mm inside,
-//! objects shoved by more than 5 mm in 8–12 % of polygon grasps). Not fixed yet. GJK on the
-//! prism's (correct) support function gives the same wrong answer, and with the prism and the
-//! points scaled by 10 none is misjudged: an f32 tolerance at centimetre sizes in metres.
+//! Point queries on convex prisms, where rapier's ball-against-convex contacts start.
 //!
-//! `cargo test --release --test convex_hull_queries -- --ignored` runs the failing case.
+//! parry's own `ConvexPolyhedron` answers them with GJK in f32, and at centimetre sizes in
+//! metres it says some points well outside a prism are inside: a fingertip sphere near such a
+//! prism got a deep, spurious contact (fingertips up to 20 mm inside, objects shoved by more
+//! than 5 mm in 8–12 % of polygon grasps, before the fix). Scaled by 10, no point is
+//! misjudged: a tolerance, not the support function. That failing case stays as an ignored
+//! reproduction (`cargo test --release --test convex_hull_queries -- --ignored`). Our objects
+//! use `ExactHull` instead, whose projection is exact over the face planes and polygons; the
+//! tests below hold it to the planes everywhere and to closed-form distances.
 
 use rapier3d::math::Vector;
+use rapier3d::parry::query::PointProjection;
 use rapier3d::parry::query::PointQuery;
 use rapier3d::parry::shape::{ConvexPolyhedron, SharedShape};
+
+use preshape::object::exact_hull::ExactHull;
 
 /// The cross-section of `grasp --scene scenes/novel.toml --object irregular --fingers 3
 /// --seed 22` (m, body frame), whose prism misjudges the fingertip centre at step 890.
@@ -25,14 +29,23 @@ const SECTION: [[f64; 2]; 7] = [
 ];
 const HEIGHT: f64 = 0.044393582599069996;
 
-/// The prism of a cross-section, built as `ObjectSpec::local_shape` builds it.
-fn prism(section: &[[f64; 2]]) -> SharedShape {
+/// The prism's vertices of a cross-section, as `ObjectSpec::local_shape` builds them.
+fn prism_points(section: &[[f64; 2]]) -> Vec<Vector> {
     let h = HEIGHT as f32;
-    let pts: Vec<Vector> = section
+    section
         .iter()
         .flat_map(|v| [Vector::new(v[0] as f32, v[1] as f32, -h / 2.0), Vector::new(v[0] as f32, v[1] as f32, h / 2.0)])
-        .collect();
-    SharedShape::convex_hull(&pts).expect("a convex prism")
+        .collect()
+}
+
+/// parry's own prism of a cross-section.
+fn prism(section: &[[f64; 2]]) -> SharedShape {
+    SharedShape::convex_hull(&prism_points(section)).expect("a convex prism")
+}
+
+/// Our prism of a cross-section, as the objects' colliders are built.
+fn exact_prism(section: &[[f64; 2]]) -> ExactHull {
+    ExactHull::from_points(&prism_points(section)).expect("a convex prism")
 }
 
 /// The signed distance of `p` to the polyhedron by its face planes (exact for a convex
@@ -50,8 +63,7 @@ fn plane_distance(cp: &ConvexPolyhedron, p: Vector) -> f32 {
 /// How many of 20,000 seeded points in a 12 × 12 × 4 cm box around the prism (those not
 /// within 0.1 mm of its surface) parry calls inside when the planes put them outside, or
 /// the reverse.
-fn misjudged(shape: &SharedShape) -> usize {
-    let cp = shape.as_convex_polyhedron().expect("a convex polyhedron");
+fn misjudged(cp: &ConvexPolyhedron, project: impl Fn(Vector) -> PointProjection) -> usize {
     let mut s: u64 = 12345;
     let mut uniform = move || {
         s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -61,7 +73,7 @@ fn misjudged(shape: &SharedShape) -> usize {
         .filter(|_| {
             let p = Vector::new(0.06 * uniform(), 0.06 * uniform(), 0.02 * uniform());
             let d = plane_distance(cp, p);
-            d.abs() > 1e-4 && cp.project_local_point(p, true).is_inside != (d < 0.0)
+            d.abs() > 1e-4 && project(p).is_inside != (d < 0.0)
         })
         .count()
 }
@@ -71,18 +83,82 @@ fn misjudged(shape: &SharedShape) -> usize {
 #[test]
 fn a_cube_prism_is_judged_right() {
     let cube = prism(&[[0.025, 0.025], [-0.025, 0.025], [-0.025, -0.025], [0.025, -0.025]]);
-    assert_eq!(misjudged(&cube), 0);
+    let cp = cube.as_convex_polyhedron().unwrap();
+    assert_eq!(misjudged(cp, |p| cp.project_local_point(p, true)), 0);
 }
 
 /// The 7-gon prism: parry misjudges 134 of the points (measured), among them the fingertip
 /// centre 8.5 mm outside the prism that the grasp's step 890 reads as 8.5 mm inside.
 #[test]
-#[ignore = "a known problem in parry's convex point query, not fixed (README, novel objects)"]
-fn a_seven_gon_prism_is_judged_right() {
+#[ignore = "a known problem in parry's own convex point query; our objects use ExactHull"]
+fn parry_judges_the_seven_gon_prism_right() {
     let shape = prism(&SECTION);
     let cp = shape.as_convex_polyhedron().unwrap();
-    let tip = Vector::new(-0.00916649, -0.04127847, -5.7321042e-5);
-    assert!((plane_distance(cp, tip) - 0.00852).abs() < 1e-4);
-    assert!(!cp.project_local_point(tip, true).is_inside, "the fingertip centre is outside");
-    assert_eq!(misjudged(&shape), 0);
+    assert!(!cp.project_local_point(TIP, true).is_inside, "the fingertip centre is outside");
+    assert_eq!(misjudged(cp, |p| cp.project_local_point(p, true)), 0);
+}
+
+/// The fingertip centre of step 890 (m, body frame), 8.5 mm outside the 7-gon prism.
+const TIP: Vector = Vector::new(-0.00916649, -0.04127847, -5.7321042e-5);
+
+/// `ExactHull` judges every point around the 7-gon prism as its face planes do, and the
+/// fingertip centre that parry calls inside is outside, 8.52 mm from the prism.
+#[test]
+fn the_exact_hull_judges_the_seven_gon_prism_right() {
+    let hull = exact_prism(&SECTION);
+    let cp = hull.polyhedron();
+    assert!((plane_distance(cp, TIP) - 0.00852).abs() < 1e-4);
+    let proj = hull.project_local_point(TIP, true);
+    assert!(!proj.is_inside);
+    assert!(((proj.point - TIP).length() - plane_distance(cp, TIP)).abs() < 1e-6);
+    assert_eq!(misjudged(cp, |p| hull.project_local_point(p, true)), 0);
+}
+
+/// The distance from a point to a prism is the 2-D distance to its cross-section combined
+/// with the height overshoot (a prism is the product of a polygon and an interval), and the
+/// inside depth is the nearest of the side and cap planes: `ExactHull` agrees with both to
+/// 1e-6 m on 20,000 points around the 7-gon.
+#[test]
+fn exact_hull_distances_match_the_prism_closed_form() {
+    let hull = exact_prism(&SECTION);
+    let half = (HEIGHT / 2.0) as f32;
+    let edges: Vec<(Vector, Vector)> = (0..SECTION.len())
+        .map(|k| {
+            let (a, b) = (SECTION[k], SECTION[(k + 1) % SECTION.len()]);
+            (Vector::new(a[0] as f32, a[1] as f32, 0.0), Vector::new(b[0] as f32, b[1] as f32, 0.0))
+        })
+        .collect();
+    // Signed 2-D distance to the (counter-clockwise) section: > 0 outside.
+    let section_distance = |x: f32, y: f32| {
+        let q = Vector::new(x, y, 0.0);
+        let nearest = edges
+            .iter()
+            .map(|&(a, b)| {
+                let t = ((q - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                (a + (b - a) * t - q).length()
+            })
+            .fold(f32::MAX, f32::min);
+        let inside = edges.iter().all(|&(a, b)| (b - a).cross(q - a).z >= 0.0);
+        if inside {
+            -nearest
+        } else {
+            nearest
+        }
+    };
+    let mut s: u64 = 777;
+    let mut uniform = move || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 33) as f32 / (1u64 << 31) as f32) * 2.0 - 1.0
+    };
+    let mut worst = 0.0f32;
+    for _ in 0..20_000 {
+        let p = Vector::new(0.06 * uniform(), 0.06 * uniform(), 0.04 * uniform());
+        let (dxy, dz) = (section_distance(p.x, p.y), p.z.abs() - half);
+        let expected =
+            if dxy <= 0.0 && dz <= 0.0 { dxy.max(dz) } else { (dxy.max(0.0).powi(2) + dz.max(0.0).powi(2)).sqrt() };
+        let proj = hull.project_local_point(p, false);
+        let d = (proj.point - p).length() * if proj.is_inside { -1.0 } else { 1.0 };
+        worst = worst.max((d - expected).abs());
+    }
+    assert!(worst < 1e-6, "worst distance error {worst} m");
 }

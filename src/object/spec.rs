@@ -12,6 +12,7 @@ use rapier3d::parry::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
 pub use super::category::Category;
+use super::exact_hull::ExactHull;
 use super::params::ObjectParams;
 use super::sections::{
     normal_within_sigmas, parallelogram, plan_outline, polygon_area, triangle_angles, triangle_from_sides,
@@ -158,12 +159,15 @@ impl ObjectSpec {
                         ]
                     })
                     .collect();
-                let shape = SharedShape::convex_hull(&pts).expect("a validated prism is a non-degenerate convex hull");
+                let shape = ExactHull::from_points(&pts)
+                    .expect("a validated prism is a non-degenerate convex hull")
+                    .into_shared();
                 (shape, Pose::IDENTITY)
             }
             CrossSection::Hull(ps) => {
                 let pts: Vec<Vector> = ps.iter().map(|p| Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
-                let shape = SharedShape::convex_hull(&pts).expect("a loaded mesh's hull has volume (checked)");
+                let shape =
+                    ExactHull::from_points(&pts).expect("a loaded mesh's hull has volume (checked)").into_shared();
                 (shape, Pose::IDENTITY)
             }
             CrossSection::Circle(r) => (

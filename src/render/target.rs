@@ -11,6 +11,7 @@ use rapier3d::parry::query::Ray;
 use rapier3d::parry::shape::SharedShape;
 
 use super::intersect::{ray_cylinder, ray_polytope, Plane};
+use crate::object::exact_hull::convex_polyhedron;
 use crate::object::ObjectSpec;
 
 /// How far parry casts start behind the requested origin (m).
@@ -55,7 +56,7 @@ impl TracedObject {
     /// Prepares `object` (its `local_shape()` placed at `body_pose()`) for closed-form casts.
     pub fn new(object: &ObjectSpec) -> Self {
         let mut t = Self::with_parry_casts(object);
-        if let Some(poly) = t.shape.as_convex_polyhedron() {
+        if let Some(poly) = convex_polyhedron(t.shape.as_ref()) {
             let (pts, adj) = (poly.points(), poly.vertices_adj_to_face());
             let planes = poly
                 .faces()

@@ -5,6 +5,7 @@
 use rapier3d::math::Vector;
 
 use super::grasp_world::GraspWorld;
+use crate::object::exact_hull::convex_polyhedron;
 
 /// A contact is on a face when its normal is within this angle (deg) of one of the object's
 /// face normals: at an edge the normal lies strictly between its two faces' normals.
@@ -16,7 +17,7 @@ impl GraspWorld {
     /// and `normal` is within [`FACE_NORMAL_TOLERANCE_DEG`] of one of its faces' inward normals.
     pub fn on_object_face(&self, normal: [f64; 3]) -> bool {
         let Some(co) = self.physics.colliders.get(self.object_collider) else { return false };
-        let Some(poly) = co.shape().as_convex_polyhedron() else { return false };
+        let Some(poly) = convex_polyhedron(co.shape()) else { return false };
         let outward = -Vector::new(normal[0] as f32, normal[1] as f32, normal[2] as f32).normalize_or_zero();
         let rotation = co.position().rotation;
         let cos_tol = FACE_NORMAL_TOLERANCE_DEG.to_radians().cos() as f32;
