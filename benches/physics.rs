@@ -133,5 +133,36 @@ fn bench_ceiling(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, bench_ceiling);
+/// One point projection onto a 7-gon prism (the fingertip-centre query every ball contact
+/// starts from), 64 points around it per iteration: the objects' exact hull against parry's
+/// own GJK-based polyhedron.
+fn bench_point_projection(c: &mut Criterion) {
+    use preshape::object::exact_hull::ExactHull;
+    use rapier3d::math::Vector;
+    use rapier3d::parry::query::PointQuery;
+    use rapier3d::parry::shape::ConvexPolyhedron;
+    let section = preshape::object::polygon::regular(7, 0.03);
+    let pts: Vec<Vector> = section
+        .iter()
+        .flat_map(|v| [Vector::new(v[0] as f32, v[1] as f32, -0.025), Vector::new(v[0] as f32, v[1] as f32, 0.025)])
+        .collect();
+    let exact = ExactHull::from_points(&pts).expect("a prism");
+    let parry = ConvexPolyhedron::from_convex_hull(&pts).expect("a prism");
+    let probes: Vec<Vector> = (0..64)
+        .map(|i| {
+            let a = i as f32 * 0.7;
+            Vector::new(0.04 * a.cos(), 0.04 * a.sin(), 0.03 * (a * 1.3).sin())
+        })
+        .collect();
+    let mut group = c.benchmark_group("point_projection_64");
+    group.bench_function("exact_hull", |b| {
+        b.iter(|| probes.iter().map(|&q| exact.project_local_point(q, false).point.x).sum::<f32>())
+    });
+    group.bench_function("parry_gjk", |b| {
+        b.iter(|| probes.iter().map(|&q| parry.project_local_point(q, false).point.x).sum::<f32>())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_ceiling, bench_point_projection);
 criterion_main!(benches);
