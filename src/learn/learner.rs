@@ -114,20 +114,26 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// ([`LearnerParams::grasp_cost`]) of its listed grasps on which none was present either
     /// (Ê[cost | c, F_c silent]) and, with `absent_score = "by_other_class"`, on which the
     /// other class's features were as `other_recognised` says when the grasp was chosen
-    /// (Ê[cost | c, F_c silent, F_c' speaks or not]; [`super::AbsentScore`]). Without such a
-    /// grasp: the mean over the grasps on which F_c was silent; while every listed grasp had a
-    /// feature of F_c, the class mean (0 before any grasp: optimistic, so an untried class is
-    /// tried). `"nearest_by_other"` is computed in `recommend` (it needs the image's
+    /// (Ê[cost | c, F_c silent, F_c' speaks or not]; [`super::AbsentScore`]), that split's mean
+    /// shrunk toward the pool's (the grasps on which F_c was silent) by `quality_neighbours`
+    /// pseudo-grasps, so that a split of a few grasps does not decide (docs/learner.md, step
+    /// 4). The pool is the class mean while every listed grasp had a feature of F_c (0 before
+    /// any grasp: optimistic, so an untried class is tried). `"nearest_by_other"` is computed in `recommend` (it needs the image's
     /// readings) and falls back to this with the `"own_features"` rule.
     pub fn absent_score(&self, class: FingerClass, other_recognised: bool) -> f64 {
         let s = &self.classes[class.index()];
-        let by_other = s.absent_by_other[other_recognised as usize];
-        match s.absent_mu0 {
-            _ if self.params.absent_score == AbsentScore::ByOtherClass && by_other.1 > 0 => by_other.0,
+        let pool = match s.absent_mu0 {
             (m, n) if n > 0 => m,
             _ if s.grasps == 0 => 0.0,
             _ => s.cost_sum / s.grasps as f64,
+        };
+        if self.params.absent_score != AbsentScore::ByOtherClass {
+            return pool;
         }
+        // The split's mean, shrunk toward the pool's by k = `quality_neighbours` pseudo-grasps.
+        let (m, n) = s.absent_by_other[other_recognised as usize];
+        let k = self.params.quality_neighbours.max(1) as f64;
+        (m * n as f64 + k * pool) / (n as f64 + k)
     }
 
     /// Algorithm 6.2 step 7: refit every feature of `class` (Algorithm 6.1) at the current t_Δθ.
