@@ -236,10 +236,8 @@ mod tests {
 
     /// The absent score splits the uncovered grasps by what the other class saw when each was
     /// chosen: a three-finger class that was poor on the cubes the two-finger class
-    /// recognises and good on the triangles it does not scores below its pool's 0.5 on an
-    /// image the two-finger class does not recognise and above it on one it does (each split
-    /// shrunk toward the pool by `quality_neighbours` pseudo-grasps), and 0.5 under
-    /// `own_features`.
+    /// recognises and good on the triangles it does not is scored 0 on an image the
+    /// two-finger class does not recognise, 0.8 on one it does, and 0.5 under `own_features`.
     #[test]
     fn the_absent_score_is_read_on_images_the_other_class_saw_alike() {
         use crate::learn::state::Instance;
@@ -261,11 +259,7 @@ mod tests {
             assert_eq!(three.absent_by_other, [(0.0, 6), (0.8, 10)]);
             let (silent, seen) = (learner.absent_score(Three, false), learner.absent_score(Three, true));
             match rule {
-                // Each split's mean shrunk toward the pool's 0.5 by k = 15 pseudo-grasps:
-                // (6 × 0 + 15 × 0.5) / 21 and (10 × 0.8 + 15 × 0.5) / 25.
-                AbsentScore::ByOtherClass => {
-                    assert!((silent - 7.5 / 21.0).abs() < 1e-12 && (seen - 0.62).abs() < 1e-12, "{silent} {seen}")
-                }
+                AbsentScore::ByOtherClass => assert_eq!((silent, seen), (0.0, 0.8)),
                 // (`nearest_by_other` falls back to this when the other class reads nothing.)
                 AbsentScore::OwnFeatures | AbsentScore::NearestByOther => assert_eq!((silent, seen), (0.5, 0.5)),
             }
@@ -278,14 +272,16 @@ mod tests {
         }
     }
 
-    /// A split holding one good grasp does not decide the class (seed 2 of the novel scene:
-    /// one good two-finger grasp on an image the three-finger class recognised scored the
-    /// two-finger class 0 on every such image, and it took 42 of 42 test triangles): shrunk
-    /// toward its pool of 61 grasps (0.44 poor), it scores 15 × 0.44 / 16 = 0.4125.
+    /// With `absent_prior_grasps = 15` a split holding one good grasp does not decide the
+    /// class (seed 2 of the novel scene: one good two-finger grasp on an image the
+    /// three-finger class recognised scored the two-finger class 0 on every such image, and
+    /// it took 42 of 42 test triangles): shrunk toward its pool of 61 grasps (0.44 poor), it
+    /// scores 15 × 0.44 / 16 = 0.4125. By default (0) it scores its own 0.
     #[test]
     fn a_split_of_one_grasp_stays_near_its_pool() {
         use crate::learn::VisualLearner;
-        let mut learner = VisualLearner::<()>::new(LearnerParams::default()).unwrap();
+        let p = LearnerParams { absent_prior_grasps: 15, ..LearnerParams::default() };
+        let mut learner = VisualLearner::<()>::new(p).unwrap();
         let two = &mut learner.classes[Two.index()];
         two.grasps = 303;
         two.absent_mu0 = (0.44, 61);
@@ -294,6 +290,8 @@ mod tests {
         assert!((s - 15.0 * 0.44 / 16.0).abs() < 1e-12, "{s}");
         // The well-sampled split keeps nearly its own mean: (60 × 0.45 + 15 × 0.44) / 75.
         assert!((learner.absent_score(Two, false) - 0.448).abs() < 1e-12);
+        learner.params.absent_prior_grasps = 0;
+        assert_eq!(learner.absent_score(Two, true), 0.0);
     }
 
     #[test]

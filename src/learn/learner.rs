@@ -114,11 +114,12 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     /// ([`LearnerParams::grasp_cost`]) of its listed grasps on which none was present either
     /// (Ê[cost | c, F_c silent]) and, with `absent_score = "by_other_class"`, on which the
     /// other class's features were as `other_recognised` says when the grasp was chosen
-    /// (Ê[cost | c, F_c silent, F_c' speaks or not]; [`super::AbsentScore`]), that split's mean
-    /// shrunk toward the pool's (the grasps on which F_c was silent) by `quality_neighbours`
-    /// pseudo-grasps, so that a split of a few grasps does not decide (docs/learner.md, step
-    /// 4). The pool is the class mean while every listed grasp had a feature of F_c (0 before
-    /// any grasp: optimistic, so an untried class is tried). `"nearest_by_other"` is computed in `recommend` (it needs the image's
+    /// (Ê[cost | c, F_c silent, F_c' speaks or not]; [`super::AbsentScore`]). With
+    /// `absent_prior_grasps` = k > 0 that split's mean is shrunk toward the pool's (the grasps
+    /// on which F_c was silent) by k pseudo-grasps, so that a split of a few grasps does not
+    /// decide (an experiment, docs/learner.md step 4); with k = 0 an empty split falls back to
+    /// the pool. The pool is the class mean while every listed grasp had a feature of F_c (0
+    /// before any grasp: optimistic, so an untried class is tried). `"nearest_by_other"` is computed in `recommend` (it needs the image's
     /// readings) and falls back to this with the `"own_features"` rule.
     pub fn absent_score(&self, class: FingerClass, other_recognised: bool) -> f64 {
         let s = &self.classes[class.index()];
@@ -130,9 +131,13 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         if self.params.absent_score != AbsentScore::ByOtherClass {
             return pool;
         }
-        // The split's mean, shrunk toward the pool's by k = `quality_neighbours` pseudo-grasps.
+        // The split's mean, shrunk toward the pool's by k = `absent_prior_grasps` pseudo-grasps
+        // (k = 0: the split's own mean, or the pool's while the split is empty).
         let (m, n) = s.absent_by_other[other_recognised as usize];
-        let k = self.params.quality_neighbours.max(1) as f64;
+        let k = self.params.absent_prior_grasps as f64;
+        if n == 0 && k == 0.0 {
+            return pool;
+        }
         (m * n as f64 + k * pool) / (n as f64 + k)
     }
 

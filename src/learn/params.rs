@@ -80,6 +80,10 @@ pub struct LearnerParams {
     pub quality_neighbours: usize,
     /// Which grasps that estimate looks among (see [`QualityNeighbourhood`]).
     pub quality_neighbourhood: QualityNeighbourhood,
+    /// Pseudo-grasps by which `absent_score = "by_other_class"` shrinks each split's mean
+    /// toward its pool's (0: the split's own mean whenever it has a grasp; an experiment,
+    /// docs/learner.md step 4).
+    pub absent_prior_grasps: usize,
     /// Probability of trying the other finger class at episode 0 (ε-exploration, decays).
     pub explore_start: f64,
     /// Asymptotic exploration probability.
@@ -126,6 +130,7 @@ impl Default for LearnerParams {
             absent_score: AbsentScore::ByOtherClass,
             quality_neighbours: 15,
             quality_neighbourhood: QualityNeighbourhood::PerFeature,
+            absent_prior_grasps: 0,
             explore_start: 0.3,
             explore_end: 0.02,
             explore_tau: 300.0,
@@ -170,6 +175,12 @@ impl LearnerParams {
             return Err(ParamError::new(
                 "quality_neighbourhood",
                 "\"all_features\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
+            ));
+        }
+        if self.absent_prior_grasps > 0 && self.absent_score != AbsentScore::ByOtherClass {
+            return Err(ParamError::new(
+                "absent_prior_grasps",
+                "has no effect unless absent_score is \"by_other_class\" (the only rule with splits to shrink)",
             ));
         }
         if self.correct_when == CorrectWhen::Angle && self.generate == Generate::UnlessPoor {
@@ -235,6 +246,7 @@ impl Validate for LearnerParams {
         })?;
         self.check_modes()?;
         check_int_range("quality_neighbours", self.quality_neighbours as u64, 1, 1_000_000)?;
+        check_int_range("absent_prior_grasps", self.absent_prior_grasps as u64, 0, 1_000_000)?;
         check_range("explore_start", self.explore_start, 0.0, 1.0)?;
         check_range("explore_end", self.explore_end, 0.0, self.explore_start)?;
         check_range("explore_tau", self.explore_tau, 1e-3, 1e7)?;

@@ -146,6 +146,7 @@ const UNITS: &[(&str, &str)] = &[
     ("learner.mu0_poor", "1 (friction coefficient)"),
     ("learner.mu0_good", "1 (friction coefficient)"),
     ("learner.quality_neighbours", "count"),
+    ("learner.absent_prior_grasps", "count (pseudo-grasps)"),
     ("learner.explore_start", "1 (probability)"),
     ("learner.explore_end", "1 (probability)"),
     ("learner.explore_tau", "episodes"),
