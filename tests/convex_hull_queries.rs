@@ -116,15 +116,13 @@ fn the_exact_hull_judges_the_seven_gon_prism_right() {
 
 /// The distance from a point to a prism is the 2-D distance to its cross-section combined
 /// with the height overshoot (a prism is the product of a polygon and an interval), and the
-/// inside depth is the nearest of the side and cap planes: `ExactHull` agrees with both to
-/// 1e-6 m on 20,000 points around the 7-gon.
-#[test]
-fn exact_hull_distances_match_the_prism_closed_form() {
-    let hull = exact_prism(&SECTION);
+/// inside depth is the nearest of the side and cap planes.
+fn worst_distance_error(section: &[[f64; 2]], points: usize, seed: u64) -> f32 {
+    let hull = exact_prism(section);
     let half = (HEIGHT / 2.0) as f32;
-    let edges: Vec<(Vector, Vector)> = (0..SECTION.len())
+    let edges: Vec<(Vector, Vector)> = (0..section.len())
         .map(|k| {
-            let (a, b) = (SECTION[k], SECTION[(k + 1) % SECTION.len()]);
+            let (a, b) = (section[k], section[(k + 1) % section.len()]);
             (Vector::new(a[0] as f32, a[1] as f32, 0.0), Vector::new(b[0] as f32, b[1] as f32, 0.0))
         })
         .collect();
@@ -145,13 +143,13 @@ fn exact_hull_distances_match_the_prism_closed_form() {
             nearest
         }
     };
-    let mut s: u64 = 777;
+    let mut s: u64 = seed;
     let mut uniform = move || {
         s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         ((s >> 33) as f32 / (1u64 << 31) as f32) * 2.0 - 1.0
     };
     let mut worst = 0.0f32;
-    for _ in 0..20_000 {
+    for _ in 0..points {
         let p = Vector::new(0.06 * uniform(), 0.06 * uniform(), 0.04 * uniform());
         let (dxy, dz) = (section_distance(p.x, p.y), p.z.abs() - half);
         let expected =
@@ -160,5 +158,30 @@ fn exact_hull_distances_match_the_prism_closed_form() {
         let d = (proj.point - p).length() * if proj.is_inside { -1.0 } else { 1.0 };
         worst = worst.max((d - expected).abs());
     }
+    worst
+}
+
+/// `ExactHull` agrees with the prism's closed form to 1e-6 m on 20,000 points around the
+/// 7-gon.
+#[test]
+fn exact_hull_distances_match_the_prism_closed_form() {
+    let worst = worst_distance_error(&SECTION, 20_000, 777);
     assert!(worst < 1e-6, "worst distance error {worst} m");
+}
+
+/// The same on 40 random convex polygons as the novel scene draws them (4–7 vertices) and
+/// the regular 5–8-gons, 2,000 points each.
+#[test]
+fn exact_hull_distances_match_on_sampled_polygons() {
+    use preshape::object::params::IrregularParams;
+    use preshape::object::polygon::{regular, sample_irregular};
+    use preshape::rng::{stream, Stage};
+    let params = IrregularParams::default();
+    let mut sections: Vec<Vec<[f64; 2]>> =
+        (0..40u64).map(|k| sample_irregular(&params, &mut stream(k, 0, Stage::Object))).collect();
+    sections.extend((5..=8).map(|n| regular(n, 0.03)));
+    for (k, section) in sections.iter().enumerate() {
+        let worst = worst_distance_error(section, 2_000, 1000 + k as u64);
+        assert!(worst < 1e-6, "section {k} ({} vertices): worst distance error {worst} m", section.len());
+    }
 }
