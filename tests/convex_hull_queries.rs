@@ -185,3 +185,16 @@ fn exact_hull_distances_match_on_sampled_polygons() {
         assert!(worst < 1e-6, "section {k} ({} vertices): worst distance error {worst} m", section.len());
     }
 }
+
+/// A finely tessellated hull (a 64-, 256- and 400-sided prism, as a user mesh of a cylinder
+/// would be): parry merges its nearly parallel side triangles into a few faces that keep their
+/// first triangle's plane (millimetres off), so `ExactHull` falls back to the hull's own
+/// triangles and stays exact.
+#[test]
+fn exact_hull_stays_exact_on_finely_tessellated_hulls() {
+    use preshape::object::polygon::regular;
+    for n in [64, 256, 400] {
+        let worst = worst_distance_error(&regular(n, 0.03), 4_000, 5 + n as u64);
+        assert!(worst < 1e-6, "{n}-gon prism: worst distance error {worst} m");
+    }
+}

@@ -17,14 +17,29 @@ use rapier3d::parry::query::{PointProjection, PointQuery, Ray, RayCast, RayInter
 use rapier3d::parry::shape::{
     ConvexPolyhedron, FeatureId, PolygonalFeatureMap, Shape, ShapeType, SharedShape, SubShapeId, SupportMap, TypedShape,
 };
+use rapier3d::parry::transformation::convex_hull;
 
 /// A convex polyhedron with exact point queries (see the module comment).
 #[derive(Clone, Debug)]
 pub struct ExactHull {
     poly: ConvexPolyhedron,
-    /// Per face: its vertices in the face's order, and its plane offset (`normal · x = offset`).
-    faces: Vec<(Vec<Vector>, Real)>,
+    /// The flat faces the queries run over: the polyhedron's own faces when each is flat, else
+    /// the hull's triangles (see [`ExactHull::new`]).
+    faces: Vec<Face>,
 }
+
+/// One flat face: its outward unit normal, its plane offset (`normal · x = offset`) and its
+/// vertices in order around it.
+#[derive(Clone, Debug)]
+struct Face {
+    normal: Vector,
+    offset: Real,
+    verts: Vec<Vector>,
+}
+
+/// How far (m) a face's vertex may lie off the face's plane for the face to count as flat:
+/// far below anything physical, above f32 rounding at object sizes.
+const FLATNESS_TOLERANCE: Real = 1e-6;
 
 impl ExactHull {
     /// The convex hull of `points`, or `None` when it is degenerate (as parry's).
@@ -32,25 +47,38 @@ impl ExactHull {
         ConvexPolyhedron::from_convex_hull(points).map(Self::new)
     }
 
-    /// Wraps `poly`, caching each face's vertices and plane offset.
+    /// Wraps `poly`. parry merges neighbouring hull triangles whose normals differ by up to
+    /// about 1.5°, and a merged face keeps its first triangle's plane, so on a finely
+    /// tessellated mesh a "face" can bend by millimetres. The queries use the polyhedron's
+    /// faces when every vertex lies within [`FLATNESS_TOLERANCE`] of its face's plane (every
+    /// procedural prism and the shipped meshes), else the hull's own triangles, each an exact
+    /// supporting plane.
     pub fn new(poly: ConvexPolyhedron) -> Self {
-        let faces = poly
+        let faces: Vec<Face> = poly
             .faces()
             .iter()
             .map(|f| {
                 let first = f.first_vertex_or_edge as usize;
                 let ids = &poly.vertices_adj_to_face()[first..first + f.num_vertices_or_edges as usize];
                 let verts: Vec<Vector> = ids.iter().map(|&i| poly.points()[i as usize]).collect();
-                let offset = f.normal.dot(verts[0]);
-                (verts, offset)
+                Face { normal: f.normal, offset: f.normal.dot(verts[0]), verts }
             })
             .collect();
+        let flat =
+            faces.iter().all(|f| f.verts.iter().all(|v| (f.normal.dot(*v) - f.offset).abs() <= FLATNESS_TOLERANCE));
+        let faces = if flat { faces } else { hull_triangles(poly.points()) };
         Self { poly, faces }
     }
 
-    /// The wrapped polyhedron (its faces, normals and vertices).
+    /// The wrapped polyhedron (its feature ids, support map and mass).
     pub fn polyhedron(&self) -> &ConvexPolyhedron {
         &self.poly
+    }
+
+    /// Each flat face the queries use, as (outward unit normal, a vertex on it): the planes
+    /// that bound the hull exactly (the renderer clips rays against them).
+    pub fn face_planes(&self) -> impl Iterator<Item = (Vector, Vector)> + '_ {
+        self.faces.iter().map(|f| (f.normal, f.verts[0]))
     }
 
     /// This hull as a collider shape.
@@ -58,12 +86,12 @@ impl ExactHull {
         SharedShape::new(self)
     }
 
-    /// Signed distance (m, > 0 outside) of `p` to each face's plane, and the largest: for a
-    /// convex polyhedron `p` is inside exactly when the largest is ≤ 0.
+    /// The face whose plane `p` is farthest above (signed distance, m, > 0 outside): for a
+    /// convex polyhedron `p` is inside exactly when that distance is ≤ 0.
     fn deepest_plane(&self, p: Vector) -> (usize, Real) {
         let mut best = (0, Real::MIN);
-        for (i, (f, (_, offset))) in self.poly.faces().iter().zip(&self.faces).enumerate() {
-            let d = f.normal.dot(p) - offset;
+        for (i, f) in self.faces.iter().enumerate() {
+            let d = f.normal.dot(p) - f.offset;
             if d > best.1 {
                 best = (i, d);
             }
@@ -74,14 +102,13 @@ impl ExactHull {
     /// The point of face `i`'s polygon nearest `p`: the foot on the plane if it lies inside
     /// the (convex) polygon, else the nearest point of its edges.
     fn nearest_on_face(&self, i: usize, p: Vector) -> Vector {
-        let normal = self.poly.faces()[i].normal;
-        let (verts, offset) = &self.faces[i];
-        let foot = p - normal * (normal.dot(p) - offset);
+        let Face { normal, offset, verts } = &self.faces[i];
+        let foot = p - *normal * (normal.dot(p) - offset);
         let n = verts.len();
         let (mut pos, mut neg) = (false, false);
         for k in 0..n {
             let (a, b) = (verts[k], verts[(k + 1) % n]);
-            let s = (b - a).cross(foot - a).dot(normal);
+            let s = (b - a).cross(foot - a).dot(*normal);
             pos |= s > 0.0;
             neg |= s < 0.0;
         }
@@ -93,6 +120,49 @@ impl ExactHull {
             .min_by(|a, b| (*a - p).length_squared().total_cmp(&(*b - p).length_squared()))
             .unwrap_or(foot)
     }
+
+    /// The exact projection of `point` and the face it lies on or nearest to.
+    fn project(&self, point: Vector, solid: bool) -> (PointProjection, usize) {
+        let (i, d) = self.deepest_plane(point);
+        if d <= 0.0 {
+            let on_surface = point - self.faces[i].normal * d;
+            // A point on the surface to f32 precision is not inside: the ball contact would
+            // otherwise take its normal from the shapes' centres for a step.
+            if on_surface != point {
+                return (PointProjection::new(true, if solid { point } else { on_surface }), i);
+            }
+            return (PointProjection::new(false, point), i);
+        }
+        let mut best = (Real::MAX, point, i);
+        for (k, f) in self.faces.iter().enumerate() {
+            if f.normal.dot(point) - f.offset > 0.0 {
+                let q = self.nearest_on_face(k, point);
+                let d2 = (q - point).length_squared();
+                if d2 < best.0 {
+                    best = (d2, q, k);
+                }
+            }
+        }
+        (PointProjection::new(false, best.1), best.2)
+    }
+}
+
+/// The hull of `points` as triangles, outward normals, each an exact supporting plane.
+fn hull_triangles(points: &[Vector]) -> Vec<Face> {
+    let (verts, tris) = convex_hull(points);
+    let centre = verts.iter().fold(Vector::ZERO, |a, v| a + *v) / verts.len().max(1) as Real;
+    tris.iter()
+        .filter_map(|t| {
+            let [a, b, c] = t.map(|i| verts[i as usize]);
+            let mut normal = (b - a).cross(c - a).try_normalize()?;
+            let mut tri = vec![a, b, c];
+            if normal.dot(a - centre) < 0.0 {
+                normal = -normal;
+                tri.reverse();
+            }
+            Some(Face { normal, offset: normal.dot(a), verts: tri })
+        })
+        .collect()
 }
 
 /// The point of the segment `a`–`b` nearest `p`.
@@ -109,33 +179,17 @@ impl PointQuery for ExactHull {
     /// Exact: inside, the foot on the nearest face plane (it lies on that face, by
     /// convexity); outside, the nearest point over the faces whose planes `point` is above.
     fn project_local_point(&self, point: Vector, solid: bool) -> PointProjection {
-        let (i, d) = self.deepest_plane(point);
-        if d <= 0.0 {
-            let on_surface = point - self.poly.faces()[i].normal * d;
-            return PointProjection::new(true, if solid { point } else { on_surface });
-        }
-        let mut best = (Real::MAX, point);
-        for (k, f) in self.poly.faces().iter().enumerate() {
-            if f.normal.dot(point) - self.faces[k].1 > 0.0 {
-                let q = self.nearest_on_face(k, point);
-                let d2 = (q - point).length_squared();
-                if d2 < best.0 {
-                    best = (d2, q);
-                }
-            }
-        }
-        PointProjection::new(false, best.1)
+        self.project(point, solid).0
     }
 
-    /// The projection above, and the feature toward it as parry's own polyhedron names it.
+    /// The projection above, and the feature toward it as parry's own polyhedron names it
+    /// (for a point on the surface, the face it lies on).
     fn project_local_point_and_get_feature(&self, point: Vector) -> (PointProjection, FeatureId) {
-        let proj = self.project_local_point(point, false);
+        let (proj, face) = self.project(point, false);
         let dpt = point - proj.point;
         let dir = if proj.is_inside { -dpt } else { dpt };
-        match dir.try_normalize() {
-            Some(dir) => (proj, self.poly.support_feature_id_toward(dir)),
-            None => (proj, FeatureId::Unknown),
-        }
+        let dir = dir.try_normalize().unwrap_or(self.faces[face].normal);
+        (proj, self.poly.support_feature_id_toward(dir))
     }
 }
 
@@ -208,6 +262,17 @@ impl Shape for ExactHull {
     }
 }
 
+/// The planes bounding a convex collider shape exactly, as (outward unit normal, a point on
+/// it): an [`ExactHull`]'s faces, or a parry polyhedron's own; `None` for other shapes.
+pub fn face_planes(shape: &dyn Shape) -> Option<Vec<(Vector, Vector)>> {
+    if let Some(hull) = shape.as_shape::<ExactHull>() {
+        return Some(hull.face_planes().collect());
+    }
+    let poly = shape.as_shape::<ConvexPolyhedron>()?;
+    let (pts, adj) = (poly.points(), poly.vertices_adj_to_face());
+    Some(poly.faces().iter().map(|f| (f.normal, pts[adj[f.first_vertex_or_edge as usize] as usize])).collect())
+}
+
 /// The convex polyhedron behind a collider shape: an [`ExactHull`]'s, or parry's own.
 pub fn convex_polyhedron(shape: &dyn Shape) -> Option<&ConvexPolyhedron> {
     match shape.as_shape::<ExactHull>() {
@@ -247,6 +312,17 @@ mod tests {
         // Solid: an inside point projects onto itself.
         let p = c.project_local_point(Vector::new(0.01, 0.0, 0.0), true);
         assert!(p.is_inside && near(p.point, Vector::new(0.01, 0.0, 0.0)));
+    }
+
+    /// A point on the surface is not inside: it projects onto itself, on the face it lies on.
+    #[test]
+    fn a_point_on_a_face_is_its_own_projection() {
+        let c = cube(0.025);
+        let on = Vector::new(0.01, 0.005, 0.025);
+        let (p, f) = c.project_local_point_and_get_feature(on);
+        assert!(!p.is_inside && p.point == on);
+        let n = c.feature_normal_at_point(0, f, on).expect("a face normal");
+        assert!((n - Vector::Z).length() < 1e-6, "{n:?}");
     }
 
     #[test]

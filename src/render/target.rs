@@ -11,7 +11,7 @@ use rapier3d::parry::query::Ray;
 use rapier3d::parry::shape::SharedShape;
 
 use super::intersect::{ray_cylinder, ray_polytope, Plane};
-use crate::object::exact_hull::convex_polyhedron;
+use crate::object::exact_hull::face_planes;
 use crate::object::ObjectSpec;
 
 /// How far parry casts start behind the requested origin (m).
@@ -56,14 +56,12 @@ impl TracedObject {
     /// Prepares `object` (its `local_shape()` placed at `body_pose()`) for closed-form casts.
     pub fn new(object: &ObjectSpec) -> Self {
         let mut t = Self::with_parry_casts(object);
-        if let Some(poly) = convex_polyhedron(t.shape.as_ref()) {
-            let (pts, adj) = (poly.points(), poly.vertices_adj_to_face());
-            let planes = poly
-                .faces()
-                .iter()
-                .map(|f| {
-                    let n = t.pose.rotation * f.normal;
-                    let p = t.pose * pts[adj[f.first_vertex_or_edge as usize] as usize];
+        if let Some(faces) = face_planes(t.shape.as_ref()) {
+            let planes = faces
+                .into_iter()
+                .map(|(normal, vertex)| {
+                    let n = t.pose.rotation * normal;
+                    let p = t.pose * vertex;
                     [n.x, n.y, n.z, n.dot(p)]
                 })
                 .collect();
