@@ -134,11 +134,11 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         // The split's mean, shrunk toward the pool's by k = `absent_prior_grasps` pseudo-grasps
         // (k = 0: the split's own mean, or the pool's while the split is empty).
         let (m, n) = s.absent_by_other[other_recognised as usize];
-        let k = self.params.absent_prior_grasps as f64;
-        if n == 0 && k == 0.0 {
-            return pool;
+        match self.params.absent_prior_grasps {
+            0 if n == 0 => pool,
+            0 => m,
+            k => (m * n as f64 + k as f64 * pool) / (n as f64 + k as f64),
         }
-        (m * n as f64 + k * pool) / (n as f64 + k)
     }
 
     /// Algorithm 6.2 step 7: refit every feature of `class` (Algorithm 6.1) at the current t_Δθ.

@@ -86,24 +86,12 @@ impl ExactHull {
         SharedShape::new(self)
     }
 
-    /// The face whose plane `p` is farthest above (signed distance, m, > 0 outside): for a
-    /// convex polyhedron `p` is inside exactly when that distance is ≤ 0.
-    fn deepest_plane(&self, p: Vector) -> (usize, Real) {
-        let mut best = (0, Real::MIN);
-        for (i, f) in self.faces.iter().enumerate() {
-            let d = f.normal.dot(p) - f.offset;
-            if d > best.1 {
-                best = (i, d);
-            }
-        }
-        best
-    }
-
-    /// The point of face `i`'s polygon nearest `p`: the foot on the plane if it lies inside
-    /// the (convex) polygon, else the nearest point of its edges.
-    fn nearest_on_face(&self, i: usize, p: Vector) -> Vector {
-        let Face { normal, offset, verts } = &self.faces[i];
-        let foot = p - *normal * (normal.dot(p) - offset);
+    /// The point of face `i`'s polygon nearest `p`, `d` the signed distance of `p` to its
+    /// plane: the foot on the plane if it lies inside the (convex) polygon, else the nearest
+    /// point of its edges.
+    fn nearest_on_face(&self, i: usize, p: Vector, d: Real) -> Vector {
+        let Face { normal, verts, .. } = &self.faces[i];
+        let foot = p - *normal * d;
         let n = verts.len();
         let (mut pos, mut neg) = (false, false);
         for k in 0..n {
@@ -121,29 +109,36 @@ impl ExactHull {
             .unwrap_or(foot)
     }
 
-    /// The exact projection of `point` and the face it lies on or nearest to.
+    /// The exact projection of `point` and the face it lies on or nearest to, in one pass
+    /// over the faces: the plane `point` is farthest above (for a convex polyhedron `point` is
+    /// inside exactly when that distance is ≤ 0), and the nearest point over the faces whose
+    /// planes it is above.
     fn project(&self, point: Vector, solid: bool) -> (PointProjection, usize) {
-        let (i, d) = self.deepest_plane(point);
-        if d <= 0.0 {
-            let on_surface = point - self.faces[i].normal * d;
-            // A point on the surface to f32 precision is not inside: the ball contact would
-            // otherwise take its normal from the shapes' centres for a step.
-            if on_surface != point {
-                return (PointProjection::new(true, if solid { point } else { on_surface }), i);
-            }
-            return (PointProjection::new(false, point), i);
-        }
-        let mut best = (Real::MAX, point, i);
+        let (mut deepest, mut depth) = (0, Real::MIN);
+        let mut nearest = (Real::MAX, point, 0);
         for (k, f) in self.faces.iter().enumerate() {
-            if f.normal.dot(point) - f.offset > 0.0 {
-                let q = self.nearest_on_face(k, point);
+            let d = f.normal.dot(point) - f.offset;
+            if d > depth {
+                (deepest, depth) = (k, d);
+            }
+            if d > 0.0 {
+                let q = self.nearest_on_face(k, point, d);
                 let d2 = (q - point).length_squared();
-                if d2 < best.0 {
-                    best = (d2, q, k);
+                if d2 < nearest.0 {
+                    nearest = (d2, q, k);
                 }
             }
         }
-        (PointProjection::new(false, best.1), best.2)
+        if depth > 0.0 {
+            return (PointProjection::new(false, nearest.1), nearest.2);
+        }
+        let on_surface = point - self.faces[deepest].normal * depth;
+        // A point on the surface to f32 precision is not inside: the ball contact would
+        // otherwise take its normal from the shapes' centres for a step.
+        if on_surface == point {
+            return (PointProjection::new(false, point), deepest);
+        }
+        (PointProjection::new(true, if solid { point } else { on_surface }), deepest)
     }
 }
 
