@@ -1,8 +1,10 @@
 //! The fingers' free-space dynamics against MuJoCo: one joint of a parked finger follows a
 //! ramped position target, and its motion matches MuJoCo's on the same URDF and motor law
 //! (`tools/crosscheck/finger_response.py`, whose output is stored below). This pins down the
-//! hand's multibody model: each finger hangs from a dynamic mount held to the palm by a joint;
-//! a finger rooted on a kinematic body instead answers about 1.5× too fast (README, "Physics speed").
+//! hand's multibody model: each finger hangs from a mount, pinned to the palm (a fixed body)
+//! while the palm is still and dynamic, held to the palm by a joint, while it moves; both
+//! answer alike. A finger rooted on a *kinematic* body instead answers about 1.7× too fast
+//! (rapier integrates such a multibody twice per step: `tests/rapier_multibody_root.rs`).
 
 use preshape::hand::{HandModel, HandParams};
 use preshape::object::{Category, CrossSection, ObjectSpec};
@@ -34,7 +36,15 @@ fn flex1_response(dt: f64, samples: usize) -> ([f64; 3], Vec<f64>) {
 
 /// [`flex1_response`] with `substeps` solver iterations per step.
 fn flex1_response_substeps(dt: f64, samples: usize, substeps: usize) -> ([f64; 3], Vec<f64>) {
-    let p = HandParams { dt, sensor_noise: false, search_solver_iterations: substeps, ..HandParams::default() };
+    flex1_response_with(
+        HandParams { dt, sensor_noise: false, search_solver_iterations: substeps, ..HandParams::default() },
+        samples,
+    )
+}
+
+/// [`flex1_response`] under the hand parameters `p`.
+fn flex1_response_with(p: HandParams, samples: usize) -> ([f64; 3], Vec<f64>) {
+    let dt = p.dt;
     let mut w = GraspWorld::new(&cube(), &HandModel::default_model(), &p, stream(1, 0, Stage::Sensor)).unwrap();
     let q0 = w.joint_angles(0);
     let per = (INTERVAL / dt).round() as usize;
@@ -88,4 +98,24 @@ fn the_experiments_step_lags_the_continuous_answer_by_a_bounded_amount() {
     assert!((c / f - 1.0).abs() < 0.2, "2 ms lags the converged answer by more than 20 %: {c} vs {f}");
     assert!((m / f - 1.0).abs() < 0.06, "{m} vs {f}");
     assert!((two[7] / f - 1.0).abs() < 0.16, "two substeps at 2 ms lag by more than 16 %: {} vs {f}", two[7]);
+}
+
+#[test]
+fn a_pinned_mount_and_a_dynamic_mount_move_the_finger_alike() {
+    // The palm stays still here, so by default the mounts are pinned (fixed bodies); with
+    // `pin_mounts` off they stay dynamic bodies held by their joints. Measured at 0.1 ms:
+    // 0.066778 rad after 16 ms either way (to 1e-6). At the experiments' 2 ms step the dynamic
+    // mount's joint gives a little and lags 1.1 % more: 0.053996 against 0.054617 pinned.
+    for (dt, tolerance) in [(1e-4, 0.001), (0.002, 0.015)] {
+        let base = HandParams { dt, sensor_noise: false, ..HandParams::default() };
+        let (_, pinned) = flex1_response_with(base.clone(), 8);
+        let (_, free) = flex1_response_with(HandParams { pin_mounts: false, ..base }, 8);
+        for (k, (a, b)) in pinned.iter().zip(&free).enumerate() {
+            assert!(
+                (a - b).abs() <= tolerance * free[7],
+                "dt {dt}, after {} ms: pinned {a:.6} rad, dynamic {b:.6}",
+                2 * (k + 1)
+            );
+        }
+    }
 }

@@ -101,6 +101,10 @@ pub struct HandParams {
     /// in `physical_hand`. Off is a simplification: the links pass through the object and only
     /// the fingertips touch it (they still collide with the table).
     pub phalanx_object_contacts: bool,
+    /// Pin each finger's mount to the palm while the palm is still (`world::mounts`): a 3-dof
+    /// multibody per finger instead of 9 during the search, the same dynamics (checked), less
+    /// algebra. Off keeps the mounts dynamic throughout.
+    pub pin_mounts: bool,
     /// Lift test: how far the arm raises the palm (m).
     pub lift_height: f64,
     /// Lift test: time to build up the grip force before lifting (s).
@@ -209,6 +213,7 @@ impl Default for HandParams {
             hold_force: 0.1,
             palm_clearance: 0.02,
             phalanx_object_contacts: true,
+            pin_mounts: true,
             lift_height: 0.05,
             squeeze_time: 0.04,
             lift_time: 0.15,

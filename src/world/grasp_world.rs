@@ -40,6 +40,7 @@ use rapier3d::math::Pose;
 use rapier3d::pipeline::PhysicsWorld;
 
 use super::build::{insert_hand, insert_table_and_object, mount_fingers, physics_world};
+use super::mounts::MountState;
 pub use super::palm_pose::{PalmPose, OBJECT_FRICTION};
 use crate::hand::kinematics::FingerJoints;
 use crate::hand::{FingerId, HandError, HandLink, HandModel, HandParams, LinkContact, SensedContact, NUM_FINGERS};
@@ -62,7 +63,9 @@ pub struct GraspWorld {
     pub(crate) params: HandParams,
     pub(crate) rng: PreshapeRng,
     palm: RigidBodyHandle,
-    mounts: [RigidBodyHandle; NUM_FINGERS],
+    pub(super) mounts: [RigidBodyHandle; NUM_FINGERS],
+    /// Whether the mounts are pinned to the palm now, and why (`world::mounts`).
+    pub(super) mount_state: MountState,
     pub(super) object: RigidBodyHandle,
     pub(crate) object_collider: ColliderHandle,
     pub(super) tips: [ColliderHandle; NUM_FINGERS],
@@ -79,7 +82,7 @@ pub struct GraspWorld {
     /// The last reading each fingertip sensor reported (with its noise), for the controller's motions.
     pub(crate) last_sensed: [Option<SensedContact>; NUM_FINGERS],
     pub(super) link_bodies: [[RigidBodyHandle; 3]; NUM_FINGERS],
-    joints: [[MultibodyJointHandle; 3]; NUM_FINGERS],
+    pub(super) joints: [[MultibodyJointHandle; 3]; NUM_FINGERS],
     targets: [FingerJoints; NUM_FINGERS],
     palm_pose: PalmPose,
     object_start: [f64; 3],
@@ -133,6 +136,7 @@ impl GraspWorld {
             rng: sensor_rng,
             palm: hand.palm,
             mounts: hand.mounts,
+            mount_state: MountState::default(),
             object: body,
             object_collider,
             tips: hand.tips,
@@ -225,6 +229,7 @@ impl GraspWorld {
 
     /// Advances the simulation by one step of `HandParams::dt` and updates the link-contact log.
     pub fn step(&mut self) {
+        self.update_mounts();
         let spun = self.apply_spin_friction();
         self.physics.step();
         for (i, _) in spun.iter().enumerate().filter(|(_, &s)| s) {
@@ -357,18 +362,9 @@ impl GraspWorld {
         }
     }
 
-    fn sync_multibodies(&mut self) {
-        let GraspWorld { physics, joints, .. } = self;
-        for finger in joints.iter() {
-            if let Some((mb, _)) = physics.multibody_joints.get_mut(finger[0]) {
-                mb.forward_kinematics(&physics.bodies, true);
-                mb.update_rigid_bodies(&mut physics.bodies, false);
-            }
-        }
-    }
-
     /// Moves the palm to `palm` at the end of the next step (position-based kinematic motion).
     pub fn move_palm(&mut self, palm: PalmPose) {
+        self.mount_state.palm_moved |= palm != self.palm_pose;
         self.palm_pose = palm;
         if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
             rb.set_next_kinematic_position(palm.pose());

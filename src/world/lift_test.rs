@@ -123,6 +123,7 @@ impl GraspWorld {
         let p = self.params.clone();
         // The grip carries the object: the lift's substeps, not the search's (`HandParams`).
         self.physics.integration_parameters.num_solver_iterations = p.solver_iterations;
+        self.release_mounts();
         let grip = self.squeeze(grip_force);
         // The state the prediction starts from: contacts after the squeeze, the commanded forces,
         // and the directions the fingers push along.

@@ -7,6 +7,7 @@ pub mod grip_modes;
 pub mod lift_exit;
 pub mod lift_profile;
 pub mod lift_test;
+mod mounts;
 mod palm_pose;
 pub mod physical_hand;
 mod queries;
