@@ -27,20 +27,34 @@ fn three(th: f64) -> Vec<Placement> {
 }
 
 fn world() -> GraspWorld {
-    GraspWorld::new(&cube(), &HandModel::default_model(), &HandParams::default(), stream(1, 0, Stage::Sensor)).unwrap()
+    world_with(HandParams::default())
 }
 
-fn bench(c: &mut Criterion) {
+fn world_with(params: HandParams) -> GraspWorld {
+    GraspWorld::new(&cube(), &HandModel::default_model(), &params, stream(1, 0, Stage::Sensor)).unwrap()
+}
+
+/// A world whose three fingertips touch the cube after the pre-shape and approaches.
+fn in_contact(params: HandParams) -> GraspWorld {
     let o = cube();
-    let mut w = world();
+    let mut w = world_with(params);
     w.preshape(o.center, 0.025, 0.05, &three(0.2)).unwrap();
     for i in 0..3 {
         w.approach(i).unwrap();
     }
     assert!((0..3).all(|i| w.exact_contact(i).is_some()), "all three fingertips in contact");
-    // A step of the haptic search (`hand.search_solver_iterations` substeps), and the same
-    // contact with the lift test's `hand.solver_iterations`.
+    w
+}
+
+fn bench(c: &mut Criterion) {
+    let o = cube();
+    // A step of the haptic search (`hand.search_solver_iterations` substeps; the palm is still,
+    // so the mounts are pinned), the same with the mounts dynamic (`hand.pin_mounts` off), and
+    // the same contact with the lift test's `hand.solver_iterations`.
+    let mut w = in_contact(HandParams::default());
     c.bench_function("world_step_hand_in_contact", |b| b.iter(|| w.step()));
+    let mut dynamic = in_contact(HandParams { pin_mounts: false, ..HandParams::default() });
+    c.bench_function("world_step_hand_in_contact_dynamic_mounts", |b| b.iter(|| dynamic.step()));
     w.physics.integration_parameters.num_solver_iterations = w.params().solver_iterations;
     c.bench_function("world_step_hand_in_contact_lift_substeps", |b| b.iter(|| w.step()));
 
