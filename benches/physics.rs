@@ -48,13 +48,13 @@ fn in_contact(params: HandParams) -> GraspWorld {
 
 fn bench(c: &mut Criterion) {
     let o = cube();
-    // A step of the haptic search (`hand.search_solver_iterations` substeps; the palm is still,
-    // so the mounts are pinned), the same with the mounts dynamic (`hand.pin_mounts` off), and
-    // the same contact with the lift test's `hand.solver_iterations`.
+    // A step of the haptic search (`hand.search_solver_iterations` substeps), the same with
+    // the mounts pinned to the still palm (`hand.pin_mounts`), and the same contact with the
+    // lift test's `hand.solver_iterations`.
     let mut w = in_contact(HandParams::default());
     c.bench_function("world_step_hand_in_contact", |b| b.iter(|| w.step()));
-    let mut dynamic = in_contact(HandParams { pin_mounts: false, ..HandParams::default() });
-    c.bench_function("world_step_hand_in_contact_dynamic_mounts", |b| b.iter(|| dynamic.step()));
+    let mut pinned = in_contact(HandParams { pin_mounts: true, ..HandParams::default() });
+    c.bench_function("world_step_hand_in_contact_pinned_mounts", |b| b.iter(|| pinned.step()));
     w.physics.integration_parameters.num_solver_iterations = w.params().solver_iterations;
     c.bench_function("world_step_hand_in_contact_lift_substeps", |b| b.iter(|| w.step()));
 

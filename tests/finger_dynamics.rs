@@ -1,9 +1,9 @@
 //! The fingers' free-space dynamics against MuJoCo: one joint of a parked finger follows a
 //! ramped position target, and its motion matches MuJoCo's on the same URDF and motor law
 //! (`tools/crosscheck/finger_response.py`, whose output is stored below). This pins down the
-//! hand's multibody model: each finger hangs from a mount, pinned to the palm (a fixed body)
-//! while the palm is still and dynamic, held to the palm by a joint, while it moves; both
-//! answer alike. A finger rooted on a *kinematic* body instead answers about 1.7× too fast
+//! hand's multibody model: each finger hangs from a dynamic mount held to the palm by a joint,
+//! or, with `hand.pin_mounts`, from a mount pinned to the palm (a fixed body) while the palm
+//! is still; both answer alike. A finger rooted on a *kinematic* body instead answers about 1.7× too fast
 //! (rapier integrates such a multibody twice per step: `tests/rapier_multibody_root.rs`).
 
 use preshape::hand::{HandModel, HandParams};
@@ -102,13 +102,13 @@ fn the_experiments_step_lags_the_continuous_answer_by_a_bounded_amount() {
 
 #[test]
 fn a_pinned_mount_and_a_dynamic_mount_move_the_finger_alike() {
-    // The palm stays still here, so by default the mounts are pinned (fixed bodies); with
-    // `pin_mounts` off they stay dynamic bodies held by their joints. Measured at 0.1 ms:
+    // The palm stays still here, so with `pin_mounts` the mounts are pinned (fixed bodies);
+    // without it (the default) they stay dynamic bodies held by their joints. Measured at 0.1 ms:
     // 0.066778 rad after 16 ms either way (to 1e-6). At the experiments' 2 ms step the dynamic
     // mount's joint gives a little and lags 1.1 % more: 0.053996 against 0.054617 pinned.
     for (dt, tolerance) in [(1e-4, 0.001), (0.002, 0.015)] {
         let base = HandParams { dt, sensor_noise: false, ..HandParams::default() };
-        let (_, pinned) = flex1_response_with(base.clone(), 8);
+        let (_, pinned) = flex1_response_with(HandParams { pin_mounts: true, ..base.clone() }, 8);
         let (_, free) = flex1_response_with(HandParams { pin_mounts: false, ..base }, 8);
         for (k, (a, b)) in pinned.iter().zip(&free).enumerate() {
             assert!(

@@ -102,8 +102,9 @@ pub struct HandParams {
     /// the fingertips touch it (they still collide with the table).
     pub phalanx_object_contacts: bool,
     /// Pin each finger's mount to the palm while the palm is still (`world::mounts`): a 3-dof
-    /// multibody per finger instead of 9 during the search, the same dynamics (checked), less
-    /// algebra. Off keeps the mounts dynamic throughout.
+    /// multibody per finger instead of 9 during the search, half the cost of a search step and
+    /// the same dynamics by every physical check, but off by default: trained and tested under
+    /// changed light, the learner did worse with it over 16 seeds (docs/physics.md, "Pinned mounts").
     pub pin_mounts: bool,
     /// Lift test: how far the arm raises the palm (m).
     pub lift_height: f64,
@@ -213,7 +214,7 @@ impl Default for HandParams {
             hold_force: 0.1,
             palm_clearance: 0.02,
             phalanx_object_contacts: true,
-            pin_mounts: true,
+            pin_mounts: false,
             lift_height: 0.05,
             squeeze_time: 0.04,
             lift_time: 0.15,

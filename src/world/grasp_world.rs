@@ -5,8 +5,8 @@
 //! kinematic body the arm places at (x, y, z, azimuth); each finger's root is a dynamic mount
 //! at the palm's pose, held by a stiff fixed joint to the palm. (A kinematic multibody root is
 //! re-posed by rapier each step without velocity, so friction would never carry a lifted
-//! object; through the joint the mount moves with real velocity. While the palm is still the
-//! mounts are pinned, fixed bodies: `world::mounts`.) One multibody per finger
+//! object; through the joint the mount moves with real velocity. With `hand.pin_mounts` the
+//! mounts are pinned, fixed bodies, while the palm is still: `world::mounts`.) One multibody per finger
 //! rather than one for the hand, by measurement: rapier assembles a dense mass matrix per
 //! multibody and substep, and three of 9 dof (a free mount and 3 joints) cost far less than
 //! one of 15 (`haptic --scene scenes/piater2001.toml --episodes 100 --threads 1`: 94.2 ms of

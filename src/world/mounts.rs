@@ -1,4 +1,5 @@
-//! The fingers' mounts, pinned while the palm is still (docs/physics.md, "Pinned mounts").
+//! The fingers' mounts, pinned while the palm is still when `hand.pin_mounts` is on (off by
+//! default; docs/physics.md, "Pinned mounts").
 //!
 //! Each finger is a multibody rooted at a mount body. While the arm moves the palm (the
 //! pre-shape's turn and the lift) the mounts are dynamic, held by a stiff fixed joint to the
