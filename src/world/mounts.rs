@@ -5,16 +5,17 @@
 //! pre-shape's turn and the lift) the mounts are dynamic, held by a stiff fixed joint to the
 //! kinematic palm, so the palm's motion reaches the fingers and their contacts as velocity
 //! (a 9-dof multibody: the free mount and three joints). While the palm is still, which is
-//! the whole search (approaches, probes, squeezes), nothing is lost by making each mount a
-//! *fixed* body at the palm's pose: the finger becomes a 3-dof multibody, and rapier's dense
-//! mass matrix, its factorisation and every constraint's M⁻¹Jᵀ solve shrink from 9 to 3.
+//! the whole search (approaches, probes, squeezes), each mount can be a *fixed* body at the
+//! palm's pose instead: the finger becomes a 3-dof multibody, and rapier's dense mass matrix,
+//! its factorisation and every constraint's M⁻¹Jᵀ solve shrink from 9 to 3. Every physical
+//! check agrees with the dynamic mount (`tests/finger_dynamics.rs`, `tests/pinned_mounts.rs`);
+//! it is off by default for a learner result the docs give.
 //!
 //! The root must be a fixed body, not a kinematic one: rapier 0.36 collects a multibody
 //! whose root is non-dynamic once for link 0 when that body is in the island (a kinematic
 //! body is) and once more for link 1 (`StagedIslandSolver`'s `link.id == 0 || link.id == 1
-//! && !root_is_dynamic`), so a kinematic root integrates its finger twice per step: the
-//! motors answer about 1.7× too fast (`tests/pinned_mounts.rs` checks a pinned finger's
-//! motor response against the dynamic mount's).
+//! && !root_is_dynamic`), so a kinematic root integrates its finger twice per step: a one-link
+//! arm turns 1.41× as far as its equation of motion says (`tests/rapier_multibody_root.rs`).
 
 use rapier3d::dynamics::RigidBodyType;
 
@@ -63,10 +64,10 @@ impl GraspWorld {
     fn pin_mounts(&mut self) {
         let pose = self.palm_pose().pose();
         for i in 0..NUM_FINGERS {
-            if let Some((mb, _)) = self.physics.multibody_joints.get(self.joints[i][0]) {
-                let root_dofs = mb.ndofs().saturating_sub(3).min(6);
-                self.mount_state.damping[i] = [0.0; 6];
-                self.mount_state.damping[i][..root_dofs].copy_from_slice(&mb.damping().as_slice()[..root_dofs]);
+            // A free mount's root is the multibody's first 6 dofs.
+            if let Some((mb, _)) = self.physics.multibody_joints.get(self.joints[i][0]).filter(|(mb, _)| mb.ndofs() > 6)
+            {
+                self.mount_state.damping[i].copy_from_slice(&mb.damping().as_slice()[..6]);
             }
             if let Some(rb) = self.physics.bodies.get_mut(self.mounts[i]) {
                 rb.set_body_type(RigidBodyType::Fixed, true);
