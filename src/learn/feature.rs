@@ -90,6 +90,9 @@ pub struct LearnedFeature<F> {
     pub feature: F,
     /// Learning episode in which it was created.
     pub created: u64,
+    /// Grasps its class had made when it was created (the class's next instance `seq`; 0 in
+    /// a checkpoint older than the field), for `feature_age = "class_grasps"`.
+    pub created_grasp: u64,
     /// Times it provided the executed recommendation.
     pub times_chosen: u64,
     /// Times it was present (f_f > α_f) when a recommendation was made for its class.
@@ -133,6 +136,7 @@ impl<F: PartialEq> PartialEq for LearnedFeature<F> {
         self.id == o.id
             && self.feature == o.feature
             && self.created == o.created
+            && self.created_grasp == o.created_grasp
             && self.times_chosen == o.times_chosen
             && self.times_present == o.times_present
             && self.threshold == o.threshold
@@ -153,6 +157,7 @@ impl<F> LearnedFeature<F> {
             id,
             feature,
             created,
+            created_grasp: 0,
             times_chosen: 0,
             times_present: 0,
             threshold: Threshold { alpha: 1.0, ksd: 0.0, n_correct: 0, n_false: 0 },

@@ -7,7 +7,7 @@ use rand::RngExt;
 use super::feature::LearnedFeature;
 use super::learner::VisualLearner;
 use super::params::AbsentScore;
-use super::pruning::enforce_cap;
+use super::pruning::{enforce_cap, Clock};
 use super::space::{FeatureSpace, FingerClass};
 use super::state::{GraspRecord, Instance, LearnReport, Measurement, Recommendation};
 use crate::rng::PreshapeRng;
@@ -103,6 +103,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 continue;
             }
             let mut lf = LearnedFeature::new(self.next_id, f, episode).with_fold(fold);
+            lf.created_grasp = cls.next_seq;
             self.next_id += 1;
             if let Some(m) = space.evaluate(&lf.feature, image).filter(|(r, o)| r.is_finite() && o.is_finite()) {
                 lf.record(seq, m, None, (theta_h, mu0));
@@ -110,6 +111,6 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             report.added.push(lf.id);
             cls.features.push(lf);
         }
-        report.pruned += enforce_cap(&mut cls.features, &self.params, episode);
+        report.pruned += enforce_cap(&mut cls.features, &self.params, Clock { episode, class_grasps: cls.next_seq });
     }
 }

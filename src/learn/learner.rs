@@ -19,7 +19,7 @@ use super::neighbourhood::{nearest_by_other, neighbourhood_cost, Reading};
 use super::params::{
     AbsentScore, AzimuthFold, ClassChoice, Generate, LearnerParams, QualityNeighbourhood, Unrecognised,
 };
-use super::pruning::prune;
+use super::pruning::{prune, Clock};
 use super::space::{FeatureSpace, FingerClass};
 use super::state::{ClassState, GraspRecord, LearnReport, Measurement, Recommendation};
 use super::von_mises::folded_distance;
@@ -385,7 +385,7 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
         self.episodes += 1;
         if self.episodes.is_multiple_of(p.prune_period) {
             for c in self.classes.iter_mut() {
-                report.pruned += prune(&mut c.features, &p, self.episodes);
+                report.pruned += prune(&mut c.features, &p, Clock { episode: self.episodes, class_grasps: c.next_seq });
                 update_absent(c, &p);
             }
         }

@@ -39,8 +39,8 @@ pub use feature::{LearnedFeature, Occurrence};
 pub use learner::VisualLearner;
 pub use mixture::{CircularData, Component, FitOptions, Mixture};
 pub use modes::{
-    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, QualityNeighbourhood,
-    Unrecognised,
+    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate,
+    QualityNeighbourhood, Unrecognised,
 };
 pub use params::LearnerParams;
 pub use space::{FeatureSpace, FingerClass};

@@ -1,6 +1,6 @@
 //! The learner's rules that have alternatives, each an enum naming the rule (`[learner]` keys
 //! `class_choice`, `expected_mu0`, `azimuth_fold`, `angle_label`, `correct_when`, `generate`,
-//! `unrecognised`, `absent_score`, `quality_neighbourhood`). The first variant of each is the default; the dissertation's rule is named
+//! `unrecognised`, `absent_score`, `quality_neighbourhood`, `feature_age`). The first variant of each is the default; the dissertation's rule is named
 //! in each doc comment, and `scenes/dissertation_literal.toml` selects all of them.
 //!
 //! These replace eight booleans whose effects depended on one another; the old keys are
@@ -168,6 +168,20 @@ pub enum QualityNeighbourhood {
     PerFeatureByOtherClass,
 }
 
+/// How a feature's age is counted where the feature cap and pruning spare the young
+/// (`learn::pruning`; `prune_min_age` is in these units).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FeatureAge {
+    /// Learning episodes since the feature was made (the default).
+    #[default]
+    Episodes,
+    /// Grasps of the feature's own class since it was made: a feature builds its record only
+    /// from those grasps, so in a class that gets a sixth of the grasps a feature 60 episodes
+    /// old has about ten occurrences. An experiment (docs/learner.md, "Bounding").
+    ClassGrasps,
+}
+
 /// The key that replaced an old `[learner]` key, with how to translate it; `None` for a key
 /// that was never a learner key.
 pub fn replaced_key(old: &str) -> Option<&'static str> {
@@ -197,6 +211,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("unrecognised", &["by_score", "coin"]),
     ("absent_score", &["by_other_class", "own_features", "nearest_by_other"]),
     ("quality_neighbourhood", &["per_feature", "all_features", "per_feature_by_other_class"]),
+    ("feature_age", &["episodes", "class_grasps"]),
 ];
 
 #[cfg(test)]

@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 pub use super::modes::{
-    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, Generate, QualityNeighbourhood,
-    Unrecognised,
+    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate,
+    QualityNeighbourhood, Unrecognised,
 };
 use crate::params::{check_int_range, check_range, ParamError, Validate};
 
@@ -49,6 +49,8 @@ pub struct LearnerParams {
     pub prune_period: u64,
     /// Features younger than this (episodes) are never pruned for weakness.
     pub prune_min_age: u64,
+    /// How `prune_min_age` is counted (see [`FeatureAge`]).
+    pub feature_age: FeatureAge,
     /// Features older than `prune_min_age` with KSD below this are pruned.
     pub prune_min_ksd: f64,
     /// μ0 used for a grasp without force closure (μ0 = ∞) and for failed grasps, in Eq. 6.8
@@ -117,6 +119,7 @@ impl Default for LearnerParams {
             feature_cap: 24,
             prune_period: 25,
             prune_min_age: 60,
+            feature_age: FeatureAge::Episodes,
             prune_min_ksd: 0.2,
             mu0_poor: 1.0,
             mu0_good: 0.35,

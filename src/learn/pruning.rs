@@ -2,7 +2,24 @@
 //! periodic removal of weak features (docs/learner.md, "Learning from the grasp").
 
 use super::feature::LearnedFeature;
-use super::params::LearnerParams;
+use super::params::{FeatureAge, LearnerParams};
+
+/// Where a class's learning stands, for ages: the episode and the grasps its class has made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Clock {
+    /// Learning episode.
+    pub episode: u64,
+    /// Grasps of the class so far (its next instance `seq`).
+    pub class_grasps: u64,
+}
+
+/// A feature's age in the units `feature_age` names (episodes, or its class's grasps).
+fn age<F>(f: &LearnedFeature<F>, now: Clock, p: &LearnerParams) -> u64 {
+    match p.feature_age {
+        FeatureAge::Episodes => now.episode.saturating_sub(f.created),
+        FeatureAge::ClassGrasps => now.class_grasps.saturating_sub(f.created_grasp),
+    }
+}
 
 /// What a feature is worth when the feature cap makes room: its KSD_f (how well it predicts
 /// the hand angle, Algorithm 6.2 step 2b) or, under a quality-based class choice, the larger
@@ -27,12 +44,14 @@ fn weakness_order<F>(a: &LearnedFeature<F>, b: &LearnedFeature<F>, p: &LearnerPa
 /// features — younger than `prune_min_age`, still building a record: while more of them exist,
 /// the weakest (`weakness_order`) young feature goes, otherwise the weakest established one
 /// (the weakest young one when there is none). So the set keeps taking in new features at the
-/// cap: each gets `prune_min_age` episodes to build a record, then competes by worth.
-pub fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, episode: u64) -> usize {
+/// cap: each gets `prune_min_age` episodes (or class grasps, [`age`]) to build a record, then
+/// competes by worth.
+pub fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, now: Clock) -> usize {
     let mut removed = 0;
     let trial_slots = p.feature_cap / 4;
+    let episode = now.episode;
     while features.len() > p.feature_cap {
-        let young = |f: &LearnedFeature<F>| episode - f.created < p.prune_min_age;
+        let young = |f: &LearnedFeature<F>| age(f, now, p) < p.prune_min_age;
         let candidates = || features.iter().enumerate().filter(|(_, f)| f.created < episode);
         let n_young = candidates().filter(|(_, f)| young(f)).count();
         let n_old = candidates().count() - n_young;
@@ -55,9 +74,9 @@ pub fn enforce_cap<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, 
 /// Pruning rule (every `prune_period` episodes): drop every feature at least `prune_min_age`
 /// episodes old whose KSD_f is below `prune_min_ksd` (weak features are never chosen, Alg. 6.2
 /// step 2b, so they only cost time); then bound the set to `feature_cap`, weakest first.
-pub fn prune<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, now: u64) -> usize {
+pub fn prune<F>(features: &mut Vec<LearnedFeature<F>>, p: &LearnerParams, now: Clock) -> usize {
     let before = features.len();
-    features.retain(|f| now.saturating_sub(f.created) < p.prune_min_age || f.threshold.ksd >= p.prune_min_ksd);
+    features.retain(|f| age(f, now, p) < p.prune_min_age || f.threshold.ksd >= p.prune_min_ksd);
     before - features.len() + enforce_cap(features, p, now)
 }
 
@@ -136,9 +155,35 @@ mod tests {
         ];
         for (features, cap, now, kept) in cases {
             let mut fs: Vec<_> = features.iter().map(|&(id, c, k)| feature(id, c, k, 0.0, 0)).collect();
-            let removed = enforce_cap(&mut fs, &p(cap), now);
+            let removed = enforce_cap(&mut fs, &p(cap), Clock { episode: now, class_grasps: now });
             assert_eq!(ids(&fs), kept, "{features:?}");
             assert_eq!(removed, features.len() - kept.len());
+        }
+    }
+
+    /// `feature_age = "class_grasps"`: a weak feature made 40 episodes ago, in which time its
+    /// class grasped 5 objects, is old by episodes and young by its class's grasps. Pruning
+    /// drops it by episodes and keeps it by grasps; at the cap it is the weakest established
+    /// feature by episodes, and by grasps it holds the trial slot, so an established one goes.
+    #[test]
+    fn a_feature_of_a_rarely_grasped_class_stays_young_by_its_grasps() {
+        let mut weak = feature(9, 10, 0.0, 0.0, 0);
+        weak.created_grasp = 30;
+        let now = Clock { episode: 50, class_grasps: 35 };
+        for (rule, pruned, capped) in [
+            (FeatureAge::Episodes, &[1u64][..], &[0u64, 1, 2, 3][..]),
+            (FeatureAge::ClassGrasps, &[1, 9][..], &[1, 2, 3, 9][..]),
+        ] {
+            let p =
+                LearnerParams { prune_min_age: 10, prune_min_ksd: 0.2, feature_age: rule, ..LearnerParams::default() };
+            let mut fs = vec![feature(0, 0, 0.1, 0.0, 0), feature(1, 0, 0.3, 0.0, 0), weak.clone()];
+            prune(&mut fs, &p, now);
+            assert_eq!(ids(&fs), pruned, "{rule:?}");
+            let p = LearnerParams { feature_cap: 4, ..p };
+            let mut fs: Vec<_> = (0..4).map(|i| feature(i, 0, 0.5 + 0.1 * i as f64, 0.0, 0)).collect();
+            fs.push(weak.clone());
+            enforce_cap(&mut fs, &p, now);
+            assert_eq!(ids(&fs), capped, "{rule:?}");
         }
     }
 
@@ -147,7 +192,7 @@ mod tests {
     fn pruning_spares_the_young_and_the_strong() {
         let p = LearnerParams { prune_min_age: 10, prune_min_ksd: 0.2, ..LearnerParams::default() };
         let mut fs = vec![feature(0, 0, 0.1, 0.0, 0), feature(1, 0, 0.3, 0.0, 0), feature(2, 45, 0.0, 0.0, 0)];
-        assert_eq!(prune(&mut fs, &p, 50), 1);
+        assert_eq!(prune(&mut fs, &p, Clock { episode: 50, class_grasps: 50 }), 1);
         assert_eq!(ids(&fs), [1, 2]);
     }
 }

@@ -141,7 +141,7 @@ const UNITS: &[(&str, &str)] = &[
     ("learner.occurrence_cap", "count"),
     ("learner.feature_cap", "count"),
     ("learner.prune_period", "episodes"),
-    ("learner.prune_min_age", "episodes"),
+    ("learner.prune_min_age", "episodes, or class grasps with feature_age = \"class_grasps\""),
     ("learner.prune_min_ksd", "1"),
     ("learner.mu0_poor", "1 (friction coefficient)"),
     ("learner.mu0_good", "1 (friction coefficient)"),
