@@ -2,7 +2,7 @@
 //! [`ClassChoice`] names, and the decision between the two classes.
 
 use super::feature::LearnedFeature;
-use super::params::{AbsentScore, ClassChoice, LearnerParams, QualityFeature};
+use super::params::{AbsentScore, ClassChoice, LearnerParams};
 use super::space::FingerClass;
 use super::state::{ClassState, Instance, Measurement};
 use std::collections::VecDeque;
@@ -90,10 +90,7 @@ fn quality_score_among<F>(
             }
             Some((cost, f.quality.lower_bound(p.ksd_confidence)))
         })
-        .min_by(|a, b| match p.quality_feature {
-            QualityFeature::LowestEstimate => a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)),
-            QualityFeature::MostCharacteristic => b.1.total_cmp(&a.1).then(a.0.total_cmp(&b.0)),
-        })
+        .min_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)))
 }
 
 /// The mean cost of the `k` entries of `d` (distance, cost) nearest in distance (k ≥ 1, ≤ len).
@@ -369,35 +366,6 @@ mod tests {
         assert!((on_triangle - (10.0 + 5.0 * plain) / 15.0).abs() < 1e-12, "{on_triangle} {plain}");
         assert!(on_triangle > 0.65, "{on_triangle}");
         assert_eq!(on_cube, 0.0);
-    }
-
-    /// `quality_feature`: of two quality features present, one with 3 occurrences, all good
-    /// (estimate 0, a weak quality KSD), and one with 30, a third poor (estimate 5/15 from its
-    /// 15 nearest, a strong KSD), the default reads the first and `most_characteristic` the
-    /// second.
-    #[test]
-    fn the_most_characteristic_feature_is_read_not_the_lowest_estimate() {
-        use crate::learn::ksd::Threshold;
-        let feature = |id: u64, n: u64, ksd: f64| {
-            let mut f = LearnedFeature::new(id, (), 0);
-            for seq in 0..n {
-                // Responses rise with seq: the 15 nearest 0.9 are seqs 0–14, 5 of them poor.
-                let poor = seq % 3 == 2 && n > 3;
-                f.record(seq, (0.9 + 1e-3 * seq as f64, 0.0), None, (Some(0.0), if poor { 0.9 } else { 0.1 }));
-            }
-            f.quality = Threshold { alpha: 0.5, ksd, n_correct: n as usize, n_false: n as usize };
-            f.quality_mu0 = Some(0.2);
-            f
-        };
-        let features = [feature(1, 3, 0.9), feature(2, 30, 0.8)];
-        let meas = [1, 2].map(|id| Measurement { id, response: 0.9, orientation: 0.0, prediction: None });
-        let p = LearnerParams::default();
-        let (lowest, lb) = quality_score(&features, &meas, &p).unwrap();
-        assert_eq!(lowest, 0.0);
-        assert!(lb < features[1].quality.lower_bound(p.ksd_confidence), "{lb}");
-        let p = LearnerParams { quality_feature: QualityFeature::MostCharacteristic, ..p };
-        let (strongest, _) = quality_score(&features, &meas, &p).unwrap();
-        assert!((strongest - 5.0 / 15.0).abs() < 1e-12, "{strongest}");
     }
 
     #[test]

@@ -39,7 +39,7 @@ pub use feature::{LearnedFeature, Occurrence};
 pub use learner::VisualLearner;
 pub use mixture::{CircularData, Component, FitOptions, Mixture};
 pub use modes::{
-    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate, QualityFeature,
+    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate,
     QualityNeighbourhood, Unrecognised,
 };
 pub use params::LearnerParams;

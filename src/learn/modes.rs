@@ -1,6 +1,6 @@
 //! The learner's rules that have alternatives, each an enum naming the rule (`[learner]` keys
 //! `class_choice`, `expected_mu0`, `azimuth_fold`, `angle_label`, `correct_when`, `generate`,
-//! `unrecognised`, `absent_score`, `quality_neighbourhood`, `quality_feature`, `feature_age`). The first variant of each is the default; the dissertation's rule is named
+//! `unrecognised`, `absent_score`, `quality_neighbourhood`, `feature_age`). The first variant of each is the default; the dissertation's rule is named
 //! in each doc comment, and `scenes/dissertation_literal.toml` selects all of them.
 //!
 //! These replace eight booleans whose effects depended on one another; the old keys are
@@ -168,23 +168,6 @@ pub enum QualityNeighbourhood {
     PerFeatureByOtherClass,
 }
 
-/// Which of a class's quality features present in an image gives the class its score
-/// (the quality rules, `class_choice::quality_score`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum QualityFeature {
-    /// The one with the lowest local estimate, ties to the higher quality-KSD lower bound (the
-    /// default).
-    #[default]
-    LowestEstimate,
-    /// The one with the highest quality-KSD lower bound (the most characteristic), ties to the
-    /// lower estimate: the feature is picked by how well it separates good from poor grasps
-    /// over its whole record, not by the local estimate it is then read for, so the minimum
-    /// of many noisy estimates does not favour the class with more features present. An
-    /// experiment (docs/learner.md, step 4).
-    MostCharacteristic,
-}
-
 /// How a feature's age is counted where the feature cap and pruning spare the young
 /// (`learn::pruning`; `prune_min_age` is in these units).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -228,7 +211,6 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("unrecognised", &["by_score", "coin"]),
     ("absent_score", &["by_other_class", "own_features", "nearest_by_other"]),
     ("quality_neighbourhood", &["per_feature", "all_features", "per_feature_by_other_class"]),
-    ("quality_feature", &["lowest_estimate", "most_characteristic"]),
     ("feature_age", &["episodes", "class_grasps"]),
 ];
 

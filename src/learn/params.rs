@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 pub use super::modes::{
-    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate, QualityFeature,
+    AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate,
     QualityNeighbourhood, Unrecognised,
 };
 use crate::params::{check_int_range, check_range, ParamError, Validate};
@@ -82,8 +82,6 @@ pub struct LearnerParams {
     pub quality_neighbours: usize,
     /// Which grasps that estimate looks among (see [`QualityNeighbourhood`]).
     pub quality_neighbourhood: QualityNeighbourhood,
-    /// Which quality feature present scores the class (see [`QualityFeature`]).
-    pub quality_feature: QualityFeature,
     /// Pseudo-grasps by which `absent_score = "by_other_class"` shrinks each split's mean
     /// toward its pool's (0: the split's own mean whenever it has a grasp; an experiment,
     /// docs/learner.md step 4).
@@ -135,7 +133,6 @@ impl Default for LearnerParams {
             absent_score: AbsentScore::ByOtherClass,
             quality_neighbours: 15,
             quality_neighbourhood: QualityNeighbourhood::PerFeature,
-            quality_feature: QualityFeature::LowestEstimate,
             absent_prior_grasps: 0,
             explore_start: 0.3,
             explore_end: 0.02,
