@@ -4,8 +4,7 @@
 use super::feature::LearnedFeature;
 use super::params::{AbsentScore, ClassChoice, LearnerParams};
 use super::space::FingerClass;
-use super::state::{ClassState, Instance, Measurement};
-use std::collections::VecDeque;
+use super::state::{ClassState, Measurement};
 
 /// f*_c = argmax KSD over usable measured features (ranked by the KSD lower confidence bound,
 /// see [`LearnedFeature::score`]); returns (index in F_c, θ_h).
@@ -36,33 +35,8 @@ pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Learn
 /// that feature (equal costs: the more characteristic feature wins). None when no feature is
 /// present.
 pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(f64, f64)> {
-    quality_score_among(features, meas, p, None)
-}
-
-/// [`quality_score`] with each feature's neighbours taken first among the listed grasps on
-/// which the other class was recognised as `other_recognised` says (`quality_neighbourhood =
-/// "per_feature_by_other_class"`): of the k = `quality_neighbours` neighbours, the n ≤ k
-/// nearest occurrences of that split count as themselves and the other k − n as the
-/// per-feature estimate, so a split of no grasp gives the per-feature estimate and one of k
-/// or more its own local mean.
-pub fn quality_score_by_other<F>(
-    cls: &ClassState<F>,
-    meas: &[Measurement],
-    p: &LearnerParams,
-    other_recognised: bool,
-) -> Option<(f64, f64)> {
-    quality_score_among(&cls.features, meas, p, Some((&cls.instances, other_recognised)))
-}
-
-fn quality_score_among<F>(
-    features: &[LearnedFeature<F>],
-    meas: &[Measurement],
-    p: &LearnerParams,
-    split: Option<(&VecDeque<Instance>, bool)>,
-) -> Option<(f64, f64)> {
     let k = p.quality_neighbours.max(1);
     let mut d: Vec<(f64, f64)> = Vec::new();
-    let mut d_split: Vec<(f64, f64)> = Vec::new();
     meas.iter()
         .filter_map(|m| {
             let f = features.iter().find(|f| f.id == m.id)?;
@@ -73,32 +47,13 @@ fn quality_score_among<F>(
             d.clear();
             d.extend(f.occurrences.iter().map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))));
             let k = k.min(d.len());
-            let mut cost = nearest_mean(&mut d, k);
-            if let Some((instances, other)) = split {
-                // Instances are listed in `seq` order without gaps; an occurrence's instance is
-                // at `seq − front.seq` (occurrences of dropped instances are expired with them).
-                let first = instances.front().map_or(0, |i| i.seq);
-                d_split.clear();
-                d_split.extend(f.occurrences.iter().filter_map(|o| {
-                    let i = instances.get(o.seq.checked_sub(first)? as usize)?;
-                    (i.other_recognised == other).then(|| ((o.response - m.response).abs(), p.grasp_cost(o.mu0)))
-                }));
-                let n = k.min(d_split.len());
-                if n > 0 {
-                    cost = (nearest_mean(&mut d_split, n) * n as f64 + cost * (k - n) as f64) / k as f64;
-                }
+            if k < d.len() {
+                d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
             }
+            let cost = d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64;
             Some((cost, f.quality.lower_bound(p.ksd_confidence)))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)))
-}
-
-/// The mean cost of the `k` entries of `d` (distance, cost) nearest in distance (k ≥ 1, ≤ len).
-fn nearest_mean(d: &mut [(f64, f64)], k: usize) -> f64 {
-    if k < d.len() {
-        d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
-    }
-    d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64
 }
 
 /// The lowest Ê(μ0) over the usable features present in the image (None when none is).
@@ -337,35 +292,6 @@ mod tests {
         assert!((learner.absent_score(Two, false) - 0.448).abs() < 1e-12);
         learner.params.absent_prior_grasps = 0;
         assert_eq!(learner.absent_score(Two, true), 0.0);
-    }
-
-    /// `per_feature_by_other_class`: a two-finger feature that fires alike (r = 0.99) on 30
-    /// good grasps of cubes, chosen while the three-finger class was silent, and on 10 poor
-    /// grasps of triangles, chosen while it spoke. Per feature, its 15 nearest occurrences are
-    /// a draw from all 40; split, a triangle image (three fingers recognised) reads its 10
-    /// triangle grasps and 5 of the per-feature estimate, a cube image its cube grasps alone.
-    #[test]
-    fn a_feature_that_fires_on_both_kinds_is_read_on_images_the_other_class_saw_alike() {
-        let p = LearnerParams { quality_neighbours: 15, ..LearnerParams::default() };
-        let mut two = ClassState::<()>::default();
-        let mut f = LearnedFeature::new(1, (), 0);
-        for seq in 0..40u64 {
-            let triangle = seq % 4 == 3;
-            let mu0 = if triangle { 0.9 } else { 0.1 };
-            two.instances.push_back(Instance::converged(seq, mu0, triangle));
-            // Responses interleave: the nearest in response are no guide to the kind.
-            f.record(seq, (0.99 + 1e-4 * (seq % 7) as f64, 0.0), None, (Some(0.0), mu0));
-        }
-        f.quality.alpha = 0.5;
-        f.quality_mu0 = Some(0.3);
-        two.features.push(f);
-        let meas = [Measurement { id: 1, response: 0.9903, orientation: 0.0, prediction: None }];
-        let plain = quality_score(&two.features, &meas, &p).unwrap().0;
-        let on_triangle = quality_score_by_other(&two, &meas, &p, true).unwrap().0;
-        let on_cube = quality_score_by_other(&two, &meas, &p, false).unwrap().0;
-        assert!((on_triangle - (10.0 + 5.0 * plain) / 15.0).abs() < 1e-12, "{on_triangle} {plain}");
-        assert!(on_triangle > 0.65, "{on_triangle}");
-        assert_eq!(on_cube, 0.0);
     }
 
     #[test]

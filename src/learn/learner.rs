@@ -11,8 +11,7 @@ use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 use super::class_choice::{
-    choose, effective_mu0, lowest_expected, quality_score, quality_score_by_other, rule_score, select, update_absent,
-    Evidence,
+    choose, effective_mu0, lowest_expected, quality_score, rule_score, select, update_absent, Evidence,
 };
 use super::feature::LearnedFeature;
 use super::neighbourhood::{nearest_by_other, neighbourhood_cost, Reading};
@@ -195,10 +194,6 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
                 _ => None,
             }
             .unwrap_or_else(|| self.absent_score(c, recognised[1 - ci]));
-            if p.class_choice.by_quality() && p.quality_neighbourhood == QualityNeighbourhood::PerFeatureByOtherClass {
-                let q = quality_score_by_other(&self.classes[ci], &measurements[ci], p, recognised[1 - ci]);
-                (evidence[ci].quality, strength[ci]) = (q.map(|q| q.0), q.map_or(-1.0, |q| q.1));
-            }
             scores[ci] = rule_score(p.class_choice, &evidence[ci], p.mu0_poor);
         }
         let coin: bool = rng.random();

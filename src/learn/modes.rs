@@ -158,14 +158,6 @@ pub enum QualityNeighbourhood {
     /// its distance, which weighs every readable feature alike, is swamped by features that
     /// respond to clutter (README, "Novel objects").
     AllFeatures,
-    /// Each quality feature on its own as `per_feature`, its nearest occurrences taken first
-    /// among the class's grasps on which the *other* class was recognised as it is in this
-    /// image ([`super::Instance::other_recognised`]), the rest of the `quality_neighbours` from
-    /// the per-feature estimate (`class_choice::quality_score`). What the absent score's
-    /// `by_other_class` does for a silent class, for a recognised one: a two-finger feature
-    /// that fires on cubes and triangles alike is judged on a triangle by the two-finger
-    /// grasps of images the three-finger class recognised, not by its grasps of cubes.
-    PerFeatureByOtherClass,
 }
 
 /// How a feature's age is counted where the feature cap and pruning spare the young
@@ -210,7 +202,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("generate", &["unless_poor", "always"]),
     ("unrecognised", &["by_score", "coin"]),
     ("absent_score", &["by_other_class", "own_features", "nearest_by_other"]),
-    ("quality_neighbourhood", &["per_feature", "all_features", "per_feature_by_other_class"]),
+    ("quality_neighbourhood", &["per_feature", "all_features"]),
     ("feature_age", &["episodes", "class_grasps"]),
 ];
 

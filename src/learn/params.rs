@@ -174,10 +174,10 @@ impl LearnerParams {
                 "\"error_weighted\" has no effect unless class_choice is \"lowest_expected_mu0\" or \"expected_mu0_of_best\"",
             ));
         }
-        if self.quality_neighbourhood != QualityNeighbourhood::PerFeature && !self.class_choice.by_quality() {
+        if self.quality_neighbourhood == QualityNeighbourhood::AllFeatures && !self.class_choice.by_quality() {
             return Err(ParamError::new(
                 "quality_neighbourhood",
-                "\"all_features\" and \"per_feature_by_other_class\" have no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
+                "\"all_features\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
             ));
         }
         if self.absent_prior_grasps > 0 && self.absent_score != AbsentScore::ByOtherClass {
