@@ -169,8 +169,11 @@ pub enum FeatureAge {
     #[default]
     Episodes,
     /// Grasps of the feature's own class since it was made: a feature builds its record only
-    /// from those grasps, so in a class that gets a sixth of the grasps a feature 60 episodes
-    /// old has about ten occurrences. An experiment (docs/learner.md, "Bounding").
+    /// from those grasps, so in a class that gets a quarter of the grasps a feature 60 episodes
+    /// old has about 15 occurrences. An experiment, not the default: over novel seeds 1–8 it
+    /// raised `cued` on average (0.902 against 0.878) but cost piater2001 seed 3 (0.915 against
+    /// 0.970), the kept features firing where their class is poor (docs/learner.md, "Counting
+    /// a feature's age").
     ClassGrasps,
 }
 
