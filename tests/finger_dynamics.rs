@@ -3,8 +3,9 @@
 //! (`tools/crosscheck/finger_response.py`, whose output is stored below). This pins down the
 //! hand's multibody model: each finger hangs from a dynamic mount held to the palm by a joint,
 //! or, with `hand.pin_mounts`, from a mount pinned to the palm (a fixed body) while the palm
-//! is still; both answer alike. A finger rooted on a *kinematic* body instead answers about 1.7× too fast
-//! (rapier integrates such a multibody twice per step: `tests/rapier_multibody_root.rs`).
+//! is still; both answer alike. A finger rooted on a *kinematic* body instead answers too fast:
+//! rapier integrates such a multibody twice per step (a one-link arm turns 1.41× as far as its
+//! equation of motion says, `tests/rapier_multibody_root.rs`).
 
 use preshape::hand::{HandModel, HandParams};
 use preshape::object::{Category, CrossSection, ObjectSpec};

@@ -47,7 +47,8 @@ pub struct LearnerParams {
     pub feature_cap: usize,
     /// Pruning runs every this many learning episodes.
     pub prune_period: u64,
-    /// Features younger than this (episodes) are never pruned for weakness.
+    /// Features younger than this (episodes, or their class's grasps: [`FeatureAge`]) are never
+    /// pruned for weakness.
     pub prune_min_age: u64,
     /// How `prune_min_age` is counted (see [`FeatureAge`]).
     pub feature_age: FeatureAge,

@@ -89,7 +89,7 @@ impl GraspWorld {
         self.sync_multibodies();
         for i in 0..NUM_FINGERS {
             if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[i][0]) {
-                if mb.ndofs() >= 6 {
+                if mb.ndofs() > 6 {
                     mb.damping_mut().as_mut_slice()[..6].copy_from_slice(&self.mount_state.damping[i]);
                     mb.generalized_velocity_mut().as_mut_slice()[..6].fill(0.0);
                 }
