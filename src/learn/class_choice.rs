@@ -1,8 +1,8 @@
 //! The class choice (Algorithm 6.2 steps 2–4): f*_c, each class's score under the rule
 //! [`ClassChoice`] names, and the decision between the two classes.
 
-use super::feature::LearnedFeature;
-use super::params::{AbsentScore, ClassChoice, LearnerParams};
+use super::feature::{LearnedFeature, Occurrence};
+use super::params::{AbsentScore, ClassChoice, LearnerParams, QualityPool};
 use super::space::FingerClass;
 use super::state::{ClassState, Measurement};
 
@@ -32,8 +32,9 @@ pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Learn
 /// `quality_neighbours` occurrences whose responses are nearest the measured r (a
 /// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
 /// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
-/// that feature (equal costs: the more characteristic feature wins). None when no feature is
-/// present.
+/// that feature (equal costs: the more characteristic feature wins). The occurrences are those
+/// above α_f by default, the images the threshold passed like this one (`quality_pool`,
+/// [`QualityPool`]). None when no feature is present.
 pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(f64, f64)> {
     let k = p.quality_neighbours.max(1);
     let mut d: Vec<(f64, f64)> = Vec::new();
@@ -44,8 +45,15 @@ pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p:
             if m.response <= f.quality.alpha {
                 return None;
             }
+            let alpha = f.quality.alpha;
+            let pooled = |o: &&Occurrence| p.quality_pool == QualityPool::AllOccurrences || o.response > alpha;
             d.clear();
-            d.extend(f.occurrences.iter().map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))));
+            d.extend(
+                f.occurrences.iter().filter(pooled).map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))),
+            );
+            if d.is_empty() {
+                return None;
+            }
             let k = k.min(d.len());
             if k < d.len() {
                 d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
@@ -209,6 +217,35 @@ mod tests {
             assert_eq!(rule_score(LowestExpectedMu0, &e, poor), lowest, "{e:?}");
             assert_eq!(rule_score(ExpectedMu0OfBest, &e, poor), best, "{e:?}");
         }
+    }
+
+    /// A young feature that passed 6 images, each a good grasp (μ0 0.1), and rejected 10, each
+    /// poor (0.8): as on `scenes/novel.toml` seed 2, where three-finger features passed 6 of
+    /// 6 triangles. Read on an image it passes, its 15 nearest occurrences in response mix the
+    /// 6 it passed with 9 it rejected (0.6 poor); read among the occurrences it passed, 0.
+    #[test]
+    fn a_feature_is_read_by_the_images_it_passed() {
+        let mut f = LearnedFeature::new(7, (), 0);
+        for seq in 0..16u64 {
+            let passed = seq < 6;
+            let (r, mu0) = if passed { (0.95 + 0.005 * seq as f64, 0.1) } else { (0.8 + 0.005 * seq as f64, 0.8) };
+            f.record(seq, (r, 0.0), None, (Some(0.0), mu0));
+        }
+        f.quality = crate::learn::ksd::Threshold { alpha: 0.9, ksd: 1.0, n_correct: 6, n_false: 10 };
+        f.quality_mu0 = Some(0.1);
+        let m = [Measurement { id: 7, response: 0.93, orientation: 0.0, prediction: None }];
+        let score = |pool| {
+            quality_score(
+                std::slice::from_ref(&f),
+                &m,
+                &LearnerParams { quality_pool: pool, ..LearnerParams::default() },
+            )
+        };
+        assert_eq!(score(QualityPool::AboveThreshold).map(|s| s.0), Some(0.0));
+        assert_eq!(score(QualityPool::AllOccurrences).map(|s| s.0), Some(0.6));
+        // An image below α reads nothing either way.
+        let below = [Measurement { response: 0.89, ..m[0] }];
+        assert_eq!(quality_score(std::slice::from_ref(&f), &below, &LearnerParams::default()), None);
     }
 
     /// Truth table of the decision.

@@ -1,6 +1,6 @@
 //! The learner's rules that have alternatives, each an enum naming the rule (`[learner]` keys
 //! `class_choice`, `expected_mu0`, `azimuth_fold`, `angle_label`, `correct_when`, `generate`,
-//! `unrecognised`, `absent_score`, `quality_neighbourhood`, `feature_age`). The first variant of each is the default; the dissertation's rule is named
+//! `unrecognised`, `absent_score`, `quality_neighbourhood`, `feature_age`, `quality_pool`). The first variant of each is the default; the dissertation's rule is named
 //! in each doc comment, and `scenes/dissertation_literal.toml` selects all of them.
 //!
 //! These replace eight booleans whose effects depended on one another; the old keys are
@@ -160,6 +160,25 @@ pub enum QualityNeighbourhood {
     AllFeatures,
 }
 
+/// Which of a quality feature's occurrences its local estimate reads (`class_choice` =
+/// `local_poor_rate` or `local_mean_mu0`; a rule of this implementation, as those are).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QualityPool {
+    /// The `quality_neighbours` occurrences nearest in response wherever they lie (the
+    /// default). A feature with only a few occurrences above α then reads an image it passes
+    /// partly by the grasps below α it was cut to reject: on `scenes/novel.toml` seed 2
+    /// three-finger features that passed 6 of 6 triangles, every one a good grasp, read
+    /// 0.40–0.43 on triangles (docs/learner.md, "Which occurrences").
+    #[default]
+    AllOccurrences,
+    /// Only the occurrences above the feature's quality threshold α: the estimate answers
+    /// "how did this class do on images this feature passed", the question the threshold was
+    /// cut for. A feature with fewer than `quality_neighbours` occurrences above α is read by
+    /// those alone, not filled up with grasps it rejected. An experiment (docs/learner.md).
+    AboveThreshold,
+}
+
 /// How a feature's age is counted where the feature cap and pruning spare the young
 /// (`learn::pruning`; `prune_min_age` is in these units).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -207,6 +226,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("absent_score", &["by_other_class", "own_features", "nearest_by_other"]),
     ("quality_neighbourhood", &["per_feature", "all_features"]),
     ("feature_age", &["episodes", "class_grasps"]),
+    ("quality_pool", &["all_occurrences", "above_threshold"]),
 ];
 
 #[cfg(test)]

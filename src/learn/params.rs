@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 pub use super::modes::{
     AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate,
-    QualityNeighbourhood, Unrecognised,
+    QualityNeighbourhood, QualityPool, Unrecognised,
 };
 use crate::params::{check_int_range, check_range, ParamError, Validate};
 
@@ -83,6 +83,8 @@ pub struct LearnerParams {
     pub quality_neighbours: usize,
     /// Which grasps that estimate looks among (see [`QualityNeighbourhood`]).
     pub quality_neighbourhood: QualityNeighbourhood,
+    /// Which of a feature's occurrences its per-feature estimate reads (see [`QualityPool`]).
+    pub quality_pool: QualityPool,
     /// Pseudo-grasps by which `absent_score = "by_other_class"` shrinks each split's mean
     /// toward its pool's (0: the split's own mean whenever it has a grasp; an experiment,
     /// docs/learner.md step 4).
@@ -134,6 +136,7 @@ impl Default for LearnerParams {
             absent_score: AbsentScore::ByOtherClass,
             quality_neighbours: 15,
             quality_neighbourhood: QualityNeighbourhood::PerFeature,
+            quality_pool: QualityPool::AllOccurrences,
             absent_prior_grasps: 0,
             explore_start: 0.3,
             explore_end: 0.02,
@@ -179,6 +182,12 @@ impl LearnerParams {
             return Err(ParamError::new(
                 "quality_neighbourhood",
                 "\"all_features\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
+            ));
+        }
+        if self.quality_pool == QualityPool::AboveThreshold && !self.class_choice.by_quality() {
+            return Err(ParamError::new(
+                "quality_pool",
+                "\"above_threshold\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
             ));
         }
         if self.absent_prior_grasps > 0 && self.absent_score != AbsentScore::ByOtherClass {
@@ -292,6 +301,12 @@ mod tests {
             ..p.clone()
         };
         assert_eq!(bad.validate().unwrap_err().key, "quality_neighbourhood");
+        let bad = LearnerParams {
+            quality_pool: QualityPool::AboveThreshold,
+            class_choice: ClassChoice::LowestExpectedMu0,
+            ..p.clone()
+        };
+        assert_eq!(bad.validate().unwrap_err().key, "quality_pool");
         let bad = LearnerParams { correct_when: CorrectWhen::Angle, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "generate");
         let ok = LearnerParams { correct_when: CorrectWhen::Angle, generate: Generate::Always, ..p };
