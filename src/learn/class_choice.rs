@@ -32,9 +32,9 @@ pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Learn
 /// `quality_neighbours` occurrences whose responses are nearest the measured r (a
 /// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
 /// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
-/// that feature (equal costs: the more characteristic feature wins). The occurrences are those
-/// above α_f by default, the images the threshold passed like this one (`quality_pool`,
-/// [`QualityPool`]). None when no feature is present.
+/// that feature (equal costs: the more characteristic feature wins). The occurrences are all
+/// of the feature's by default, or only those above α_f, the images the threshold passed
+/// (`quality_pool`, [`QualityPool`]). None when no feature is present.
 pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(f64, f64)> {
     let k = p.quality_neighbours.max(1);
     let mut d: Vec<(f64, f64)> = Vec::new();
@@ -42,10 +42,10 @@ pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p:
         .filter_map(|m| {
             let f = features.iter().find(|f| f.id == m.id)?;
             f.quality_mu0?;
-            if m.response <= f.quality.alpha {
+            let alpha = f.quality.alpha;
+            if m.response <= alpha {
                 return None;
             }
-            let alpha = f.quality.alpha;
             let pooled = |o: &&Occurrence| p.quality_pool == QualityPool::AllOccurrences || o.response > alpha;
             d.clear();
             d.extend(
