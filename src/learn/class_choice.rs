@@ -2,7 +2,7 @@
 //! [`ClassChoice`] names, and the decision between the two classes.
 
 use super::feature::{LearnedFeature, Occurrence};
-use super::params::{AbsentScore, ClassChoice, LearnerParams, QualityPool};
+use super::params::{AbsentScore, ClassChoice, LearnerParams};
 use super::space::FingerClass;
 use super::state::{ClassState, Measurement};
 
@@ -32,10 +32,16 @@ pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Learn
 /// `quality_neighbours` occurrences whose responses are nearest the measured r (a
 /// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
 /// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
-/// that feature (equal costs: the more characteristic feature wins). The occurrences are all
-/// of the feature's by default, or only those above α_f, the images the threshold passed
-/// (`quality_pool`, [`QualityPool`]). None when no feature is present.
-pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &LearnerParams) -> Option<(f64, f64)> {
+/// that feature (equal costs: the more characteristic feature wins). The occurrences are
+/// those above α_f, the images the threshold passed, when `above_alpha`
+/// ([`QualityPool::above_threshold`]; never by default), else all of the feature's. None when
+/// no feature is present.
+pub fn quality_score<F>(
+    features: &[LearnedFeature<F>],
+    meas: &[Measurement],
+    p: &LearnerParams,
+    above_alpha: bool,
+) -> Option<(f64, f64)> {
     let k = p.quality_neighbours.max(1);
     let mut d: Vec<(f64, f64)> = Vec::new();
     meas.iter()
@@ -46,7 +52,7 @@ pub fn quality_score<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p:
             if m.response <= alpha {
                 return None;
             }
-            let pooled = |o: &&Occurrence| p.quality_pool == QualityPool::AllOccurrences || o.response > alpha;
+            let pooled = |o: &&Occurrence| !above_alpha || o.response > alpha;
             d.clear();
             d.extend(
                 f.occurrences.iter().filter(pooled).map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))),
@@ -222,9 +228,12 @@ mod tests {
     /// A young feature that passed 6 images, each a good grasp (μ0 0.1), and rejected 10, each
     /// poor (0.8): as on `scenes/novel.toml` seed 2, where three-finger features passed 6 of
     /// 6 triangles. Read on an image it passes, its 15 nearest occurrences in response mix the
-    /// 6 it passed with 9 it rejected (0.6 poor); read among the occurrences it passed, 0.
+    /// 6 it passed with 9 it rejected (0.6 poor); read among the occurrences it passed, 0. By
+    /// default a learner reads the first, learning or frozen; `above_threshold_at_test` reads
+    /// the second once frozen.
     #[test]
     fn a_feature_is_read_by_the_images_it_passed() {
+        use crate::learn::QualityPool::{AboveThreshold, AboveThresholdAtTest, AllOccurrences};
         let mut f = LearnedFeature::new(7, (), 0);
         for seq in 0..16u64 {
             let passed = seq < 6;
@@ -234,18 +243,26 @@ mod tests {
         f.quality = crate::learn::ksd::Threshold { alpha: 0.9, ksd: 1.0, n_correct: 6, n_false: 10 };
         f.quality_mu0 = Some(0.1);
         let m = [Measurement { id: 7, response: 0.93, orientation: 0.0, prediction: None }];
-        let score = |pool| {
-            quality_score(
-                std::slice::from_ref(&f),
-                &m,
-                &LearnerParams { quality_pool: pool, ..LearnerParams::default() },
-            )
-        };
-        assert_eq!(score(QualityPool::AboveThreshold).map(|s| s.0), Some(0.0));
-        assert_eq!(score(QualityPool::AllOccurrences).map(|s| s.0), Some(0.6));
+        let p = LearnerParams::default();
+        assert_eq!(p.quality_pool, AllOccurrences);
+        // (pool, frozen, the estimate)
+        let table = [
+            (AboveThresholdAtTest, false, 0.6),
+            (AboveThresholdAtTest, true, 0.0),
+            (AllOccurrences, false, 0.6),
+            (AllOccurrences, true, 0.6),
+            (AboveThreshold, false, 0.0),
+            (AboveThreshold, true, 0.0),
+        ];
+        for (pool, frozen, want) in table {
+            let got = quality_score(std::slice::from_ref(&f), &m, &p, pool.above_threshold(frozen)).map(|s| s.0);
+            assert_eq!(got, Some(want), "{pool:?} frozen {frozen}");
+        }
         // An image below α reads nothing either way.
         let below = [Measurement { response: 0.89, ..m[0] }];
-        assert_eq!(quality_score(std::slice::from_ref(&f), &below, &LearnerParams::default()), None);
+        for above_alpha in [false, true] {
+            assert_eq!(quality_score(std::slice::from_ref(&f), &below, &p, above_alpha), None);
+        }
     }
 
     /// Truth table of the decision.

@@ -165,18 +165,36 @@ pub enum QualityNeighbourhood {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum QualityPool {
-    /// The `quality_neighbours` occurrences nearest in response wherever they lie (the
-    /// default). A feature with only a few occurrences above α then reads an image it passes
-    /// partly by the grasps below α it was cut to reject: on `scenes/novel.toml` seed 2
-    /// three-finger features that passed 6 of 6 triangles, every one a good grasp, read
-    /// 0.40–0.43 on triangles (docs/learner.md, "Which occurrences").
+    /// The `quality_neighbours` occurrences nearest in response wherever they lie, in learning
+    /// and test alike (the default). A feature with only a few occurrences above α then reads
+    /// an image it passes partly by the grasps below α it was cut to reject: on
+    /// `scenes/novel.toml` seed 2 three-finger features that passed 6 of 6 triangles, every
+    /// one a good grasp, read 0.40–0.43 on test triangles (docs/learner.md, "Which occurrences").
     #[default]
     AllOccurrences,
-    /// Only the occurrences above the feature's quality threshold α: the estimate answers
-    /// "how did this class do on images this feature passed", the question the threshold was
-    /// cut for. A feature with fewer than `quality_neighbours` occurrences above α is read by
-    /// those alone, not filled up with grasps it rejected. An experiment (docs/learner.md).
+    /// Only the occurrences above the feature's quality threshold α, in learning and test
+    /// alike: the estimate answers "how did this class do on images this feature passed", the
+    /// question the threshold was cut for. A feature with fewer than `quality_neighbours`
+    /// occurrences above α is read by those alone, not filled up with grasps it rejected. An
+    /// experiment: it changes which grasps the learner makes, and piater2001 seed 3 fell to
+    /// `cued` 0.740.
     AboveThreshold,
+    /// All occurrences while learning, only those above α once the learner is frozen (a test
+    /// phase): learning, and with it what is learned, stays the default's, and only a frozen
+    /// learner reads each feature by the images its threshold passed. An experiment: it mends
+    /// novel seeds 2 and 7 but costs the default scene (docs/learner.md, "Which occurrences").
+    AboveThresholdAtTest,
+}
+
+impl QualityPool {
+    /// Whether a learner that is `frozen` (or not) reads only the occurrences above α.
+    pub fn above_threshold(self, frozen: bool) -> bool {
+        match self {
+            QualityPool::AboveThresholdAtTest => frozen,
+            QualityPool::AllOccurrences => false,
+            QualityPool::AboveThreshold => true,
+        }
+    }
 }
 
 /// How a feature's age is counted where the feature cap and pruning spare the young
@@ -226,7 +244,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("absent_score", &["by_other_class", "own_features", "nearest_by_other"]),
     ("quality_neighbourhood", &["per_feature", "all_features"]),
     ("feature_age", &["episodes", "class_grasps"]),
-    ("quality_pool", &["all_occurrences", "above_threshold"]),
+    ("quality_pool", &["all_occurrences", "above_threshold", "above_threshold_at_test"]),
 ];
 
 #[cfg(test)]

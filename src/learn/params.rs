@@ -184,10 +184,10 @@ impl LearnerParams {
                 "\"all_features\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
             ));
         }
-        if self.quality_pool == QualityPool::AboveThreshold && !self.class_choice.by_quality() {
+        if self.quality_pool != QualityPool::default() && !self.class_choice.by_quality() {
             return Err(ParamError::new(
                 "quality_pool",
-                "\"above_threshold\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
+                "has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
             ));
         }
         if self.absent_prior_grasps > 0 && self.absent_score != AbsentScore::ByOtherClass {
@@ -301,12 +301,10 @@ mod tests {
             ..p.clone()
         };
         assert_eq!(bad.validate().unwrap_err().key, "quality_neighbourhood");
-        let bad = LearnerParams {
-            quality_pool: QualityPool::AboveThreshold,
-            class_choice: ClassChoice::LowestExpectedMu0,
-            ..p.clone()
-        };
-        assert_eq!(bad.validate().unwrap_err().key, "quality_pool");
+        for pool in [QualityPool::AboveThreshold, QualityPool::AboveThresholdAtTest] {
+            let bad = LearnerParams { quality_pool: pool, class_choice: ClassChoice::LowestExpectedMu0, ..p.clone() };
+            assert_eq!(bad.validate().unwrap_err().key, "quality_pool");
+        }
         let bad = LearnerParams { correct_when: CorrectWhen::Angle, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "generate");
         let ok = LearnerParams { correct_when: CorrectWhen::Angle, generate: Generate::Always, ..p };
