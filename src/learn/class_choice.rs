@@ -2,7 +2,7 @@
 //! [`ClassChoice`] names, and the decision between the two classes.
 
 use super::feature::{LearnedFeature, Occurrence};
-use super::params::{AbsentScore, ClassChoice, LearnerParams};
+use super::params::{AbsentScore, ClassChoice, LearnerParams, QualityReading};
 use super::space::FingerClass;
 use super::state::{ClassState, Measurement};
 
@@ -32,15 +32,16 @@ pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Learn
 /// `quality_neighbours` occurrences whose responses are nearest the measured r (a
 /// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
 /// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
-/// that feature (equal costs: the more characteristic feature wins). The occurrences are
-/// those above α_f, the images the threshold passed, when `above_alpha`
-/// ([`QualityPool::above_threshold`]; never by default), else all of the feature's. None when
-/// no feature is present.
+/// that feature (equal costs: the more characteristic feature wins). How it is read is
+/// `reading` ([`super::QualityPool::reading`]; by default as just said): with `above_alpha`
+/// only the occurrences above α_f, the images the threshold passed, count, and with
+/// `clearest_pass` the tie-break is the image's margin (r − α_f)/(1 − α_f) instead of the
+/// quality-KSD bound. Returns (estimate, tie-break), None when no feature is present.
 pub fn quality_score<F>(
     features: &[LearnedFeature<F>],
     meas: &[Measurement],
     p: &LearnerParams,
-    above_alpha: bool,
+    reading: QualityReading,
 ) -> Option<(f64, f64)> {
     let k = p.quality_neighbours.max(1);
     let mut d: Vec<(f64, f64)> = Vec::new();
@@ -52,7 +53,7 @@ pub fn quality_score<F>(
             if m.response <= alpha {
                 return None;
             }
-            let pooled = |o: &&Occurrence| !above_alpha || o.response > alpha;
+            let pooled = |o: &&Occurrence| !reading.above_alpha || o.response > alpha;
             d.clear();
             d.extend(
                 f.occurrences.iter().filter(pooled).map(|o| ((o.response - m.response).abs(), p.grasp_cost(o.mu0))),
@@ -65,7 +66,12 @@ pub fn quality_score<F>(
                 d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
             }
             let cost = d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64;
-            Some((cost, f.quality.lower_bound(p.ksd_confidence)))
+            let tie = if reading.clearest_pass {
+                (m.response - alpha) / (1.0 - alpha).max(f64::MIN_POSITIVE)
+            } else {
+                f.quality.lower_bound(p.ksd_confidence)
+            };
+            Some((cost, tie))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)))
 }
@@ -255,14 +261,46 @@ mod tests {
             (AboveThreshold, true, 0.0),
         ];
         for (pool, frozen, want) in table {
-            let got = quality_score(std::slice::from_ref(&f), &m, &p, pool.above_threshold(frozen)).map(|s| s.0);
+            let got = quality_score(std::slice::from_ref(&f), &m, &p, pool.reading(frozen)).map(|s| s.0);
             assert_eq!(got, Some(want), "{pool:?} frozen {frozen}");
         }
         // An image below α reads nothing either way.
         let below = [Measurement { response: 0.89, ..m[0] }];
-        for above_alpha in [false, true] {
-            assert_eq!(quality_score(std::slice::from_ref(&f), &below, &p, above_alpha), None);
+        for pool in [AboveThresholdAtTest, AllOccurrences, AboveThreshold] {
+            assert_eq!(quality_score(std::slice::from_ref(&f), &below, &p, pool.reading(true)), None);
         }
+    }
+
+    /// Two features read 0 on an image: an established one (quality-KSD bound 0.8) that the
+    /// image passes by a hair, r 0.901 against α 0.9, and a young one (bound 0.3) that it
+    /// passes clearly, 0.95 against 0.8. By default the tie goes to the higher bound; with
+    /// `clearest_pass` to the larger margin, (0.95 − 0.8)/0.2 = 0.75 against 0.01.
+    #[test]
+    fn equal_estimates_go_to_the_clearest_pass_when_asked() {
+        let feature = |id, alpha, bound: f64| {
+            let mut f = LearnedFeature::new(id, (), 0);
+            for seq in 0..16u64 {
+                f.record(seq, (0.99, 0.0), None, (Some(0.0), 0.1));
+            }
+            // n_false = 0: the bound is KSD − c √(1/n₁), so KSD = bound + c/4 at n₁ = 16.
+            let c = LearnerParams::default().ksd_confidence;
+            f.quality = crate::learn::ksd::Threshold { alpha, ksd: bound + c / 4.0, n_correct: 16, n_false: 0 };
+            f.quality_mu0 = Some(0.1);
+            f
+        };
+        let feats = [feature(1, 0.9, 0.8), feature(2, 0.8, 0.3)];
+        let m = [
+            Measurement { id: 1, response: 0.901, orientation: 0.0, prediction: None },
+            Measurement { id: 2, response: 0.95, orientation: 0.0, prediction: None },
+        ];
+        let p = LearnerParams::default();
+        let by_bound = quality_score(&feats, &m, &p, QualityReading::default()).unwrap();
+        assert_eq!(by_bound.0, 0.0);
+        assert!((by_bound.1 - 0.8).abs() < 1e-12, "{by_bound:?}");
+        let by_margin =
+            quality_score(&feats, &m, &p, QualityReading { above_alpha: true, clearest_pass: true }).unwrap();
+        assert_eq!(by_margin.0, 0.0);
+        assert!((by_margin.1 - 0.75).abs() < 1e-12, "{by_margin:?}");
     }
 
     /// Truth table of the decision.

@@ -260,8 +260,8 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
             }
         }
         let pick = select(feats, &meas, p);
-        let above_alpha = p.quality_pool.above_threshold(self.frozen);
-        let mut quality = if p.class_choice.by_quality() { quality_score(feats, &meas, p, above_alpha) } else { None };
+        let reading = p.quality_pool.reading(self.frozen);
+        let mut quality = if p.class_choice.by_quality() { quality_score(feats, &meas, p, reading) } else { None };
         if let (Some(q), QualityNeighbourhood::AllFeatures) = (quality.as_mut(), p.quality_neighbourhood) {
             q.0 = neighbourhood_cost(cls, &readings, p).unwrap_or(q.0);
         }

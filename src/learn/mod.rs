@@ -40,7 +40,7 @@ pub use learner::VisualLearner;
 pub use mixture::{CircularData, Component, FitOptions, Mixture};
 pub use modes::{
     AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate,
-    QualityNeighbourhood, QualityPool, Unrecognised,
+    QualityNeighbourhood, QualityPool, QualityReading, Unrecognised,
 };
 pub use params::LearnerParams;
 pub use space::{FeatureSpace, FingerClass};

@@ -180,19 +180,32 @@ pub enum QualityPool {
     /// `cued` 0.740.
     AboveThreshold,
     /// All occurrences while learning, only those above α once the learner is frozen (a test
-    /// phase): learning, and with it what is learned, stays the default's, and only a frozen
-    /// learner reads each feature by the images its threshold passed. An experiment: it mends
-    /// novel seeds 2 and 7 but costs the default scene (docs/learner.md, "Which occurrences").
+    /// phase), equal estimates then going to the feature the image passes more clearly:
+    /// learning, and with it what is learned, stays the default's. Read among the images it
+    /// passed, most features estimate a poor rate of exactly 0, so the classes tie on about a
+    /// sixth of the test objects; the quality-KSD bound then hands them to young features with
+    /// clean records even where they barely fire (docs/learner.md, "Read that way at test
+    /// only"). An experiment.
     AboveThresholdAtTest,
 }
 
+/// How a quality feature is read in one phase ([`QualityPool::reading`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct QualityReading {
+    /// Only the occurrences above the feature's α.
+    pub above_alpha: bool,
+    /// Equal estimates go to the feature the image passes more clearly, by the margin
+    /// (r − α)/(1 − α), instead of to the higher quality-KSD bound.
+    pub clearest_pass: bool,
+}
+
 impl QualityPool {
-    /// Whether a learner that is `frozen` (or not) reads only the occurrences above α.
-    pub fn above_threshold(self, frozen: bool) -> bool {
+    /// How a learner that is `frozen` (or not) reads its quality features.
+    pub fn reading(self, frozen: bool) -> QualityReading {
         match self {
-            QualityPool::AboveThresholdAtTest => frozen,
-            QualityPool::AllOccurrences => false,
-            QualityPool::AboveThreshold => true,
+            QualityPool::AllOccurrences => QualityReading::default(),
+            QualityPool::AboveThreshold => QualityReading { above_alpha: true, clearest_pass: false },
+            QualityPool::AboveThresholdAtTest => QualityReading { above_alpha: frozen, clearest_pass: frozen },
         }
     }
 }

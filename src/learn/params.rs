@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 pub use super::modes::{
     AbsentScore, AngleLabel, AzimuthFold, ClassChoice, CorrectWhen, ExpectedMu0, FeatureAge, Generate,
-    QualityNeighbourhood, QualityPool, Unrecognised,
+    QualityNeighbourhood, QualityPool, QualityReading, Unrecognised,
 };
 use crate::params::{check_int_range, check_range, ParamError, Validate};
 
