@@ -185,7 +185,8 @@ pub enum QualityPool {
     /// passed, most features estimate a poor rate of exactly 0, so the classes tie on about a
     /// sixth of the test objects; the quality-KSD bound then hands them to young features with
     /// clean records even where they barely fire (docs/learner.md, "Read that way at test
-    /// only"). An experiment.
+    /// only"). An experiment: novel seeds 1–8 average `cued` 0.900 against 0.878, but
+    /// piater2001 seeds 2 and 4 fall to 0.915 and 0.930 (1.000 and 0.975 by default).
     AboveThresholdAtTest,
 }
 
