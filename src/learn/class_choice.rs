@@ -35,8 +35,8 @@ pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Learn
 /// that feature (equal costs: the more characteristic feature wins). How it is read is
 /// `reading` ([`super::QualityPool::reading`]; by default as just said): with `above_alpha`
 /// only the occurrences above α_f, the images the threshold passed, count, and with
-/// `clearest_pass` the tie-break is the image's margin (r − α_f)/(1 − α_f) instead of the
-/// quality-KSD bound. Returns (estimate, tie-break), None when no feature is present.
+/// `margin_weighted` the tie-break is the bound times the image's margin (r − α_f)/(1 − α_f).
+/// Returns (estimate, tie-break), None when no feature is present.
 pub fn quality_score<F>(
     features: &[LearnedFeature<F>],
     meas: &[Measurement],
@@ -66,10 +66,12 @@ pub fn quality_score<F>(
                 d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
             }
             let cost = d[..k].iter().map(|x| x.1).sum::<f64>() / k as f64;
-            let tie = if reading.clearest_pass {
-                (m.response - alpha) / (1.0 - alpha).max(f64::MIN_POSITIVE)
+            let bound = f.quality.lower_bound(p.ksd_confidence);
+            let tie = if reading.margin_weighted {
+                let margin = (m.response - alpha) / (1.0 - alpha).max(f64::MIN_POSITIVE);
+                margin * bound.max(0.0)
             } else {
-                f.quality.lower_bound(p.ksd_confidence)
+                bound
             };
             Some((cost, tie))
         })
@@ -273,10 +275,10 @@ mod tests {
 
     /// Two features read 0 on an image: an established one (quality-KSD bound 0.8) that the
     /// image passes by a hair, r 0.901 against α 0.9, and a young one (bound 0.3) that it
-    /// passes clearly, 0.95 against 0.8. By default the tie goes to the higher bound; with
-    /// `clearest_pass` to the larger margin, (0.95 − 0.8)/0.2 = 0.75 against 0.01.
+    /// passes clearly, 0.95 against 0.8. By default the tie goes to the higher bound, 0.8;
+    /// margin-weighted to the young one, 0.3 × (0.95 − 0.8)/0.2 = 0.225 against 0.8 × 0.01.
     #[test]
-    fn equal_estimates_go_to_the_clearest_pass_when_asked() {
+    fn equal_estimates_are_weighed_by_how_clearly_the_image_passes() {
         let feature = |id, alpha, bound: f64| {
             let mut f = LearnedFeature::new(id, (), 0);
             for seq in 0..16u64 {
@@ -297,10 +299,10 @@ mod tests {
         let by_bound = quality_score(&feats, &m, &p, QualityReading::default()).unwrap();
         assert_eq!(by_bound.0, 0.0);
         assert!((by_bound.1 - 0.8).abs() < 1e-12, "{by_bound:?}");
-        let by_margin =
-            quality_score(&feats, &m, &p, QualityReading { above_alpha: true, clearest_pass: true }).unwrap();
-        assert_eq!(by_margin.0, 0.0);
-        assert!((by_margin.1 - 0.75).abs() < 1e-12, "{by_margin:?}");
+        let weighed = QualityReading { above_alpha: true, margin_weighted: true };
+        let by_weight = quality_score(&feats, &m, &p, weighed).unwrap();
+        assert_eq!(by_weight.0, 0.0);
+        assert!((by_weight.1 - 0.225).abs() < 1e-12, "{by_weight:?}");
     }
 
     /// Truth table of the decision.

@@ -180,13 +180,13 @@ pub enum QualityPool {
     /// `cued` 0.740.
     AboveThreshold,
     /// All occurrences while learning, only those above α once the learner is frozen (a test
-    /// phase), equal estimates then going to the feature the image passes more clearly:
-    /// learning, and with it what is learned, stays the default's. Read among the images it
-    /// passed, most features estimate a poor rate of exactly 0, so the classes tie on about a
-    /// sixth of the test objects; the quality-KSD bound then hands them to young features with
-    /// clean records even where they barely fire (docs/learner.md, "Read that way at test
-    /// only"). An experiment: novel seeds 1–8 average `cued` 0.900 against 0.878, but
-    /// piater2001 seeds 2 and 4 fall to 0.915 and 0.930 (1.000 and 0.975 by default).
+    /// phase), equal estimates then going to the feature with the larger product of its
+    /// quality-KSD bound and the image's margin (r − α)/(1 − α): learning, and with it what is
+    /// learned, stays the default's. Read among the images it passed, most features estimate
+    /// a poor rate of exactly 0, so the classes tie on about a sixth of the test objects; the
+    /// bound alone hands them to young features with clean records even where they barely
+    /// fire, the margin alone to features that fire clearly on everything (docs/learner.md,
+    /// "Read that way at test only"). An experiment.
     AboveThresholdAtTest,
 }
 
@@ -195,9 +195,10 @@ pub enum QualityPool {
 pub struct QualityReading {
     /// Only the occurrences above the feature's α.
     pub above_alpha: bool,
-    /// Equal estimates go to the feature the image passes more clearly, by the margin
-    /// (r − α)/(1 − α), instead of to the higher quality-KSD bound.
-    pub clearest_pass: bool,
+    /// Equal estimates go to the larger product of the quality-KSD bound and the image's
+    /// margin (r − α)/(1 − α) (how characteristic the feature is, times how clearly the image
+    /// passes it), instead of to the larger bound alone.
+    pub margin_weighted: bool,
 }
 
 impl QualityPool {
@@ -205,8 +206,8 @@ impl QualityPool {
     pub fn reading(self, frozen: bool) -> QualityReading {
         match self {
             QualityPool::AllOccurrences => QualityReading::default(),
-            QualityPool::AboveThreshold => QualityReading { above_alpha: true, clearest_pass: false },
-            QualityPool::AboveThresholdAtTest => QualityReading { above_alpha: frozen, clearest_pass: frozen },
+            QualityPool::AboveThreshold => QualityReading { above_alpha: true, margin_weighted: false },
+            QualityPool::AboveThresholdAtTest => QualityReading { above_alpha: frozen, margin_weighted: frozen },
         }
     }
 }
