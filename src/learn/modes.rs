@@ -186,7 +186,9 @@ pub enum QualityPool {
     /// a poor rate of exactly 0, so the classes tie on about a sixth of the test objects; the
     /// bound alone hands them to young features with clean records even where they barely
     /// fire, the margin alone to features that fire clearly on everything (docs/learner.md,
-    /// "Read that way at test only"). An experiment.
+    /// "Read that way at test only"). An experiment: novel seeds 1–8 average `cued` 0.902
+    /// against 0.878, and piater2001 and the default scene stay within 0.005 of the default
+    /// on the seeds measured; the README's other learner figures are not yet re-measured.
     AboveThresholdAtTest,
 }
 
