@@ -190,6 +190,14 @@ impl LearnerParams {
                 "has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
             ));
         }
+        if self.quality_pool != QualityPool::default()
+            && self.quality_neighbourhood == QualityNeighbourhood::AllFeatures
+        {
+            return Err(ParamError::new(
+                "quality_pool",
+                "has no effect on the estimate with quality_neighbourhood = \"all_features\", which reads every feature's grasps instead",
+            ));
+        }
         if self.absent_prior_grasps > 0 && self.absent_score != AbsentScore::ByOtherClass {
             return Err(ParamError::new(
                 "absent_prior_grasps",
@@ -303,6 +311,12 @@ mod tests {
         assert_eq!(bad.validate().unwrap_err().key, "quality_neighbourhood");
         for pool in [QualityPool::AboveThreshold, QualityPool::AboveThresholdAtTest] {
             let bad = LearnerParams { quality_pool: pool, class_choice: ClassChoice::LowestExpectedMu0, ..p.clone() };
+            assert_eq!(bad.validate().unwrap_err().key, "quality_pool");
+            let bad = LearnerParams {
+                quality_pool: pool,
+                quality_neighbourhood: QualityNeighbourhood::AllFeatures,
+                ..p.clone()
+            };
             assert_eq!(bad.validate().unwrap_err().key, "quality_pool");
         }
         let bad = LearnerParams { correct_when: CorrectWhen::Angle, ..p.clone() };
