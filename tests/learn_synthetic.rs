@@ -11,7 +11,7 @@
 use preshape::learn::von_mises::{circular_distance, folded_distance, wrap};
 use preshape::learn::{
     AbsentScore, AzimuthFold, ClassChoice, FeatureSpace, FingerClass, GraspRecord, LearnerParams, QualityNeighbourhood,
-    Recommendation, Unrecognised, VisualLearner,
+    QualityPool, Recommendation, Unrecognised, VisualLearner,
 };
 use preshape::rng::{standard_normal, stream, PreshapeRng, Stage};
 use rand::RngExt;
@@ -305,14 +305,25 @@ fn recommendations_measure_what_can_matter() {
 /// all-features quality neighbourhood, the nearest-by-other absent score, and the dissertation's rules throughout.
 fn rule_sets() -> Vec<(&'static str, LearnerParams)> {
     let d = LearnerParams::default;
-    let rule = |class_choice| LearnerParams { class_choice, ..d() };
+    // Ê(μ0) reads no quality estimate, so it takes the pool of all occurrences.
+    let rule = |class_choice: ClassChoice| {
+        let pool = if class_choice.by_quality() { d().quality_pool } else { QualityPool::AllOccurrences };
+        LearnerParams { class_choice, quality_pool: pool, ..d() }
+    };
     vec![
         ("default", d()),
         ("local_mean_mu0", rule(ClassChoice::LocalMeanMu0)),
         ("lowest_expected_mu0", rule(ClassChoice::LowestExpectedMu0)),
         ("expected_mu0_of_best", rule(ClassChoice::ExpectedMu0OfBest)),
         ("coin", LearnerParams { unrecognised: Unrecognised::Coin, ..d() }),
-        ("all_features", LearnerParams { quality_neighbourhood: QualityNeighbourhood::AllFeatures, ..d() }),
+        (
+            "all_features",
+            LearnerParams {
+                quality_neighbourhood: QualityNeighbourhood::AllFeatures,
+                quality_pool: QualityPool::AllOccurrences,
+                ..d()
+            },
+        ),
         ("nearest_by_other", LearnerParams { absent_score: AbsentScore::NearestByOther, ..d() }),
         ("dissertation_literal", LearnerParams::dissertation_literal()),
     ]
@@ -424,7 +435,8 @@ fn world_with_unrecognisable(seed: u64, trial: u64) -> (usize, Image, [f64; 2], 
 /// was sent to by exploration, wins the C objects, which it always grasps well and two fingers
 /// grasp well three times in four. Tested after 400 learning episodes on six seeds, against
 /// the previous rule (`"own_features"`); the split helps, but does not always win, and
-/// `"nearest_by_other"` (the other class's readings instead of one bit) helps more.
+/// `"nearest_by_other"` (the other class's readings instead of one bit) helps more. Under
+/// the default quality pool (the frozen learner reads each feature by the images it passed).
 #[test]
 fn a_silent_class_is_judged_on_images_like_this_one() {
     let run = |absent_score, seed: u64| {
@@ -461,14 +473,16 @@ fn a_silent_class_is_judged_on_images_like_this_one() {
     let mean_c = |r: &[[f64; 2]]| r.iter().map(|x| x[1]).sum::<f64>() / r.len() as f64;
     assert!(by_other.iter().chain(&own).chain(&nearest).all(|r| r[0] >= 0.9), "A: {by_other:?} {own:?} {nearest:?}");
     // Scored over all its uncovered grasps, three fingers carry their explored grasps of A and
-    // lose the C objects on three seeds of six (0.35 of them on average); split by what the
-    // other class saw, they win every C on two seeds and most on two more (0.65). What is
-    // left: grasps taken before the two-finger class recognised anything count as "silent",
-    // and those include explored grasps of A (on seed 2 enough to lose every C).
-    assert!(mean_c(&by_other) >= mean_c(&own) + 0.25, "{own:?} against {by_other:?}");
+    // lose the C objects on three seeds of six (0.43 of them on average; 0.35 when the frozen
+    // learner read every occurrence, `quality_pool = "all_occurrences"`); split by what the
+    // other class saw, they win every C on two seeds and most on two more (0.66, 0.65). What
+    // is left: grasps taken before the two-finger class recognised anything count as
+    // "silent", and those include explored grasps of A (on seed 2 enough to lose every C).
+    assert!(mean_c(&by_other) >= mean_c(&own) + 0.2, "{own:?} against {by_other:?}");
     assert!(by_other.iter().filter(|r| r[1] >= 0.9).count() >= 2, "{by_other:?}");
     // Judged by the grasps nearest in what the two-finger features read (`nearest_by_other`),
     // the early explored grasps of A no longer sit beside the C images: three fingers win
-    // 0.875 of the C objects on average (0.49 on the worst seed), against 0.65.
+    // 0.97 of the C objects on average (0.89 on the worst seed; 0.875 and 0.49 with every
+    // occurrence read), against 0.66.
     assert!(mean_c(&nearest) >= mean_c(&by_other) + 0.15, "{by_other:?} against {nearest:?}");
 }

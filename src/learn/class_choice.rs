@@ -237,8 +237,8 @@ mod tests {
     /// poor (0.8): as on `scenes/novel.toml` seed 2, where three-finger features passed 6 of
     /// 6 triangles. Read on an image it passes, its 15 nearest occurrences in response mix the
     /// 6 it passed with 9 it rejected (0.6 poor); read among the occurrences it passed, 0. By
-    /// default a learner reads the first, learning or frozen; `above_threshold_at_test` reads
-    /// the second once frozen.
+    /// default (`above_threshold_at_test`) a learner reads the first while learning and the
+    /// second once frozen; `all_occurrences` reads the first in both phases.
     #[test]
     fn a_feature_is_read_by_the_images_it_passed() {
         use crate::learn::QualityPool::{AboveThreshold, AboveThresholdAtTest, AllOccurrences};
@@ -252,7 +252,7 @@ mod tests {
         f.quality_mu0 = Some(0.1);
         let m = [Measurement { id: 7, response: 0.93, orientation: 0.0, prediction: None }];
         let p = LearnerParams::default();
-        assert_eq!(p.quality_pool, AllOccurrences);
+        assert_eq!(p.quality_pool, AboveThresholdAtTest);
         // (pool, frozen, the estimate)
         let table = [
             (AboveThresholdAtTest, false, 0.6),

@@ -166,11 +166,12 @@ pub enum QualityNeighbourhood {
 #[serde(rename_all = "snake_case")]
 pub enum QualityPool {
     /// The `quality_neighbours` occurrences nearest in response wherever they lie, in learning
-    /// and test alike (the default). A feature with only a few occurrences above α then reads
-    /// an image it passes partly by the grasps below α it was cut to reject: on
-    /// `scenes/novel.toml` seed 2 three-finger features that passed 6 of 6 triangles, every
-    /// one a good grasp, read 0.40–0.43 on test triangles (docs/learner.md, "Which occurrences").
-    #[default]
+    /// and test alike (the earlier default). A feature with only a few
+    /// occurrences above α then reads an image it passes partly by the grasps below α it was
+    /// cut to reject: on `scenes/novel.toml` seed 2 three-finger features that passed 6 of 6
+    /// triangles, every one a good grasp, read 0.40–0.43 on test triangles (docs/learner.md,
+    /// "Which occurrences"). The class choices by Ê(μ0) read no quality estimate, so they take
+    /// this value.
     AllOccurrences,
     /// Only the occurrences above the feature's quality threshold α, in learning and test
     /// alike: the estimate answers "how did this class do on images this feature passed", the
@@ -180,15 +181,16 @@ pub enum QualityPool {
     /// `cued` 0.740.
     AboveThreshold,
     /// All occurrences while learning, only those above α once the learner is frozen (a test
-    /// phase), equal estimates then going to the feature with the larger product of its
-    /// quality-KSD bound and the image's margin (r − α)/(1 − α): learning, and with it what is
-    /// learned, stays the default's. Read among the images it passed, most features estimate
-    /// a poor rate of exactly 0, so the classes tie on about a sixth of the test objects; the
-    /// bound alone hands them to young features with clean records even where they barely
-    /// fire, the margin alone to features that fire clearly on everything (docs/learner.md,
-    /// "Read that way at test only"). An experiment: novel seeds 1–8 average `cued` 0.902
-    /// against 0.878, and piater2001 and the default scene stay within 0.005 of the default
-    /// on the seeds measured; the README's other learner figures are not yet re-measured.
+    /// phase; the default), equal estimates then going to the feature with the larger product
+    /// of its quality-KSD bound and the image's margin (r − α)/(1 − α): learning, and with it
+    /// what is learned, is the same as with `all_occurrences`. Read among the images it
+    /// passed, most features estimate a poor rate of exactly 0, so the classes tie on about a
+    /// sixth of the test objects; the bound alone hands them to young features with clean
+    /// records even where they barely fire, the margin alone to features that fire clearly on
+    /// everything (docs/learner.md, "Read that way at test only"). Over novel seeds 1–8 `cued`
+    /// averages 0.902 against 0.878 with `all_occurrences`; piater2001, the default scene and
+    /// the light shifts stay level (README, "Novel objects").
+    #[default]
     AboveThresholdAtTest,
 }
 
@@ -261,7 +263,7 @@ pub const CHOICES: &[(&str, &[&str])] = &[
     ("absent_score", &["by_other_class", "own_features", "nearest_by_other"]),
     ("quality_neighbourhood", &["per_feature", "all_features"]),
     ("feature_age", &["episodes", "class_grasps"]),
-    ("quality_pool", &["all_occurrences", "above_threshold", "above_threshold_at_test"]),
+    ("quality_pool", &["above_threshold_at_test", "all_occurrences", "above_threshold"]),
 ];
 
 #[cfg(test)]

@@ -136,7 +136,7 @@ impl Default for LearnerParams {
             absent_score: AbsentScore::ByOtherClass,
             quality_neighbours: 15,
             quality_neighbourhood: QualityNeighbourhood::PerFeature,
-            quality_pool: QualityPool::AllOccurrences,
+            quality_pool: QualityPool::AboveThresholdAtTest,
             absent_prior_grasps: 0,
             explore_start: 0.3,
             explore_end: 0.02,
@@ -158,6 +158,7 @@ impl LearnerParams {
         Self {
             class_choice: ClassChoice::ExpectedMu0OfBest,
             expected_mu0: ExpectedMu0::ErrorWeighted,
+            quality_pool: QualityPool::AllOccurrences,
             azimuth_fold: AzimuthFold::FullCircle,
             angle_label: AngleLabel::RecordedPrediction,
             correct_when: CorrectWhen::Angle,
@@ -184,18 +185,22 @@ impl LearnerParams {
                 "\"all_features\" has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
             ));
         }
-        if self.quality_pool != QualityPool::default() && !self.class_choice.by_quality() {
+        // Any pool but all occurrences changes only the per-feature quality estimate, so it
+        // needs a class choice that reads that estimate; the default pool is one of them, so
+        // those rules ask for `all_occurrences` (as `correct_when = "angle"` asks for
+        // `generate = "always"`).
+        if self.quality_pool != QualityPool::AllOccurrences && !self.class_choice.by_quality() {
             return Err(ParamError::new(
                 "quality_pool",
-                "has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\"",
+                "has no effect unless class_choice is \"local_poor_rate\" or \"local_mean_mu0\": set quality_pool = \"all_occurrences\"",
             ));
         }
-        if self.quality_pool != QualityPool::default()
+        if self.quality_pool != QualityPool::AllOccurrences
             && self.quality_neighbourhood == QualityNeighbourhood::AllFeatures
         {
             return Err(ParamError::new(
                 "quality_pool",
-                "has no effect on the estimate with quality_neighbourhood = \"all_features\", which reads every feature's grasps instead",
+                "has no effect on the estimate with quality_neighbourhood = \"all_features\", which reads every feature's grasps instead: set quality_pool = \"all_occurrences\"",
             ));
         }
         if self.absent_prior_grasps > 0 && self.absent_score != AbsentScore::ByOtherClass {
@@ -311,13 +316,30 @@ mod tests {
         assert_eq!(bad.validate().unwrap_err().key, "quality_neighbourhood");
         for pool in [QualityPool::AboveThreshold, QualityPool::AboveThresholdAtTest] {
             let bad = LearnerParams { quality_pool: pool, class_choice: ClassChoice::LowestExpectedMu0, ..p.clone() };
-            assert_eq!(bad.validate().unwrap_err().key, "quality_pool");
+            let err = bad.validate().unwrap_err();
+            assert_eq!(err.key, "quality_pool");
+            assert!(err.problem.contains("set quality_pool = \"all_occurrences\""), "{}", err.problem);
             let bad = LearnerParams {
                 quality_pool: pool,
                 quality_neighbourhood: QualityNeighbourhood::AllFeatures,
                 ..p.clone()
             };
             assert_eq!(bad.validate().unwrap_err().key, "quality_pool");
+        }
+        // An Ê(μ0) class choice, or the all-features estimate, with the pool they read.
+        for ok in [
+            LearnerParams {
+                quality_pool: QualityPool::AllOccurrences,
+                class_choice: ClassChoice::LowestExpectedMu0,
+                ..p.clone()
+            },
+            LearnerParams {
+                quality_pool: QualityPool::AllOccurrences,
+                quality_neighbourhood: QualityNeighbourhood::AllFeatures,
+                ..p.clone()
+            },
+        ] {
+            ok.validate().unwrap();
         }
         let bad = LearnerParams { correct_when: CorrectWhen::Angle, ..p.clone() };
         assert_eq!(bad.validate().unwrap_err().key, "generate");
