@@ -33,7 +33,8 @@ pub fn select<F>(features: &[LearnedFeature<F>], meas: &[Measurement], p: &Learn
 /// nearest-neighbour regression: an image that only just passes α_f is judged by the grasps
 /// that looked like it, not by the feature's best cases), with the quality-KSD lower bound of
 /// that feature (equal costs: the more characteristic feature wins). How it is read is
-/// `reading` ([`super::QualityPool::reading`]; by default as just said): with `above_alpha`
+/// `reading` ([`super::QualityPool::reading`]; by default as just said while learning, and once
+/// frozen with both flags set): with `above_alpha`
 /// only the occurrences above α_f, the images the threshold passed, count, and with
 /// `margin_weighted` the tie-break is the bound times the image's margin (r − α_f)/(1 − α_f).
 /// Returns (estimate, tie-break), None when no feature is present.

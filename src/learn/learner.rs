@@ -155,7 +155,8 @@ impl<F: Clone + PartialEq + std::fmt::Debug> VisualLearner<F> {
     ///
     /// Class scores follow `class_choice` (`class_choice::rule_score`): by default a class
     /// scores the lowest local poor-rate estimate among its features whose *quality* threshold
-    /// the image passes, ties going to the more characteristic feature; the dissertation's
+    /// the image passes (once frozen read among the occurrences above the threshold,
+    /// [`super::QualityPool`]), ties going to the more characteristic feature; the dissertation's
     /// Ê(μ0(f*_c)) is `expected_mu0_of_best`. A class with nothing to read is scored by its
     /// listed grasps on which none of its features was present either and the other class's
     /// features spoke, or not, as they do in this image ([`VisualLearner::absent_score`], 0

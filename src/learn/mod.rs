@@ -10,7 +10,8 @@
 //! concentrated mode ([`CorrectWhen`], [`AngleLabel`]); Ê(μ0)
 //! as a plain mean ([`expected::mean_mu0`]); the class chosen by quality thresholds with a
 //! local poor-rate estimate (per feature, or over the grasps nearest the image in all the
-//! class's readable features: [`QualityNeighbourhood`]), a silent class scored by the grasps its features did not cover
+//! class's readable features: [`QualityNeighbourhood`]; once frozen, read among the occurrences
+//! above each feature's threshold: [`QualityPool`]), a silent class scored by the grasps its features did not cover
 //! on images the other class recognised as it does this one ([`AbsentScore`]), and a
 //! decaying ε ([`VisualLearner::recommend`]); features added only after good grasps
 //! ([`Generate`]); failed grasps and μ0 = ∞ as `mu0_poor`

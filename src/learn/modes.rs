@@ -165,6 +165,18 @@ pub enum QualityNeighbourhood {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum QualityPool {
+    /// All occurrences while learning, only those above α once the learner is frozen (a test
+    /// phase; the default), equal estimates then going to the feature with the larger product
+    /// of its quality-KSD bound and the image's margin (r − α)/(1 − α): learning, and with it
+    /// what is learned, is the same as with `all_occurrences`. Read among the images it
+    /// passed, most features estimate a poor rate of exactly 0, so the classes tie on about a
+    /// sixth of the test objects; the bound alone hands them to young features with clean
+    /// records even where they barely fire, the margin alone to features that fire clearly on
+    /// everything (docs/learner.md, "Read that way at test only"). Over novel seeds 1–8 `cued`
+    /// averages 0.902 against 0.878 with `all_occurrences`; piater2001, the default scene and
+    /// the light shifts stay level (README, "Novel objects").
+    #[default]
+    AboveThresholdAtTest,
     /// The `quality_neighbours` occurrences nearest in response wherever they lie, in learning
     /// and test alike (the earlier default). A feature with only a few
     /// occurrences above α then reads an image it passes partly by the grasps below α it was
@@ -180,18 +192,6 @@ pub enum QualityPool {
     /// experiment: it changes which grasps the learner makes, and piater2001 seed 3 fell to
     /// `cued` 0.740.
     AboveThreshold,
-    /// All occurrences while learning, only those above α once the learner is frozen (a test
-    /// phase; the default), equal estimates then going to the feature with the larger product
-    /// of its quality-KSD bound and the image's margin (r − α)/(1 − α): learning, and with it
-    /// what is learned, is the same as with `all_occurrences`. Read among the images it
-    /// passed, most features estimate a poor rate of exactly 0, so the classes tie on about a
-    /// sixth of the test objects; the bound alone hands them to young features with clean
-    /// records even where they barely fire, the margin alone to features that fire clearly on
-    /// everything (docs/learner.md, "Read that way at test only"). Over novel seeds 1–8 `cued`
-    /// averages 0.902 against 0.878 with `all_occurrences`; piater2001, the default scene and
-    /// the light shifts stay level (README, "Novel objects").
-    #[default]
-    AboveThresholdAtTest,
 }
 
 /// How a quality feature is read in one phase ([`QualityPool::reading`]).
@@ -240,7 +240,8 @@ pub fn replaced_key(old: &str) -> Option<&'static str> {
         "class_by_quality" | "class_score_good_rate" | "class_by_lowest_expected" => {
             "replaced by `class_choice`: \"local_poor_rate\" (class_by_quality and class_score_good_rate), \
              \"local_mean_mu0\" (class_by_quality alone), \"lowest_expected_mu0\" (class_by_lowest_expected \
-             alone), \"expected_mu0_of_best\" (none of them, the dissertation)"
+             alone), \"expected_mu0_of_best\" (none of them, the dissertation); the last two with \
+             quality_pool = \"all_occurrences\""
         }
         "expected_mu0_weighted" => "replaced by `expected_mu0`: \"error_weighted\" (true) or \"instance_mean\" (false)",
         "hand_symmetry" => "replaced by `azimuth_fold`: \"hand_symmetry\" (true) or \"full_circle\" (false)",

@@ -153,7 +153,8 @@ impl LearnerParams {
     /// The dissertation's rules wherever the learner has an alternative (Algorithm 6.2 as
     /// written: Ê(μ0(f*_c)) by Eq. 6.8, full-circle offsets, labels by the recorded prediction's
     /// angle alone, features after every still-wrong grasp, the plain KSD, no ε-exploration);
-    /// every other key at its default. `scenes/dissertation_literal.toml` states the same.
+    /// `quality_pool = "all_occurrences"`, since Ê(μ0) reads no quality estimate; every other
+    /// key at its default. `scenes/dissertation_literal.toml` states the same.
     pub fn dissertation_literal() -> Self {
         Self {
             class_choice: ClassChoice::ExpectedMu0OfBest,
