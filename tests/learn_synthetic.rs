@@ -435,8 +435,9 @@ fn world_with_unrecognisable(seed: u64, trial: u64) -> (usize, Image, [f64; 2], 
 /// was sent to by exploration, wins the C objects, which it always grasps well and two fingers
 /// grasp well three times in four. Tested after 400 learning episodes on six seeds, against
 /// the previous rule (`"own_features"`); the split helps, but does not always win, and
-/// `"nearest_by_other"` (the other class's readings instead of one bit) helps more. Under
-/// the default quality pool (the frozen learner reads each feature by the images it passed).
+/// `"nearest_by_other"` (the other class's readings instead of one bit) helps more. All three
+/// run under the default quality pool (the frozen learner reads each feature by the images it
+/// passed).
 #[test]
 fn a_silent_class_is_judged_on_images_like_this_one() {
     let run = |absent_score, seed: u64| {
