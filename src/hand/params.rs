@@ -106,6 +106,11 @@ pub struct HandParams {
     /// the same dynamics by every physical check, but off by default: trained and tested under
     /// changed light, the learner did worse with it over 16 seeds (docs/physics.md, "Pinned mounts").
     pub pin_mounts: bool,
+    /// Let a finger the pre-shape parks (the third finger of a two-finger grasp) sleep while
+    /// the palm is still (`world::parked`): its mount pinned to the palm and its links left to
+    /// rapier's sleeping, so a two-finger step skips a third of the hand's multibody work. The
+    /// grasps are the same bit for bit with it off (`tests/parked_fingers.rs`).
+    pub sleep_parked_fingers: bool,
     /// Lift test: how far the arm raises the palm (m).
     pub lift_height: f64,
     /// Lift test: time to build up the grip force before lifting (s).
@@ -215,6 +220,7 @@ impl Default for HandParams {
             palm_clearance: 0.02,
             phalanx_object_contacts: true,
             pin_mounts: false,
+            sleep_parked_fingers: true,
             lift_height: 0.05,
             squeeze_time: 0.04,
             lift_time: 0.15,

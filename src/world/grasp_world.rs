@@ -89,6 +89,8 @@ pub struct GraspWorld {
     object_start: [f64; 3],
     object_top: f64,
     pub(crate) grasp: Option<GraspFrame>,
+    /// Which parked fingers may sleep (`world::parked`).
+    pub(super) parked_may_sleep: [bool; NUM_FINGERS],
     steps: u64,
 }
 
@@ -154,6 +156,7 @@ impl GraspWorld {
             object_start,
             object_top,
             grasp: None,
+            parked_may_sleep: [false; NUM_FINGERS],
             steps: 0,
         };
         for i in 0..NUM_FINGERS {

@@ -9,6 +9,7 @@ pub mod lift_profile;
 pub mod lift_test;
 mod mounts;
 mod palm_pose;
+pub mod parked;
 pub mod physical_hand;
 mod queries;
 mod sensing;

@@ -20,31 +20,39 @@
 use rapier3d::dynamics::RigidBodyType;
 
 use super::GraspWorld;
-use crate::hand::NUM_FINGERS;
+use crate::hand::{FingerId, NUM_FINGERS};
 
-/// Where the mounts stand: pinned or free, whether the palm moves in the coming step, whether
-/// the lift test has released them for good, and each mount's free-root damping while pinned.
+/// Where the mounts stand: which are pinned, whether the palm moves in the coming step,
+/// whether the lift test has released them for good, and each mount's free-root damping
+/// while pinned.
 #[derive(Debug, Clone, Default)]
 pub(super) struct MountState {
-    pinned: bool,
+    pinned: [bool; NUM_FINGERS],
     pub palm_moved: bool,
     released: bool,
     damping: [[f32; 6]; NUM_FINGERS],
 }
 
 impl GraspWorld {
-    /// Pins the mounts to the palm when the palm did not move for this step, and frees them
-    /// (before the step that moves it) when it does. Called by [`GraspWorld::step`].
+    /// Pins a mount to the palm when the palm did not move for this step and the mount is to
+    /// be pinned (every mount with `hand.pin_mounts`, otherwise a parked finger's that may
+    /// sleep: `world::parked`), and frees it (before the step that moves the palm) when the
+    /// palm moves. Called by [`GraspWorld::step`].
     pub(super) fn update_mounts(&mut self) {
         let still = !self.mount_state.palm_moved;
         self.mount_state.palm_moved = false;
-        if !self.params.pin_mounts || self.mount_state.released || still == self.mount_state.pinned {
-            return;
+        if !still {
+            self.wake_parked_fingers();
         }
-        if still {
-            self.pin_mounts();
-        } else {
-            self.free_mounts();
+        for i in 0..NUM_FINGERS {
+            let pin = (self.params.pin_mounts || self.parked_may_sleep[i]) && still && !self.mount_state.released;
+            if pin != self.mount_state.pinned[i] {
+                if pin {
+                    self.pin_mount(i);
+                } else {
+                    self.free_mount(i);
+                }
+            }
         }
     }
 
@@ -54,59 +62,58 @@ impl GraspWorld {
     /// to rise, which would shift every fingertip on the object within a step.
     pub(super) fn release_mounts(&mut self) {
         self.mount_state.released = true;
-        if self.mount_state.pinned {
-            self.free_mounts();
+        let pinned = self.mount_state.pinned;
+        for i in (0..NUM_FINGERS).filter(|&i| pinned[i]) {
+            self.free_mount(i);
         }
     }
 
-    /// Each mount a fixed body at the palm's commanded pose; its free root dofs' damping is
-    /// kept to be restored by [`GraspWorld::free_mounts`].
-    fn pin_mounts(&mut self) {
+    /// Finger `i`'s mount a fixed body at the palm's commanded pose; its free root dofs'
+    /// damping is kept to be restored by [`GraspWorld::free_mount`].
+    fn pin_mount(&mut self, i: FingerId) {
         let pose = self.palm_pose().pose();
-        for i in 0..NUM_FINGERS {
-            // A free mount's root is the multibody's first 6 dofs.
-            if let Some((mb, _)) = self.physics.multibody_joints.get(self.joints[i][0]).filter(|(mb, _)| mb.ndofs() > 6)
-            {
-                self.mount_state.damping[i].copy_from_slice(&mb.damping().as_slice()[..6]);
-            }
-            if let Some(rb) = self.physics.bodies.get_mut(self.mounts[i]) {
-                rb.set_body_type(RigidBodyType::Fixed, true);
-                rb.set_position(pose, true);
-            }
+        // A free mount's root is the multibody's first 6 dofs.
+        if let Some((mb, _)) = self.physics.multibody_joints.get(self.joints[i][0]).filter(|(mb, _)| mb.ndofs() > 6) {
+            self.mount_state.damping[i].copy_from_slice(&mb.damping().as_slice()[..6]);
         }
-        self.sync_multibodies();
-        self.mount_state.pinned = true;
+        if let Some(rb) = self.physics.bodies.get_mut(self.mounts[i]) {
+            rb.set_body_type(RigidBodyType::Fixed, true);
+            rb.set_position(pose, true);
+        }
+        self.sync_multibody(i);
+        self.mount_state.pinned[i] = true;
     }
 
-    /// Each mount a dynamic body again, at rest (the palm was still), with its root damping
-    /// as it was before it was pinned.
-    fn free_mounts(&mut self) {
-        for i in 0..NUM_FINGERS {
-            if let Some(rb) = self.physics.bodies.get_mut(self.mounts[i]) {
-                rb.set_body_type(RigidBodyType::Dynamic, true);
+    /// Finger `i`'s mount a dynamic body again, at rest (the palm was still), with its root
+    /// damping as it was before it was pinned.
+    fn free_mount(&mut self, i: FingerId) {
+        if let Some(rb) = self.physics.bodies.get_mut(self.mounts[i]) {
+            rb.set_body_type(RigidBodyType::Dynamic, true);
+        }
+        self.sync_multibody(i);
+        if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[i][0]) {
+            if mb.ndofs() > 6 {
+                mb.damping_mut().as_mut_slice()[..6].copy_from_slice(&self.mount_state.damping[i]);
+                mb.generalized_velocity_mut().as_mut_slice()[..6].fill(0.0);
             }
         }
-        self.sync_multibodies();
-        for i in 0..NUM_FINGERS {
-            if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[i][0]) {
-                if mb.ndofs() > 6 {
-                    mb.damping_mut().as_mut_slice()[..6].copy_from_slice(&self.mount_state.damping[i]);
-                    mb.generalized_velocity_mut().as_mut_slice()[..6].fill(0.0);
-                }
-            }
-        }
-        self.mount_state.pinned = false;
+        self.mount_state.pinned[i] = false;
     }
 
     /// Each finger's links placed from its root's pose and joint angles at once, as rapier
     /// does at the start of a step (after a teleport, or a mount's change of body type).
     pub(super) fn sync_multibodies(&mut self) {
+        for i in 0..NUM_FINGERS {
+            self.sync_multibody(i);
+        }
+    }
+
+    /// [`GraspWorld::sync_multibodies`] for finger `i` alone.
+    fn sync_multibody(&mut self, i: FingerId) {
         let GraspWorld { physics, joints, .. } = self;
-        for finger in joints.iter() {
-            if let Some((mb, _)) = physics.multibody_joints.get_mut(finger[0]) {
-                mb.forward_kinematics(&physics.bodies, true);
-                mb.update_rigid_bodies(&mut physics.bodies, false);
-            }
+        if let Some((mb, _)) = physics.multibody_joints.get_mut(joints[i][0]) {
+            mb.forward_kinematics(&physics.bodies, true);
+            mb.update_rigid_bodies(&mut physics.bodies, false);
         }
     }
 }

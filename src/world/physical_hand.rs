@@ -335,6 +335,7 @@ impl Fingertips for GraspWorld {
             self.command(i, goal[i]);
         }
         self.settle();
+        self.let_parked_fingers_sleep(&active);
         self.grasp = Some(GraspFrame { center, active });
         Ok(())
     }
