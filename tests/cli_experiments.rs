@@ -88,6 +88,7 @@ fn short_compare_writes_every_file_with_the_documented_schema() {
         "cued",
         "feature_id",
         "prediction_error_deg",
+        "world_steps",
         "timing_ms",
     ];
     for e in &eps {
@@ -107,6 +108,11 @@ fn short_compare_writes_every_file_with_the_documented_schema() {
     for k in ["wall_s", "episodes_per_s", "render_ms", "vision_ms", "learn_ms", "physics_ms"] {
         assert!(summary["timing"][k].as_f64().is_some(), "timing lacks {k}");
     }
+    // Mean world steps per simulated grasp: the motions add up to the total.
+    let steps = &summary["timing"]["world_steps"];
+    let by_motion: f64 = ["preshape", "approach", "probe", "lift"].iter().map(|k| steps[k].as_f64().unwrap()).sum();
+    let total = steps["total"].as_f64().unwrap();
+    assert!(total > 100.0 && (by_motion - total).abs() < 1e-6 * total, "world steps {steps}");
     assert!(summary["learner"]["features2"].as_u64().is_some());
     let csv = std::fs::read_to_string(out.join("histograms.csv")).unwrap();
     assert!(csv.starts_with("condition,metric,bin_lo,bin_hi,count\n"));

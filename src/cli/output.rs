@@ -44,5 +44,12 @@ pub fn summary(summary: &Summary, out: &Path) -> Result<(), CliError> {
         "{:.1} s wall, {:.1} grasps/s; per episode: render {:.1} ms, vision {:.1} ms, learn {:.1} ms, physics {:.1} ms",
         t.wall_s, t.episodes_per_s, t.render_ms, t.vision_ms, t.learn_ms, t.physics_ms
     ))?;
+    let s = &t.world_steps;
+    if s.total > 0.0 {
+        line(&format!(
+            "world steps per grasp: {:.0} (pre-shape {:.0}, approaches {:.0}, probes {:.0}, lift {:.0})",
+            s.total, s.preshape, s.approach, s.probe, s.lift
+        ))?;
+    }
     line(&format!("results in {}", out.display()))
 }

@@ -19,7 +19,7 @@ use crate::object::{GroundTruth, ObjectSpec};
 use crate::render::Renderer;
 use crate::rng::{stream, PreshapeRng, Stage};
 use crate::scene::ValidScene;
-use crate::world::{GraspWorld, LiftOutcome};
+use crate::world::{GraspWorld, LiftOutcome, MotionSteps};
 
 use super::record::{EpisodeRecord, StageTiming};
 
@@ -86,6 +86,8 @@ pub struct GraspResult {
     pub link_contacts: usize,
     /// Time spent in physics and control (ms).
     pub physics_ms: f64,
+    /// The world steps the grasp and its lift took, by motion.
+    pub world_steps: MotionSteps,
 }
 
 impl GraspResult {
@@ -284,7 +286,8 @@ impl<'a> Pipeline<'a> {
             .then(|| world.lift_test(self.scene.arm.grip_force));
         let mu_lift = lift.as_ref().and_then(predicted_lift_friction);
         let link_contacts = world.link_contacts().len();
-        Ok(GraspResult { outcome, lift, mu_lift, object_shift, link_contacts, physics_ms: ms_since(t0) })
+        let world_steps = world.motion_steps();
+        Ok(GraspResult { outcome, lift, mu_lift, object_shift, link_contacts, physics_ms: ms_since(t0), world_steps })
     }
 
     /// The record of one executed decision.
@@ -333,6 +336,7 @@ impl<'a> Pipeline<'a> {
             feature_id: p.feature_id,
             prediction_error_deg,
             status: status_name(&o.status),
+            world_steps: grasp.world_steps,
             timing_ms: StageTiming {
                 render: trial.render_ms,
                 vision: decision.vision_ms,

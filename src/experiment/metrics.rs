@@ -135,6 +135,7 @@ pub(crate) mod tests {
             feature_id: None,
             prediction_error_deg: None,
             status: "converged".into(),
+            world_steps: Default::default(),
             timing_ms: StageTiming::default(),
             reach: None,
         }

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::object::Category;
 use crate::reach::Detection;
+use crate::world::MotionSteps;
 
 /// The condition name of on-line learning episodes.
 pub const ONLINE: &str = "online";
@@ -82,6 +83,10 @@ pub struct EpisodeRecord {
     /// `converged_stalled`, `converged_local_minimum`, `probe_limit`, `invalid_input`,
     /// `preshape_failed`, `approach_missed`, `contact_lost`, `motion_failed`, `bad_contacts`).
     pub status: String,
+    /// The world steps of the grasp and its lift, by motion (deterministic, unlike
+    /// `timing_ms`; zero for a grasp that was not simulated).
+    #[serde(default)]
+    pub world_steps: MotionSteps,
     /// Per-stage time (ms).
     pub timing_ms: StageTiming,
     /// Where the reach cue put the grasping point (`cued_vision_reach` only).

@@ -31,6 +31,40 @@ pub struct TimingSummary {
     pub learn_ms: f64,
     /// Median physics and controller time per grasp (ms).
     pub physics_ms: f64,
+    /// Mean world steps per simulated grasp, by motion: where the physics time goes.
+    #[serde(default)]
+    pub world_steps: StepsPerGrasp,
+}
+
+/// Mean world steps per simulated grasp, in all and by motion (`world::MotionSteps`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct StepsPerGrasp {
+    /// All steps of a grasp and its lift.
+    pub total: f64,
+    /// The pre-shape's.
+    pub preshape: f64,
+    /// The guarded approaches'.
+    pub approach: f64,
+    /// The probes' retracts and tangential moves.
+    pub probe: f64,
+    /// The lift test's.
+    pub lift: f64,
+}
+
+impl StepsPerGrasp {
+    /// The means over the records that simulated a grasp (zeros when none did).
+    pub fn of(records: &[EpisodeRecord]) -> Self {
+        let simulated: Vec<&EpisodeRecord> = records.iter().filter(|r| r.world_steps.total() > 0).collect();
+        let n = simulated.len().max(1) as f64;
+        let mean = |f: fn(&EpisodeRecord) -> u64| simulated.iter().map(|r| f(r) as f64).sum::<f64>() / n;
+        Self {
+            total: mean(|r| r.world_steps.total()),
+            preshape: mean(|r| r.world_steps.preshape),
+            approach: mean(|r| r.world_steps.approach),
+            probe: mean(|r| r.world_steps.probe),
+            lift: mean(|r| r.world_steps.lift),
+        }
+    }
 }
 
 /// `summary.json`.
@@ -75,6 +109,7 @@ pub fn timing_summary(records: &[EpisodeRecord], wall_s: f64) -> TimingSummary {
         vision_ms: col(|r| r.timing_ms.vision),
         learn_ms: col(|r| r.timing_ms.learn),
         physics_ms: col(|r| r.timing_ms.physics),
+        world_steps: StepsPerGrasp::of(records),
     }
 }
 

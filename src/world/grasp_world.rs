@@ -41,6 +41,7 @@ use rapier3d::math::Pose;
 use rapier3d::pipeline::PhysicsWorld;
 
 use super::build::{insert_hand, insert_table_and_object, mount_fingers, physics_world};
+use super::motion_steps::{Motion, MotionSteps};
 use super::mounts::MountState;
 pub use super::palm_pose::{PalmPose, OBJECT_FRICTION};
 use crate::hand::kinematics::FingerJoints;
@@ -63,7 +64,7 @@ pub struct GraspWorld {
     pub(crate) model: HandModel,
     pub(crate) params: HandParams,
     pub(crate) rng: PreshapeRng,
-    palm: RigidBodyHandle,
+    pub(super) palm: RigidBodyHandle,
     pub(super) mounts: [RigidBodyHandle; NUM_FINGERS],
     /// Whether the mounts are pinned to the palm now, and why (`world::mounts`).
     pub(super) mount_state: MountState,
@@ -85,13 +86,15 @@ pub struct GraspWorld {
     pub(super) link_bodies: [[RigidBodyHandle; 3]; NUM_FINGERS],
     pub(super) joints: [[MultibodyJointHandle; 3]; NUM_FINGERS],
     targets: [FingerJoints; NUM_FINGERS],
-    palm_pose: PalmPose,
+    pub(super) palm_pose: PalmPose,
     object_start: [f64; 3],
     object_top: f64,
     pub(crate) grasp: Option<GraspFrame>,
     /// Which parked fingers may sleep (`world::parked`).
     pub(super) parked_may_sleep: [bool; NUM_FINGERS],
-    steps: u64,
+    /// The motion the coming steps belong to, and the steps counted by motion so far.
+    pub(super) motion: Motion,
+    steps: MotionSteps,
 }
 
 impl GraspWorld {
@@ -157,7 +160,8 @@ impl GraspWorld {
             object_top,
             grasp: None,
             parked_may_sleep: [false; NUM_FINGERS],
-            steps: 0,
+            motion: Motion::Preshape,
+            steps: MotionSteps::default(),
         };
         for i in 0..NUM_FINGERS {
             for k in 0..3 {
@@ -228,6 +232,11 @@ impl GraspWorld {
 
     /// Number of physics steps taken since the world was built.
     pub fn steps(&self) -> u64 {
+        self.steps.total()
+    }
+
+    /// The physics steps taken since the world was built, by motion (`world::motion_steps`).
+    pub fn motion_steps(&self) -> MotionSteps {
         self.steps
     }
 
@@ -241,7 +250,7 @@ impl GraspWorld {
                 rb.reset_torques(false);
             }
         }
-        self.steps += 1;
+        self.steps.count(self.motion);
         self.sense_links();
     }
 
@@ -320,50 +329,6 @@ impl GraspWorld {
     pub fn object_shift(&self) -> f64 {
         let p = self.object_position();
         (p[0] - self.object_start[0]).hypot(p[1] - self.object_start[1])
-    }
-
-    /// Places the palm and sets every finger's joints at once (zero velocities), with the
-    /// motor targets equal to the new joints: the hand's initial state when the world is built
-    /// (parked, above the object). Every later motion is simulated (`physical_hand`).
-    fn teleport(&mut self, palm: PalmPose, q: [FingerJoints; NUM_FINGERS]) {
-        self.palm_pose = palm;
-        if let Some(rb) = self.physics.bodies.get_mut(self.palm) {
-            rb.set_position(palm.pose(), true);
-            rb.set_next_kinematic_position(palm.pose());
-        }
-        for body in self.mounts {
-            if let Some(rb) = self.physics.bodies.get_mut(body) {
-                rb.set_position(palm.pose(), true);
-            }
-        }
-        for (i, qi) in q.iter().enumerate() {
-            self.set_joints(i, *qi);
-        }
-        // The whole hand comes to rest at its new pose.
-        for i in 0..NUM_FINGERS {
-            if let Some((mb, _)) = self.physics.multibody_joints.get_mut(self.joints[i][0]) {
-                mb.generalized_velocity_mut().fill(0.0);
-            }
-        }
-        self.sync_multibodies();
-        for (i, qi) in q.iter().enumerate() {
-            self.command(i, *qi);
-        }
-    }
-
-    fn set_joints(&mut self, i: FingerId, q: FingerJoints) {
-        for (k, qk) in q.iter().enumerate() {
-            if let Some((mb, id)) = self.physics.multibody_joints.get_mut(self.joints[i][k]) {
-                let Some(link) = mb.link_mut(id) else { continue };
-                let cur = link.joint.coords()[3];
-                link.joint.apply_displacement(&[*qk as f32 - cur]);
-                let dof = link.assembly_id();
-                let mut v = mb.generalized_velocity_mut();
-                if dof < v.len() {
-                    v[dof] = 0.0;
-                }
-            }
-        }
     }
 
     /// Moves the palm to `palm` at the end of the next step (position-based kinematic motion).

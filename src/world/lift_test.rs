@@ -8,6 +8,7 @@ use super::grasp_world::GraspWorld;
 use super::grip_modes::free_push_displacements;
 use super::lift_exit::{RestDetector, REST_SHIFT, REST_TURN, REST_WINDOW};
 use super::lift_profile::{lift_profile, LiftLoad};
+use super::motion_steps::Motion;
 use super::physical_hand::{dist, v3, GRAVITY};
 use super::sliding::{ContactPoses, SlidingMeter};
 use super::spin_friction::spin_radius;
@@ -124,6 +125,7 @@ impl GraspWorld {
         // The grip carries the object: the lift's substeps, not the search's (`HandParams`).
         self.physics.integration_parameters.num_solver_iterations = p.solver_iterations;
         self.release_mounts();
+        self.motion = Motion::Lift;
         let grip = self.squeeze(grip_force);
         // The state the prediction starts from: contacts after the squeeze, the commanded forces,
         // and the directions the fingers push along.

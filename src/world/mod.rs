@@ -4,9 +4,11 @@ mod build;
 mod face_contact;
 pub mod grasp_world;
 pub mod grip_modes;
+mod initial_pose;
 pub mod lift_exit;
 pub mod lift_profile;
 pub mod lift_test;
+pub mod motion_steps;
 mod mounts;
 mod palm_pose;
 pub mod parked;
@@ -19,3 +21,4 @@ pub mod table;
 
 pub use grasp_world::{GraspWorld, PalmPose};
 pub use lift_test::LiftOutcome;
+pub use motion_steps::{Motion, MotionSteps};

@@ -25,6 +25,7 @@
 use rapier3d::math::Vector;
 
 use super::grasp_world::{GraspFrame, GraspWorld, PalmPose};
+use super::motion_steps::Motion;
 use crate::angles::wrap_pm_pi;
 use crate::hand::kinematics::FingerJoints;
 use crate::hand::sensor::{add_noise, normalize};
@@ -111,6 +112,7 @@ impl GraspWorld {
     /// with `hold_force`), the finger's phalanx presses on the object, or the reach is spent.
     fn guarded_approach(&mut self, i: FingerId) -> Result<Approach, MotionError> {
         let g = self.check_active(i)?;
+        self.motion = Motion::Approach;
         let start = self.commanded_tip(i);
         let to_axis = [g.center[0] - start[0], g.center[1] - start[1], 0.0];
         let dist_axis = to_axis[0].hypot(to_axis[1]);
@@ -271,6 +273,7 @@ impl Fingertips for GraspWorld {
             }
             active[p.finger] = true;
         }
+        self.motion = Motion::Preshape;
         let az = palm_azimuth(placements);
         // The plan puts the fingertips at the object's mid-height, so its top is at 2z: the palm
         // clears that (the truth for a true reach, the estimate for a reach from vision).
@@ -349,6 +352,7 @@ impl Fingertips for GraspWorld {
     /// touch on the way ends the probe there), and approaches again. All simulated.
     fn probe(&mut self, finger: FingerId, delta: [f64; 3]) -> Result<Approach, MotionError> {
         let g = self.check_active(finger)?;
+        self.motion = Motion::Probe;
         let i = finger;
         let tip = self.palm_pose().to_world(self.model.fingers[i].fk(&self.joint_angles(i)));
         let outward = match self.last_sensed[i] {

@@ -1,0 +1,66 @@
+//! A grasp's world steps are counted by the motion that took them (`world::motion_steps`),
+//! and the counts add up to every step the world took.
+
+use preshape::hand::{Approach, Fingertips, HandModel, HandParams};
+use preshape::haptics::FingerSet;
+use preshape::object::{Category, CrossSection, ObjectSpec};
+use preshape::rng::{stream, Stage};
+use preshape::scene::Scene;
+use preshape::world::GraspWorld;
+
+/// A 50 mm cube of 500 kg/m³ at the origin.
+fn cube() -> ObjectSpec {
+    let h = 0.025;
+    ObjectSpec {
+        category: Category::Cube,
+        section: CrossSection::Polygon(vec![[-h, -h], [h, -h], [h, h], [-h, h]]),
+        height: 2.0 * h,
+        center: [0.0, 0.0],
+        azimuth: 0.0,
+        albedo: 0.5,
+        density: 500.0,
+    }
+}
+
+#[test]
+fn each_motion_counts_its_own_steps() {
+    let scene = Scene::default();
+    let params = HandParams::default();
+    let object = cube();
+    let mut w = GraspWorld::new(&object, &HandModel::default_model(), &params, stream(1, 0, Stage::Sensor)).unwrap();
+    let set = FingerSet::Pair01;
+    w.preshape(object.center, object.height / 2.0, scene.arm.open_radius, &set.placements(0.0)).unwrap();
+    let s = w.motion_steps();
+    // The unfolding alone: each fingertip's ≥ 40 mm line at a mean 0.5 m/s, a smooth step
+    // lasting 1.5× as long, then the motors' 10 ms settle.
+    let unfold = (1.5 * 0.040 / params.preshape_speed / params.dt).floor() as u64;
+    let settle = (params.settle_time / params.dt).round() as u64;
+    assert!(s.preshape >= unfold + settle, "{} pre-shape steps", s.preshape);
+    assert_eq!(s.total(), s.preshape);
+    for &i in set.fingers() {
+        assert!(matches!(w.approach(i).unwrap(), Approach::Touch(_)));
+    }
+    let a = w.motion_steps();
+    assert_eq!(a.preshape, s.preshape);
+    // The last `slowdown_distance` (2 mm) of each approach at 0.05 m/s: ≥ 20 steps each.
+    let slow = (params.slowdown_distance / params.approach_speed / params.dt).floor() as u64;
+    assert!(a.approach >= 2 * slow, "{} approach steps", a.approach);
+    let tangential = 0.004;
+    match w.probe(0, [0.0, tangential, 0.0]).unwrap() {
+        Approach::Touch(_) => {}
+        other => panic!("the probe ended {other:?}"),
+    }
+    let p = w.motion_steps();
+    // Its retract (3 mm) and tangential move (4 mm) at `move_speed`, then an approach.
+    let moves = ((params.probe_retract + tangential) / params.move_speed / params.dt).floor() as u64;
+    assert!(p.probe >= moves, "{} probe steps", p.probe);
+    assert!(p.approach > a.approach);
+    let lift = w.lift_test(2.0);
+    let l = w.motion_steps();
+    assert!(lift.held);
+    // The squeeze and the raise at least (the hold may end early once decided).
+    let raise = ((params.squeeze_time + params.lift_time) / params.dt).floor() as u64;
+    assert!(l.lift >= raise, "{} lift steps", l.lift);
+    assert_eq!((l.preshape, l.approach, l.probe), (p.preshape, p.approach, p.probe));
+    assert_eq!(l.total(), w.steps());
+}
