@@ -46,6 +46,20 @@ fn in_contact(params: HandParams) -> GraspWorld {
     w
 }
 
+/// A world whose thumb and finger 1 touch the cube after a two-finger pre-shape and approaches;
+/// finger 2 is parked (asleep when `hand.sleep_parked_fingers` is on).
+fn two_in_contact(params: HandParams) -> GraspWorld {
+    let o = cube();
+    let mut w = world_with(params);
+    let pair = [Placement { finger: 0, azimuth: 0.2 }, Placement { finger: 1, azimuth: 0.2 + PI }];
+    w.preshape(o.center, 0.025, 0.05, &pair).unwrap();
+    for i in 0..2 {
+        w.approach(i).unwrap();
+    }
+    assert!((0..2).all(|i| w.exact_contact(i).is_some()), "both fingertips in contact");
+    w
+}
+
 fn bench(c: &mut Criterion) {
     let o = cube();
     // A step of the haptic search (`hand.search_solver_iterations` substeps), the same with
@@ -57,6 +71,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("world_step_hand_in_contact_pinned_mounts", |b| b.iter(|| pinned.step()));
     w.physics.integration_parameters.num_solver_iterations = w.params().solver_iterations;
     c.bench_function("world_step_hand_in_contact_lift_substeps", |b| b.iter(|| w.step()));
+    // Two fingers pressing, the third parked: asleep (the default) and awake.
+    let mut asleep = two_in_contact(HandParams::default());
+    assert!(asleep.finger_is_asleep(2), "the parked finger sleeps");
+    c.bench_function("world_step_two_fingers_in_contact", |b| b.iter(|| asleep.step()));
+    let mut awake = two_in_contact(HandParams { sleep_parked_fingers: false, ..HandParams::default() });
+    c.bench_function("world_step_two_fingers_in_contact_parked_awake", |b| b.iter(|| awake.step()));
+    // Building a grasp's world: table, object, the hand from its URDF, parked.
+    c.bench_function("world_build", |b| b.iter(world));
 
     let mut w = world();
     let (mut n, mut steps) = (0u64, 0u64);

@@ -12,9 +12,10 @@ For the two-finger press (thumb and finger 1) and the three-finger press on the 
   `mujoco.mj_step(model, data, nstep=N)` (one call, no Python in the loop), on one thread
   (MuJoCo steps single-threaded unless a thread pool is installed, and none is here).
 
-Prints µs per world step for both (median and fastest repeat) and the ratios rapier / MuJoCo. Both
-run one after the other on this machine; other load inflates both and unevenly, so the load
-average is printed, and on a busy machine the fastest repeats are the fairer comparison.
+Prints µs per world step for both (median and fastest repeat) and the ratios rapier / MuJoCo. The
+repeats are interleaved (rapier's first, then MuJoCo's), and the headline ratio is the median over
+these pairs: this machine's speed drifts by tens of per cent within a minute, and a pair shares
+the host's state where two blocks of repeats do not. The load average is printed too.
 
 Usage:
     python3 tools/crosscheck/step_timing.py [--steps 2000] [--repeats 5] [--fingers 2 3] [--set KEY=VALUE ...]
@@ -77,20 +78,35 @@ def main() -> int:
     args = ap.parse_args()
     rows, results = [], []
     for k in args.fingers:
-        rapier = time_rapier(k, args.steps, args.repeats, args.overrides)
         report = press.run_preshape(k, args.overrides)
-        mj = time_mujoco(report, args.steps, args.repeats)
-        ratio = rapier["us_per_step_median"] / mj["us_per_step_median"]
+        # Interleaved: each repeat times rapier and then MuJoCo, so that the pair shares the
+        # host's state; on a host whose speed drifts by tens of per cent within a minute, the
+        # median of the pairs' ratios is the figure to read.
+        rapier, mj, pairs = None, None, []
+        for _ in range(max(1, args.repeats)):
+            r = time_rapier(k, args.steps, 1, args.overrides)
+            m = time_mujoco(report, args.steps, 1)
+            pairs.append(r["us_per_step"][0] / m["us_per_step"][0])
+            if rapier is None:
+                rapier, mj = r, m
+            else:
+                rapier["us_per_step"] += r["us_per_step"]
+                for key in ("us_per_step", "solver_iterations_last_step", "constraint_rows"):
+                    mj[key] += m[key]
+        rapier["us_per_step_median"] = statistics.median(rapier["us_per_step"])
+        mj["us_per_step_median"] = statistics.median(mj["us_per_step"])
+        ratio = statistics.median(pairs)
         ratio_min = min(rapier["us_per_step"]) / min(mj["us_per_step"])
         rows.append((k, rapier, mj, ratio, ratio_min))
-        results.append({"fingers": k, "rapier": rapier, "mujoco": mj, "ratio_median": ratio, "ratio_min": ratio_min})
+        results.append({"fingers": k, "rapier": rapier, "mujoco": mj, "ratio_pairs": pairs, "ratio_median": ratio,
+                        "ratio_min": ratio_min})
     load = os.getloadavg()
     print(f"{args.steps} steps x {args.repeats} repeats per simulator, dt {rows[0][1]['dt']} s, one thread each; "
           f"MuJoCo {mujoco.__version__}; load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} "
           f"on {os.cpu_count()} cores")
-    print("µs per world step, median (fastest-slowest repeat); ratio rapier / MuJoCo of the medians and of "
-          "the fastest repeats")
-    print(f"{'fingers':>7} {'rapier':>24} {'MuJoCo':>24} {'ratio (median)':>15} {'ratio (fastest)':>16}")
+    print("µs per world step, median (fastest-slowest repeat); ratio rapier / MuJoCo: the median over the "
+          "interleaved repeats (each rapier's, then MuJoCo's) and of the fastest repeats")
+    print(f"{'fingers':>7} {'rapier':>24} {'MuJoCo':>24} {'ratio (pairs)':>15} {'ratio (fastest)':>16}")
     for k, r, m, ratio, ratio_min in rows:
         rr = f"{r['us_per_step_median']:.1f} ({min(r['us_per_step']):.1f}-{max(r['us_per_step']):.1f})"
         mr = f"{m['us_per_step_median']:.1f} ({min(m['us_per_step']):.1f}-{max(m['us_per_step']):.1f})"
