@@ -1,26 +1,14 @@
 //! A grasp's world steps are counted by the motion that took them (`world::motion_steps`),
 //! and the counts add up to every step the world took.
 
+mod world_support;
+use world_support::cube;
+
 use preshape::hand::{Approach, Fingertips, HandModel, HandParams};
 use preshape::haptics::FingerSet;
-use preshape::object::{Category, CrossSection, ObjectSpec};
 use preshape::rng::{stream, Stage};
 use preshape::scene::Scene;
 use preshape::world::GraspWorld;
-
-/// A 50 mm cube of 500 kg/m³ at the origin.
-fn cube() -> ObjectSpec {
-    let h = 0.025;
-    ObjectSpec {
-        category: Category::Cube,
-        section: CrossSection::Polygon(vec![[-h, -h], [h, -h], [h, h], [-h, h]]),
-        height: 2.0 * h,
-        center: [0.0, 0.0],
-        azimuth: 0.0,
-        albedo: 0.5,
-        density: 500.0,
-    }
-}
 
 #[test]
 fn each_motion_counts_its_own_steps() {

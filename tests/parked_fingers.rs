@@ -2,29 +2,18 @@
 //! or the finger is commanded (`world::parked`, `hand.sleep_parked_fingers`); the grasps are
 //! the same bit for bit as with it awake throughout.
 
+mod world_support;
+use world_support::cube;
+
 use preshape::cue::{Blind, Cue};
 use preshape::experiment::episode::{Phase, Pipeline};
 use preshape::hand::{Approach, Fingertips, HandModel, HandParams};
 use preshape::haptics::FingerSet;
 use preshape::learn::FingerClass;
-use preshape::object::{Category, CrossSection, ObjectSpec};
+use preshape::object::Category;
 use preshape::rng::{stream, Stage};
 use preshape::scene::Scene;
 use preshape::world::GraspWorld;
-
-/// A 50 mm cube of 500 kg/m³ at the origin.
-fn cube() -> ObjectSpec {
-    let h = 0.025;
-    ObjectSpec {
-        category: Category::Cube,
-        section: CrossSection::Polygon(vec![[-h, -h], [h, -h], [h, h], [-h, h]]),
-        height: 2.0 * h,
-        center: [0.0, 0.0],
-        azimuth: 0.0,
-        albedo: 0.5,
-        density: 500.0,
-    }
-}
 
 /// The world after a two-finger pre-shape (thumb and finger 1) and both approaches.
 fn two_finger_press(params: HandParams) -> GraspWorld {
