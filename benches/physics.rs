@@ -1,5 +1,8 @@
-//! Physics benchmarks: one world step with the hand awake and in contact, one guarded
-//! approach (pre-shape + approach), and one probe. Prints the steps each primitive takes.
+//! Physics benchmarks: one world step with the hand awake and in contact (three fingers, with
+//! the mounts pinned, with the lift's substeps; two fingers with the parked finger asleep and
+//! awake), building a grasp's world, one guarded approach (pre-shape + approach), one probe,
+//! a full grasp with its lift, the exhaustive ceiling of one object and point projection.
+//! Prints the steps each primitive takes.
 
 use std::f64::consts::PI;
 

@@ -242,6 +242,9 @@ fn long_functions(text: &str) -> Vec<(String, usize)> {
         };
         let name: String = c[at + 3..].chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
         let (mut depth, mut opened, mut j) = (0i64, false, i);
+        // Brackets and parentheses of the signature: a `;` inside them (`[f64; 2]`) does not
+        // end a bodiless declaration.
+        let mut nested = 0i64;
         'scan: while j < lines.len() {
             let mut in_str = false;
             let mut prev = ' ';
@@ -253,7 +256,9 @@ fn long_functions(text: &str) -> Vec<(String, usize)> {
                         opened = true;
                     }
                     '}' if !in_str && prev != '\'' => depth -= 1,
-                    ';' if !in_str && !opened && depth == 0 => break 'scan,
+                    '(' | '[' if !in_str && prev != '\'' => nested += 1,
+                    ')' | ']' if !in_str && prev != '\'' => nested -= 1,
+                    ';' if !in_str && !opened && depth == 0 && nested == 0 => break 'scan,
                     _ => {}
                 }
                 prev = ch;
@@ -308,6 +313,9 @@ fn the_function_length_scan_counts_braces_not_strings() {
     let body = (0..85).map(|_| "    let x = \"}\";\n").collect::<String>();
     let text = format!("fn long() {{\n{body}}}\nfn short() {{ let c = '{{'; }}\n");
     assert_eq!(long_functions(&text), vec![("long".to_string(), 87)]);
+    // A `;` inside the signature's brackets does not end it, and a bodiless declaration does.
+    let text = format!("trait T {{\n    fn decl(&self);\n}}\nfn arrays(a: [f64; 2]) {{\n{body}}}\n");
+    assert_eq!(long_functions(&text), vec![("arrays".to_string(), 87)]);
 }
 
 /// Every document a comment cites (a name ending in `.md`) is a file of this repository: in

@@ -1,5 +1,5 @@
 //! A grasp's world steps are counted by the motion that took them (`world::motion_steps`),
-//! and the counts add up to every step the world took.
+//! and every step is counted once.
 
 mod world_support;
 use world_support::cube;
@@ -50,5 +50,10 @@ fn each_motion_counts_its_own_steps() {
     let raise = ((params.squeeze_time + params.lift_time) / params.dt).floor() as u64;
     assert!(l.lift >= raise, "{} lift steps", l.lift);
     assert_eq!((l.preshape, l.approach, l.probe), (p.preshape, p.approach, p.probe));
-    assert_eq!(l.total(), w.steps());
+    // Every further step is counted once, in the motion the world is in (still the lift).
+    for _ in 0..7 {
+        w.step();
+    }
+    let after = w.motion_steps();
+    assert_eq!((after.lift, after.total()), (l.lift + 7, l.total() + 7));
 }

@@ -63,6 +63,30 @@ fn a_command_wakes_the_parked_finger() {
     assert!((turned - 0.1).abs() < 0.01, "the woken finger's abduction turned {turned} rad of 0.1");
 }
 
+/// A palm motion wakes the sleeping finger before the step that makes it (here the mount is
+/// still pinned: no lift has released it), the finger follows the palm (its tip moves with
+/// the palm's 2 mm), and it stays awake once the palm is still again.
+#[test]
+fn a_palm_motion_wakes_the_parked_finger() {
+    let mut w = two_finger_press(HandParams::default());
+    assert!(w.finger_is_asleep(2));
+    let tip = w.tip_position(2);
+    let mut palm = w.palm_pose();
+    for _ in 0..20 {
+        palm.z += 1e-4;
+        w.move_palm(palm);
+        w.step();
+        assert!(!w.finger_is_asleep(2), "asleep while the palm moves");
+    }
+    for _ in 0..25 {
+        w.step();
+    }
+    let rise = w.tip_position(2)[2] - tip[2];
+    assert!((rise - 0.002).abs() < 2e-4, "the parked tip rose {rise} m with the palm's 2 mm");
+    // Woken by the palm, it stays awake (and its mount free) for the rest of the world's life.
+    assert!(!w.finger_is_asleep(2), "the finger fell asleep again after the palm moved");
+}
+
 /// With the key off nothing sleeps.
 #[test]
 fn without_the_key_the_parked_finger_stays_awake() {
@@ -86,7 +110,10 @@ fn grasps_are_the_same_with_the_parked_finger_asleep() {
                     let trial = p.trial(Phase::Train.key(i), Some(cat));
                     let d = Blind { class }.recommend(&trial.view(), &mut p.rng(trial.key, Stage::Cue));
                     let r = p.grasp(&trial, &d.preshape).unwrap();
-                    out.push(format!("{:?} {:?}", r.outcome, r.lift));
+                    out.push(format!(
+                        "{:?} {:?} {} {} {:?}",
+                        r.outcome, r.lift, r.object_shift, r.link_contacts, r.world_steps
+                    ));
                 }
             }
         }

@@ -14,7 +14,7 @@ use super::plot::{histograms_png, learning_curve_png};
 use super::record::EpisodeRecord;
 use crate::grading::MetricsParams;
 
-/// Per-episode median stage times and the run's throughput.
+/// Per-episode median stage times, the run's throughput and its mean world steps per grasp.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct TimingSummary {
     /// Grasp episodes this process ran (after `--resume`, not those it loaded).
@@ -36,7 +36,9 @@ pub struct TimingSummary {
     pub world_steps: StepsPerGrasp,
 }
 
-/// Mean world steps per simulated grasp, in all and by motion (`world::MotionSteps`).
+/// Mean world steps per simulated grasp, in all and by motion (`world::MotionSteps`). An
+/// `exhaustive` record (`compare --ceiling`) counts only its winning grasp, as its physics
+/// time does, not the search grasps that chose it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepsPerGrasp {
     /// All steps of a grasp and its lift.

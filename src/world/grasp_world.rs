@@ -276,7 +276,7 @@ impl GraspWorld {
                 }
             }
         }
-        // Bodies are built with can_sleep(false); waking is then a no-op kept for safety.
+        // A parked finger may be asleep (`world::parked`); the others never sleep.
         self.physics.wake_up(self.link_bodies[i][2], true);
     }
 

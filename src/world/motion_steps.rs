@@ -13,7 +13,8 @@ pub enum Motion {
     /// The pre-shape: the palm's turn, the fingers' unfolding and the motors' settling.
     #[default]
     Preshape,
-    /// A guarded approach: the first of each finger, and the one that ends every probe.
+    /// A guarded approach: each finger's first, the one that ends a probe whose tangential
+    /// move did not touch, and the controller's re-approaches after a lost contact.
     Approach,
     /// A probe's retract and tangential move (its approach counts as [`Motion::Approach`]).
     Probe,
@@ -49,14 +50,6 @@ impl MotionSteps {
     pub fn total(&self) -> u64 {
         self.preshape + self.approach + self.probe + self.lift
     }
-
-    /// The counts in the order of [`MotionSteps::NAMES`].
-    pub fn as_array(&self) -> [u64; 4] {
-        [self.preshape, self.approach, self.probe, self.lift]
-    }
-
-    /// The motions' names, as in the records.
-    pub const NAMES: [&'static str; 4] = ["preshape", "approach", "probe", "lift"];
 }
 
 #[cfg(test)]
@@ -71,7 +64,7 @@ mod tests {
                 s.count(m);
             }
         }
-        assert_eq!(s.as_array(), [3, 5, 7, 11]);
+        assert_eq!((s.preshape, s.approach, s.probe, s.lift), (3, 5, 7, 11));
         assert_eq!(s.total(), 26);
     }
 }

@@ -1,5 +1,6 @@
-//! The fingers' mounts, pinned while the palm is still when `hand.pin_mounts` is on (off by
-//! default; docs/physics.md, "Pinned mounts").
+//! The fingers' mounts, pinned while the palm is still: every mount when `hand.pin_mounts` is
+//! on (off by default; docs/physics.md, "Pinned mounts"), and a parked finger's so that it can
+//! sleep (`world::parked`).
 //!
 //! Each finger is a multibody rooted at a mount body. While the arm moves the palm (the
 //! pre-shape's turn and the lift) the mounts are dynamic, held by a stiff fixed joint to the

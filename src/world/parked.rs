@@ -11,12 +11,13 @@
 //! its islands, so through the palm a free mount would share the island of the object, which
 //! never sleeps; a fixed root is in no island, and the finger's links become one of their own.
 //! While it sleeps rapier skips it. What wakes it:
-//! - the palm moving (the lift, or another pre-shape): [`GraspWorld::wake_parked_fingers`],
-//!   called before the step that moves it, frees the mount and keeps the finger awake;
+//! - the palm about to move (the lift, or another pre-shape): [`GraspWorld::wake_parked_fingers`],
+//!   called before the step that moves it and at the start of every pre-shape, wakes the
+//!   finger and keeps it awake; `GraspWorld::update_mounts` then frees its mount;
 //! - a command to the finger ([`GraspWorld::command_with_gains`] wakes it);
 //! - a contact with an awake body (the object pushed into it), by rapier's island rules.
 //!
-//! "Still" is a speed below [`PARKED_SLEEP_SPEED`] at every point of every link for
+//! "Still" is every point of every link moving slower than [`PARKED_SLEEP_SPEED`] for
 //! [`PARKED_SLEEP_TIME`], far below any motion of the grasp; asleep, the finger keeps its pose
 //! exactly. The active fingers and the object never sleep (`can_sleep(false)`). The grasps
 //! are the same bit for bit with and without the sleep (`tests/parked_fingers.rs`): the
@@ -31,10 +32,12 @@ use crate::hand::{FingerId, NUM_FINGERS};
 /// a fiftieth of the guarded approach's speed.
 pub const PARKED_SLEEP_SPEED: f32 = 1e-3;
 
-/// Largest angular speed (rad/s) of a parked finger's collider-less mount that counts as still.
-pub const PARKED_SLEEP_TURN: f32 = 1e-2;
+/// Largest angular speed (rad/s) that counts as still for a link without a collider: rapier
+/// then checks the angular speed itself, where for a link with colliders its point-drift test
+/// (the speed above, at the link's farthest point) covers rotation too. 1 mm/s at 50 mm.
+pub const PARKED_SLEEP_TURN: f32 = 0.02;
 
-/// How long (s) a parked finger must stay still before it sleeps: ten 2 ms steps.
+/// How long (s) a parked finger must stay still before it sleeps.
 pub const PARKED_SLEEP_TIME: f32 = 0.02;
 
 impl GraspWorld {
@@ -44,11 +47,14 @@ impl GraspWorld {
         if !self.params.sleep_parked_fingers {
             return;
         }
+        // rapier scales the threshold by the world's length unit and lets a body sleep while
+        // its farthest point moves less than twice the scaled threshold per unit of time.
+        let threshold = PARKED_SLEEP_SPEED / (2.0 * self.physics.integration_parameters.length_unit);
         for i in (0..NUM_FINGERS).filter(|&i| !active[i]) {
             for h in self.finger_bodies(i) {
                 if let Some(rb) = self.physics.bodies.get_mut(h) {
                     let a = rb.activation_mut();
-                    a.normalized_linear_threshold = PARKED_SLEEP_SPEED;
+                    a.normalized_linear_threshold = threshold;
                     a.angular_threshold = PARKED_SLEEP_TURN;
                     a.time_until_sleep = PARKED_SLEEP_TIME;
                     a.time_since_can_sleep = 0.0;
@@ -59,7 +65,8 @@ impl GraspWorld {
     }
 
     /// Wakes every finger that was allowed to sleep and keeps it awake from now on: called
-    /// before a step that moves the palm, whose motion the parked fingers must follow.
+    /// before a step that moves the palm, whose motion the parked fingers must follow (their
+    /// mounts are then freed by `GraspWorld::update_mounts`), and when a pre-shape begins.
     pub(super) fn wake_parked_fingers(&mut self) {
         let may_sleep = self.parked_may_sleep;
         for i in (0..NUM_FINGERS).filter(|&i| may_sleep[i]) {

@@ -241,6 +241,18 @@ enum Moved {
     Blocked,
 }
 
+/// Which fingers `placements` places: an error for a finger that does not exist or is placed twice.
+fn placed_fingers(placements: &[Placement]) -> Result<[bool; NUM_FINGERS], MotionError> {
+    let mut active = [false; NUM_FINGERS];
+    for p in placements {
+        if p.finger >= NUM_FINGERS || active[p.finger] {
+            return Err(MotionError::Unreachable { finger: p.finger, why: "no such finger, or placed twice".into() });
+        }
+        active[p.finger] = true;
+    }
+    Ok(active)
+}
+
 /// The palm azimuth for a pre-shape: the thumb's azimuth when it takes part (palm +x points
 /// at the thumb), otherwise the circular mean offset of fingers 1 and 2 from their nominal
 /// three-finger azimuths.
@@ -263,16 +275,9 @@ impl Fingertips for GraspWorld {
     /// its azimuth and height `z`; the other fingers stay parked. All simulated (smooth-step
     /// profiles at `arm_turn_rate`, `joint_speed` and `preshape_speed`), then the motors settle.
     fn preshape(&mut self, center: [f64; 2], z: f64, radius: f64, placements: &[Placement]) -> Result<(), MotionError> {
-        let mut active = [false; NUM_FINGERS];
-        for p in placements {
-            if p.finger >= NUM_FINGERS || active[p.finger] {
-                return Err(MotionError::Unreachable {
-                    finger: p.finger,
-                    why: "no such finger, or placed twice".into(),
-                });
-            }
-            active[p.finger] = true;
-        }
+        let active = placed_fingers(placements)?;
+        // A finger parked by an earlier pre-shape may be the one placed now.
+        self.wake_parked_fingers();
         self.motion = Motion::Preshape;
         let az = palm_azimuth(placements);
         // The plan puts the fingertips at the object's mid-height, so its top is at 2z: the palm

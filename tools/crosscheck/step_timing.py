@@ -4,8 +4,9 @@
 For the two-finger press (thumb and finger 1) and the three-finger press on the 50 mm cube of
 `examples/press.rs`, times world steps with every pressing fingertip in contact:
 
-* rapier: `cargo run --release --example press -- --time-steps N --repeats R --json`, which
-  settles the press for 0.2 s and then times N steps per repeat (median of the repeats);
+* rapier: `cargo run --release --example press -- --time-steps N --repeats 1 --json` once per
+  repeat, each run pre-shaping, approaching and settling the press for 0.2 s before it times N
+  steps (in the two-finger press the parked finger 2 sleeps: `hand.sleep_parked_fingers`);
 * MuJoCo: the scene of `press.py` (same URDF, state, gains, dt; implicitfast, Newton, elliptic
   cones) built from the press report, each repeat from the reported state, settled for the same
   0.2 s, then N steps with
@@ -93,6 +94,7 @@ def main() -> int:
                 rapier["us_per_step"] += r["us_per_step"]
                 for key in ("us_per_step", "solver_iterations_last_step", "constraint_rows"):
                     mj[key] += m[key]
+        rapier["repeats"] = len(pairs)
         rapier["us_per_step_median"] = statistics.median(rapier["us_per_step"])
         mj["us_per_step_median"] = statistics.median(mj["us_per_step"])
         ratio = statistics.median(pairs)
