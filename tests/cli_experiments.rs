@@ -113,6 +113,7 @@ fn short_compare_writes_every_file_with_the_documented_schema() {
     let by_motion: f64 = ["preshape", "approach", "probe", "lift"].iter().map(|k| steps[k].as_f64().unwrap()).sum();
     let total = steps["total"].as_f64().unwrap();
     assert!(total > 100.0 && (by_motion - total).abs() < 1e-6 * total, "world steps {steps}");
+    assert!(steps["physics_us_per_step"].as_f64().unwrap() > 0.0, "world steps {steps}");
     assert!(summary["learner"]["features2"].as_u64().is_some());
     let csv = std::fs::read_to_string(out.join("histograms.csv")).unwrap();
     assert!(csv.starts_with("condition,metric,bin_lo,bin_hi,count\n"));

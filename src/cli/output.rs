@@ -47,8 +47,8 @@ pub fn summary(summary: &Summary, out: &Path) -> Result<(), CliError> {
     let s = &t.world_steps;
     if s.total > 0.0 {
         line(&format!(
-            "world steps per grasp: {:.0} (pre-shape {:.0}, approaches {:.0}, probes {:.0}, lift {:.0})",
-            s.total, s.preshape, s.approach, s.probe, s.lift
+            "world steps per grasp: {:.0} (pre-shape {:.0}, approaches {:.0}, probes {:.0}, lift {:.0}); {:.1} µs of physics per step",
+            s.total, s.preshape, s.approach, s.probe, s.lift, s.physics_us_per_step
         ))?;
     }
     line(&format!("results in {}", out.display()))

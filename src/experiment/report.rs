@@ -51,6 +51,10 @@ pub struct StepsPerGrasp {
     pub probe: f64,
     /// The lift test's.
     pub lift: f64,
+    /// Physics and controller time per world step over those grasps (µs): the cost of a step
+    /// as the runs met it, independent of how many steps a grasp takes.
+    #[serde(default)]
+    pub physics_us_per_step: f64,
 }
 
 impl StepsPerGrasp {
@@ -65,6 +69,8 @@ impl StepsPerGrasp {
             approach: mean(|r| r.world_steps.approach),
             probe: mean(|r| r.world_steps.probe),
             lift: mean(|r| r.world_steps.lift),
+            physics_us_per_step: 1e3 * simulated.iter().map(|r| r.timing_ms.physics).sum::<f64>()
+                / simulated.iter().map(|r| r.world_steps.total() as f64).sum::<f64>().max(1.0),
         }
     }
 }
@@ -173,4 +179,28 @@ pub fn write_reports(
         write_png_atomic(&path, &png)?;
     }
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::metrics::tests::record;
+    use crate::object::Category;
+    use crate::world::MotionSteps;
+
+    /// Means over the simulated grasps only, and the physics time per step over all their steps.
+    #[test]
+    fn steps_per_grasp_average_the_simulated_grasps() {
+        let mut a = record("haptic2", Category::Cube, Some(0.1), 3);
+        a.world_steps = MotionSteps { preshape: 100, approach: 300, probe: 200, lift: 0 };
+        a.timing_ms.physics = 30.0;
+        let mut b = record("haptic3", Category::Triangle, Some(0.2), 5);
+        b.world_steps = MotionSteps { preshape: 200, approach: 500, probe: 0, lift: 100 };
+        b.timing_ms.physics = 50.0;
+        let geometric = record("haptic2", Category::Cube, Some(0.1), 3);
+        let s = StepsPerGrasp::of(&[a, b, geometric]);
+        assert_eq!((s.total, s.preshape, s.approach, s.probe, s.lift), (700.0, 150.0, 400.0, 100.0, 50.0));
+        assert!((s.physics_us_per_step - 80e3 / 1400.0).abs() < 1e-9, "{}", s.physics_us_per_step);
+        assert_eq!(StepsPerGrasp::of(&[]), StepsPerGrasp::default());
+    }
 }
