@@ -57,3 +57,20 @@ fn each_motion_counts_its_own_steps() {
     let after = w.motion_steps();
     assert_eq!((after.lift, after.total()), (l.lift + 7, l.total() + 7));
 }
+
+/// `preshape grasp --json` reports the grasp's steps by motion: every motion of a lifted
+/// grasp took steps.
+#[test]
+fn the_grasp_command_reports_its_steps() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_preshape"))
+        .args(["grasp", "--object", "cube", "--fingers", "2", "--seed", "1", "--azimuth", "10", "--json", "--quiet"])
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let steps = &v["world_steps"];
+    for k in ["preshape", "approach", "lift"] {
+        assert!(steps[k].as_u64().is_some_and(|n| n > 0), "{k}: {steps}");
+    }
+    assert!(v["lift"].is_object(), "the grasp was not lifted: {v}");
+}

@@ -73,7 +73,8 @@ pub fn grasp(
         "probes": o.probes, "mu0": rec.mu0, "mu0_infinite": rec.mu0_infinite, "epsilon": o.epsilon,
         "epsilon_res": o.epsilon_res, "converged": o.converged, "status": rec.status, "held": rec.held,
         "lift": lift, "link_contacts": g.link_contacts, "object_shift_mm": rec.object_shift_mm,
-        "contacts": contacts, "object_spec": trial.object, "trace": o.trace, "timing_ms": rec.timing_ms,
+        "contacts": contacts, "object_spec": trial.object, "trace": o.trace, "world_steps": rec.world_steps,
+        "timing_ms": rec.timing_ms,
     });
     if let Some(path) = render {
         ensure_parent(path)?;
