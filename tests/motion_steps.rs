@@ -2,22 +2,16 @@
 //! and every step is counted once.
 
 mod world_support;
-use world_support::cube;
+use world_support::preshaped_pair;
 
-use preshape::hand::{Approach, Fingertips, HandModel, HandParams};
+use preshape::hand::{Approach, Fingertips, HandParams};
 use preshape::haptics::FingerSet;
-use preshape::rng::{stream, Stage};
-use preshape::scene::Scene;
-use preshape::world::GraspWorld;
 
 #[test]
 fn each_motion_counts_its_own_steps() {
-    let scene = Scene::default();
     let params = HandParams::default();
-    let object = cube();
-    let mut w = GraspWorld::new(&object, &HandModel::default_model(), &params, stream(1, 0, Stage::Sensor)).unwrap();
     let set = FingerSet::Pair01;
-    w.preshape(object.center, object.height / 2.0, scene.arm.open_radius, &set.placements(0.0)).unwrap();
+    let mut w = preshaped_pair(&params);
     let s = w.motion_steps();
     // The unfolding alone: each fingertip's ≥ 40 mm line at a mean 0.5 m/s, a smooth step
     // lasting 1.5× as long, then the motors' 10 ms settle.

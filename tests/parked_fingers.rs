@@ -3,26 +3,21 @@
 //! the same bit for bit as with it awake throughout.
 
 mod world_support;
-use world_support::cube;
+use world_support::preshaped_pair;
 
 use preshape::cue::{Blind, Cue};
 use preshape::experiment::episode::{Phase, Pipeline};
-use preshape::hand::{Approach, Fingertips, HandModel, HandParams};
+use preshape::hand::{Approach, Fingertips, HandParams};
 use preshape::haptics::FingerSet;
 use preshape::learn::FingerClass;
 use preshape::object::Category;
-use preshape::rng::{stream, Stage};
-use preshape::scene::Scene;
+use preshape::rng::Stage;
 use preshape::world::GraspWorld;
 
 /// The world after a two-finger pre-shape (thumb and finger 1) and both approaches.
 fn two_finger_press(params: HandParams) -> GraspWorld {
-    let scene = Scene::default();
-    let object = cube();
-    let mut w = GraspWorld::new(&object, &HandModel::default_model(), &params, stream(1, 0, Stage::Sensor)).unwrap();
-    let set = FingerSet::Pair01;
-    w.preshape(object.center, object.height / 2.0, scene.arm.open_radius, &set.placements(0.0)).unwrap();
-    for &i in set.fingers() {
+    let mut w = preshaped_pair(&params);
+    for &i in FingerSet::Pair01.fingers() {
         assert!(matches!(w.approach(i).unwrap(), Approach::Touch(_)), "finger {i} missed the cube");
     }
     w
